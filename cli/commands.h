@@ -1,0 +1,23 @@
+// Each subcommand registers its options on the app and returns the function that runs it.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace texmesh::cli {
+
+// A registered subcommand and the function that runs it once parsed (returns the exit code).
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+struct GlobalOptions {
+  bool quiet = false;
+};
+
+Command add_convert_command(CLI::App& app, const GlobalOptions& global);
+Command add_inspect_command(CLI::App& app, const GlobalOptions& global);
+
+}  // namespace texmesh::cli

@@ -1,0 +1,31 @@
+# Settings every texmesh target shares: warnings are errors, optional sanitizers.
+set(TEXMESH_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow)
+
+if(TEXMESH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+function(texmesh_target_defaults target)
+  target_compile_options(${target} PRIVATE ${TEXMESH_WARNINGS})
+  target_compile_features(${target} PUBLIC cxx_std_20)
+endfunction()
+
+# texmesh_unit_test(NAME src... LIBS lib...): a GoogleTest binary registered with ctest, label "unit".
+function(texmesh_unit_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  texmesh_target_defaults(${name})
+  texmesh_tinygltf_first(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    TEXMESH_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+    TEXMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# Debian's libdraco.so carries its own, differently built copy of tinygltf and exports its symbols. An
+# executable must load libtinygltf.so first so that every tinygltf call binds there (tests check it).
+function(texmesh_tinygltf_first target)
+  target_link_options(${target} PRIVATE "LINKER:--push-state,--no-as-needed" -ltinygltf "LINKER:--pop-state")
+endfunction()

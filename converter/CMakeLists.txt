@@ -1,0 +1,30 @@
+# From a textured scan to a glTF bundle: ingestion, analysis, levels, tiles, writing.
+add_library(texmesh_converter
+  src/convert.cpp
+  src/core_model.cpp
+  src/gltf_builder.cpp
+  src/image_io.cpp
+  src/mesh_builder.cpp
+  src/mtl_parser.cpp
+  src/obj_parser.cpp
+  src/obj_reader.cpp
+  src/staged_directory.cpp
+  src/text_decoding.cpp
+  src/texture_export.cpp
+  src/triangulate.cpp
+)
+add_library(texmesh::converter ALIAS texmesh_converter)
+texmesh_target_defaults(texmesh_converter)
+target_include_directories(texmesh_converter PUBLIC include PRIVATE src)
+target_compile_definitions(texmesh_converter PRIVATE TEXMESH_VERSION="${PROJECT_VERSION}")
+target_link_libraries(texmesh_converter
+  PUBLIC texmesh::gltf_ext
+  PRIVATE PkgConfig::OIIO libjpeg-turbo::turbojpeg meshoptimizer::meshoptimizer draco::draco OpenMeshCore Threads::Threads)
+
+if(TEXMESH_BUILD_TESTS)
+  texmesh_unit_test(converter_tests
+    SOURCES test/obj_parser_test.cpp test/triangulate_test.cpp test/mesh_builder_test.cpp test/obj_reader_test.cpp
+            test/staged_directory_test.cpp test/text_decoding_test.cpp test/mtl_parser_test.cpp
+    LIBS texmesh::converter)
+  target_include_directories(converter_tests PRIVATE src)
+endif()

@@ -1,0 +1,43 @@
+// The converter pipeline: an OBJ scan in, a glTF bundle folder out, assembled aside and moved into place
+// only once complete and checked.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "texmesh/obj_reader.h"
+#include "texmesh/progress.h"
+
+namespace texmesh {
+
+struct ConvertOptions {
+  std::filesystem::path input;      // the .obj file
+  std::filesystem::path outputDir;  // the bundle folder
+  bool glb = false;                 // one .glb for the core instead of .gltf + .bin + images
+  bool force = false;               // replace a non-empty output folder
+  bool doubleSided = true;
+  ObjReadOptions read;
+};
+
+struct BundleFile {
+  std::string name;  // relative to the bundle folder
+  std::uint64_t bytes = 0;
+};
+
+struct ConvertResult {
+  std::filesystem::path coreFile;  // the .gltf or .glb inside the bundle folder
+  std::vector<BundleFile> files;
+  std::size_t vertices = 0;
+  std::size_t triangles = 0;
+  std::size_t materials = 0;
+  std::size_t textures = 0;
+};
+
+ConvertResult convert(const ConvertOptions& options, Progress& progress);
+
+// The tool's version string, written as the glTF asset generator.
+std::string generator_name();
+
+}  // namespace texmesh

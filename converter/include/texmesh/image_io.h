@@ -1,0 +1,37 @@
+// Texture images in and out, through OpenImageIO: probing a file's header (with size limits checked
+// before any pixel is allocated), decoding to 8-bit pixels, and writing PNG.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "texmesh/scan.h"
+
+namespace texmesh {
+
+struct ImageLimits {
+  int maxSide = 32768;
+  std::uint64_t maxPixels = 16384ull * 16384ull;
+};
+
+// 8-bit interleaved pixels, `channels` per texel (1 grey, 2 grey+alpha, 3 RGB, 4 RGBA), rows top to bottom.
+struct Pixels {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::vector<std::uint8_t> data;
+};
+
+// Reads the header only. `referrer`/`line` name the statement that points at the file, for errors.
+TextureImage probe_image(const std::filesystem::path& path, const std::string& referrer, std::uint64_t line,
+                         const ImageLimits& limits = {});
+
+// Decodes the whole image to 8 bits per channel. Throws InputError for a corrupt or truncated file.
+Pixels load_pixels(const TextureImage& image);
+
+// Writes 8-bit pixels as PNG.
+void write_png(const std::filesystem::path& path, const Pixels& pixels);
+
+}  // namespace texmesh

@@ -1,0 +1,26 @@
+// Reads a Wavefront OBJ scan with its MTL libraries and texture images into a Scan.
+//
+// Guarantees: every index is range-checked, every number finite; polygons are triangulated (concave ones
+// too); vertices are split at UV and normal seams; normals are computed per smoothing group when the
+// file has none. Paths in `mtllib` and `map_Kd` resolve against the file that names them and must stay
+// inside the OBJ's folder unless allowed. Any problem throws InputError("file:line: problem").
+#pragma once
+
+#include <filesystem>
+
+#include "texmesh/image_io.h"
+#include "texmesh/progress.h"
+#include "texmesh/scan.h"
+
+namespace texmesh {
+
+struct ObjReadOptions {
+  bool allowMissingTexture = false;  // a missing MTL library or texture falls back to a flat material
+  bool allowOutsidePaths = false;    // let mtllib/map_Kd point outside the OBJ's folder
+  std::uint64_t maxFileBytes = 1ull << 32;
+  ImageLimits imageLimits;
+};
+
+Scan read_obj(const std::filesystem::path& objPath, const ObjReadOptions& options, Progress& progress);
+
+}  // namespace texmesh

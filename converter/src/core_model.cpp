@@ -1,0 +1,81 @@
+#include "core_model.h"
+
+#include "gltf_builder.h"
+
+namespace texmesh {
+
+tinygltf::Model build_core_model(const Scan& scan, const std::vector<ExportedImage>& images, const CoreModelOptions& options) {
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = options.generator;
+  GltfBuilder builder(model);
+  const int buffer = builder.add_buffer(options.binUri);
+  const TriangleMesh& mesh = scan.mesh;
+
+  tinygltf::Primitive shape;
+  shape.mode = TINYGLTF_MODE_TRIANGLES;
+  shape.attributes["POSITION"] = builder.add_float_accessor(buffer, mesh.positions, TINYGLTF_TYPE_VEC3, 3, true);
+  shape.attributes["NORMAL"] = builder.add_float_accessor(buffer, mesh.normals, TINYGLTF_TYPE_VEC3, 3, false);
+  if (!mesh.texcoords.empty())
+    shape.attributes["TEXCOORD_0"] = builder.add_float_accessor(buffer, mesh.texcoords, TINYGLTF_TYPE_VEC2, 2, false);
+  if (!mesh.colors.empty())
+    shape.attributes["COLOR_0"] = builder.add_float_accessor(buffer, mesh.colors, TINYGLTF_TYPE_VEC3, 3, false);
+
+  tinygltf::Mesh out_mesh;
+  out_mesh.name = scan.name;
+  const auto vertex_count = static_cast<std::uint32_t>(mesh.vertexCount());
+  for (const Primitive& p : mesh.primitives) {
+    tinygltf::Primitive prim = shape;  // every primitive shares the vertex attributes
+    prim.indices = builder.add_index_accessor(buffer, p.indices, vertex_count);
+    prim.material = static_cast<int>(p.material);
+    out_mesh.primitives.push_back(std::move(prim));
+  }
+  model.meshes.push_back(std::move(out_mesh));
+
+  if (!images.empty()) {
+    tinygltf::Sampler sampler;
+    sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+    sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+    sampler.wrapS = sampler.wrapT = TINYGLTF_TEXTURE_WRAP_REPEAT;
+    model.samplers.push_back(sampler);
+  }
+  for (const ExportedImage& img : images) {
+    tinygltf::Image image;
+    image.name = img.fileName;
+    if (img.embedded.empty()) {
+      image.uri = img.fileName;
+    } else {
+      image.bufferView = builder.add_view(buffer, img.embedded, 0);
+      image.mimeType = img.mimeType;
+    }
+    model.images.push_back(std::move(image));
+    tinygltf::Texture texture;
+    texture.sampler = 0;
+    texture.source = static_cast<int>(model.images.size() - 1);
+    model.textures.push_back(texture);
+  }
+
+  for (const Material& m : scan.materials) {
+    tinygltf::Material mat;
+    mat.name = m.name;
+    mat.pbrMetallicRoughness.baseColorFactor.assign(m.baseColorFactor.begin(), m.baseColorFactor.end());
+    mat.pbrMetallicRoughness.baseColorTexture.index = m.baseColorTexture;
+    mat.pbrMetallicRoughness.metallicFactor = 0.0;  // scanned surfaces are dielectric, lit diffusely
+    mat.pbrMetallicRoughness.roughnessFactor = 1.0;
+    mat.doubleSided = options.doubleSided;
+    if (m.baseColorFactor[3] < 1.0f) mat.alphaMode = "BLEND";
+    model.materials.push_back(std::move(mat));
+  }
+
+  tinygltf::Node node;
+  node.name = scan.name;
+  node.mesh = 0;
+  model.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes.push_back(0);
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+  return model;
+}
+
+}  // namespace texmesh

@@ -1,0 +1,23 @@
+// The core glTF of a bundle: what any standard loader reads (mesh, materials, base colour textures).
+#pragma once
+
+#include <tiny_gltf.h>
+
+#include <string>
+#include <vector>
+
+#include "texmesh/scan.h"
+#include "texture_export.h"
+
+namespace texmesh {
+
+struct CoreModelOptions {
+  std::string binUri;       // the core buffer's file; empty for GLB (binary chunk)
+  bool doubleSided = true;  // scans are open surfaces more often than not
+  std::string generator;
+};
+
+// `images[i]` is the exported form of scan.textures[i]; images with `embedded` bytes go into the buffer.
+tinygltf::Model build_core_model(const Scan& scan, const std::vector<ExportedImage>& images, const CoreModelOptions& options);
+
+}  // namespace texmesh

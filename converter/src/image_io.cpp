@@ -1,0 +1,74 @@
+#include "texmesh/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include "texmesh/user_error.h"
+
+namespace texmesh {
+namespace {
+
+std::string oiio_error(const std::string& fallback) {
+  std::string e = OIIO::geterror();
+  while (!e.empty() && (e.back() == '\n' || e.back() == ' ')) e.pop_back();
+  const auto nl = e.find('\n');
+  if (nl != std::string::npos) e = e.substr(0, nl);  // one line is enough for the user
+  return e.empty() ? fallback : e;
+}
+
+}  // namespace
+
+TextureImage probe_image(const std::filesystem::path& path, const std::string& referrer, std::uint64_t line,
+                         const ImageLimits& limits) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError(referrer, line, "texture '" + path.string() + "' not found");
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) throw InputError(path.string(), 0, "cannot read image: " + oiio_error("unknown format"));
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+    throw InputError(path.string(), 0, "image has no pixels");
+  if (spec.width > limits.maxSide || spec.height > limits.maxSide ||
+      std::uint64_t(spec.width) * std::uint64_t(spec.height) > limits.maxPixels)
+    throw InputError(path.string(), 0,
+                     "image claims " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                         " pixels, more than the limit of " + std::to_string(limits.maxSide) + " per side and " +
+                         std::to_string(limits.maxPixels) + " in all");
+  if (spec.nchannels > 4)
+    throw InputError(path.string(), 0, "image has " + std::to_string(spec.nchannels) + " channels; at most 4 are supported");
+  TextureImage image;
+  image.path = path;
+  image.format = in->format_name();
+  image.width = spec.width;
+  image.height = spec.height;
+  image.channels = spec.nchannels;
+  image.bitsPerChannel = static_cast<int>(spec.format.size() * 8);
+  in->close();
+  return image;
+}
+
+Pixels load_pixels(const TextureImage& image) {
+  auto in = OIIO::ImageInput::open(image.path.string());
+  if (!in) throw InputError(image.path.string(), 0, "cannot read image: " + oiio_error("unknown format"));
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width != image.width || spec.height != image.height || spec.nchannels != image.channels)
+    throw InputError(image.path.string(), 0, "image changed while it was being read");
+  Pixels px;
+  px.width = spec.width;
+  px.height = spec.height;
+  px.channels = spec.nchannels;
+  px.data.resize(std::size_t(px.width) * std::size_t(px.height) * std::size_t(px.channels));
+  if (!in->read_image(0, 0, 0, px.channels, OIIO::TypeDesc::UINT8, px.data.data()))
+    throw InputError(image.path.string(), 0, "corrupt or truncated image: " + oiio_error(in->geterror()));
+  in->close();
+  return px;
+}
+
+void write_png(const std::filesystem::path& path, const Pixels& pixels) {
+  auto out = OIIO::ImageOutput::create(path.string());
+  if (!out) throw std::runtime_error("PNG writer unavailable: " + oiio_error("unknown"));
+  const OIIO::ImageSpec spec(pixels.width, pixels.height, pixels.channels, OIIO::TypeDesc::UINT8);
+  if (!out->open(path.string(), spec) || !out->write_image(OIIO::TypeDesc::UINT8, pixels.data.data()) || !out->close())
+    throw UserError(path.string() + ": cannot write PNG: " + out->geterror());
+}
+
+}  // namespace texmesh

@@ -1,0 +1,14 @@
+# The extension's data model, its JSON through tinygltf values, its binary tables and its rules.
+add_library(texmesh_gltf_ext
+  src/gltf_file.cpp
+  src/image_header.cpp
+  src/inspect.cpp
+)
+add_library(texmesh::gltf_ext ALIAS texmesh_gltf_ext)
+texmesh_target_defaults(texmesh_gltf_ext)
+target_include_directories(texmesh_gltf_ext PUBLIC include PRIVATE src)
+target_link_libraries(texmesh_gltf_ext PUBLIC TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+
+if(TEXMESH_BUILD_TESTS)
+  texmesh_unit_test(gltf_ext_tests SOURCES test/image_header_test.cpp LIBS texmesh::gltf_ext)
+endif()

@@ -1,0 +1,17 @@
+// Reading and writing .gltf/.glb files through tinygltf, with errors as UserError and no image decoding
+// (texmesh never needs decoded pixels from a glTF it reads back; it reads image bytes itself).
+#pragma once
+
+#include <tiny_gltf.h>
+
+#include <filesystem>
+
+namespace texmesh {
+
+// Loads a .gltf (with its external buffers) or .glb, chosen by content. Throws UserError.
+tinygltf::Model load_gltf(const std::filesystem::path& path);
+
+// Writes `model`; buffers with a uri are written beside it, images are referenced, not written.
+void save_gltf(const tinygltf::Model& model, const std::filesystem::path& path, bool glb);
+
+}  // namespace texmesh

@@ -1,0 +1,53 @@
+// A readable summary of a glTF bundle: meshes, materials, textures, buffers and the extension's contents.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace texmesh {
+
+struct BundleSummary {
+  struct Mesh {
+    std::string name;
+    std::size_t primitives = 0;
+    std::size_t vertices = 0;   // distinct POSITION accessors, summed
+    std::size_t triangles = 0;
+    std::vector<std::string> attributes;
+  };
+  struct Material {
+    std::string name;
+    int baseColorTexture = -1;
+    std::vector<double> baseColorFactor;
+  };
+  struct Texture {
+    std::string uri;  // empty when embedded in a GLB
+    std::string mimeType;
+    int width = 0, height = 0, channels = 0;
+    std::uint64_t bytes = 0;
+  };
+  struct Buffer {
+    std::string uri;  // empty for a GLB's binary chunk
+    std::uint64_t bytes = 0;
+  };
+  std::string file;
+  std::string generator;
+  bool glb = false;
+  std::vector<Mesh> meshes;
+  std::vector<Material> materials;
+  std::vector<Texture> textures;
+  std::vector<Buffer> buffers;
+  std::vector<std::string> extensionsUsed;
+  std::vector<std::string> extensionsRequired;
+};
+
+// Throws UserError when the file cannot be read as glTF.
+BundleSummary summarize_bundle(const std::filesystem::path& path);
+
+nlohmann::json to_json(const BundleSummary& summary);
+std::string to_text(const BundleSummary& summary);
+
+}  // namespace texmesh

@@ -1,0 +1,41 @@
+// Errors caused by what the user handed us (a bad file, a bad option), as opposed to bugs.
+// The CLI prints them as one line and exits with code 2.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace texmesh {
+
+class UserError : public std::runtime_error {
+ public:
+  explicit UserError(const std::string& message) : std::runtime_error(message) {}
+};
+
+// An error located in an input file: rendered "file:line: problem" (line omitted when 0).
+class InputError : public UserError {
+ public:
+  InputError(std::string file, std::uint64_t line, std::string problem)
+      : UserError(format(file, line, problem)), file_(std::move(file)), line_(line), problem_(std::move(problem)) {}
+
+  const std::string& file() const { return file_; }
+  std::uint64_t line() const { return line_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  static std::string format(const std::string& file, std::uint64_t line, const std::string& problem) {
+    return line ? file + ":" + std::to_string(line) + ": " + problem : file + ": " + problem;
+  }
+  std::string file_;
+  std::uint64_t line_;
+  std::string problem_;
+};
+
+// The user asked to stop (SIGINT/SIGTERM); long work checks for it between steps.
+class Cancelled : public std::runtime_error {
+ public:
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+
+}  // namespace texmesh

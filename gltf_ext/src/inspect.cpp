@@ -1,0 +1,159 @@
+#include "texmesh/inspect.h"
+
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <sstream>
+
+#include "texmesh/gltf_file.h"
+#include "texmesh/image_header.h"
+
+namespace texmesh {
+namespace fs = std::filesystem;
+namespace {
+
+std::vector<std::uint8_t> image_bytes(const tinygltf::Model& m, const tinygltf::Image& img, const fs::path& dir) {
+  if (img.bufferView >= 0 && std::size_t(img.bufferView) < m.bufferViews.size()) {
+    const auto& v = m.bufferViews[std::size_t(img.bufferView)];
+    const auto& data = m.buffers[std::size_t(v.buffer)].data;
+    if (v.byteOffset + v.byteLength <= data.size())
+      return {data.begin() + std::ptrdiff_t(v.byteOffset), data.begin() + std::ptrdiff_t(v.byteOffset + v.byteLength)};
+    return {};
+  }
+  std::ifstream in(dir / img.uri, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string human_bytes(std::uint64_t b) {
+  std::ostringstream s;
+  s.precision(1);
+  s << std::fixed;
+  if (b >= 1000000)
+    s << double(b) / 1e6 << " MB";
+  else if (b >= 1000)
+    s << double(b) / 1e3 << " KB";
+  else
+    s << b << " B";
+  return s.str();
+}
+
+}  // namespace
+
+BundleSummary summarize_bundle(const fs::path& path) {
+  const tinygltf::Model m = load_gltf(path);
+  BundleSummary s;
+  s.file = path.string();
+  s.generator = m.asset.generator;
+  std::ifstream probe(path, std::ios::binary);
+  char magic[4] = {};
+  probe.read(magic, 4);
+  s.glb = std::string(magic, 4) == "glTF";
+  for (const auto& mesh : m.meshes) {
+    BundleSummary::Mesh out;
+    out.name = mesh.name;
+    out.primitives = mesh.primitives.size();
+    std::set<int> positions;
+    std::set<std::string> attributes;
+    for (const auto& p : mesh.primitives) {
+      for (const auto& [name, accessor] : p.attributes) attributes.insert(name);
+      const auto pos = p.attributes.find("POSITION");
+      if (pos != p.attributes.end() && positions.insert(pos->second).second && std::size_t(pos->second) < m.accessors.size())
+        out.vertices += m.accessors[std::size_t(pos->second)].count;
+      if (p.indices >= 0 && std::size_t(p.indices) < m.accessors.size())
+        out.triangles += m.accessors[std::size_t(p.indices)].count / 3;
+      else if (pos != p.attributes.end() && std::size_t(pos->second) < m.accessors.size())
+        out.triangles += m.accessors[std::size_t(pos->second)].count / 3;
+    }
+    out.attributes.assign(attributes.begin(), attributes.end());
+    s.meshes.push_back(out);
+  }
+  for (const auto& mat : m.materials) {
+    const int tex = mat.pbrMetallicRoughness.baseColorTexture.index;
+    s.materials.push_back({mat.name, tex, mat.pbrMetallicRoughness.baseColorFactor});
+  }
+  for (const auto& tex : m.textures) {
+    BundleSummary::Texture out;
+    if (tex.source >= 0 && std::size_t(tex.source) < m.images.size()) {
+      const auto& img = m.images[std::size_t(tex.source)];
+      out.uri = img.uri;
+      const auto bytes = image_bytes(m, img, path.parent_path());
+      out.bytes = bytes.size();
+      if (const auto h = read_image_header(bytes)) {
+        out.mimeType = h->mimeType;
+        out.width = h->width;
+        out.height = h->height;
+        out.channels = h->channels;
+      }
+    }
+    s.textures.push_back(out);
+  }
+  for (const auto& b : m.buffers) s.buffers.push_back({b.uri, b.data.size()});
+  s.extensionsUsed = m.extensionsUsed;
+  s.extensionsRequired = m.extensionsRequired;
+  return s;
+}
+
+nlohmann::json to_json(const BundleSummary& s) {
+  using nlohmann::json;
+  json j;
+  j["file"] = s.file;
+  j["generator"] = s.generator;
+  j["container"] = s.glb ? "glb" : "gltf";
+  j["meshes"] = json::array();
+  for (const auto& m : s.meshes)
+    j["meshes"].push_back({{"name", m.name}, {"primitives", m.primitives}, {"vertices", m.vertices}, {"triangles", m.triangles}, {"attributes", m.attributes}});
+  j["materials"] = json::array();
+  for (const auto& m : s.materials) {
+    json mat = {{"name", m.name}, {"baseColorFactor", m.baseColorFactor}};
+    mat["baseColorTexture"] = m.baseColorTexture >= 0 ? json(m.baseColorTexture) : json(nullptr);
+    j["materials"].push_back(mat);
+  }
+  j["textures"] = json::array();
+  for (const auto& t : s.textures)
+    j["textures"].push_back({{"uri", t.uri}, {"mimeType", t.mimeType}, {"width", t.width}, {"height", t.height}, {"channels", t.channels}, {"bytes", t.bytes}});
+  j["buffers"] = json::array();
+  for (const auto& b : s.buffers) j["buffers"].push_back({{"uri", b.uri}, {"bytes", b.bytes}});
+  j["extensionsUsed"] = s.extensionsUsed;
+  j["extensionsRequired"] = s.extensionsRequired;
+  return j;
+}
+
+std::string to_text(const BundleSummary& s) {
+  std::ostringstream o;
+  o << s.file << " (" << (s.glb ? "GLB" : "glTF") << ", generator: " << (s.generator.empty() ? "unknown" : s.generator) << ")\n";
+  o << "meshes: " << s.meshes.size() << "\n";
+  for (std::size_t i = 0; i < s.meshes.size(); ++i) {
+    const auto& m = s.meshes[i];
+    o << "  [" << i << "] " << (m.name.empty() ? "(unnamed)" : m.name) << ": " << m.vertices << " vertices, " << m.triangles
+      << " triangles, " << m.primitives << " primitive(s); attributes";
+    for (const auto& a : m.attributes) o << " " << a;
+    o << "\n";
+  }
+  o << "materials: " << s.materials.size() << "\n";
+  for (std::size_t i = 0; i < s.materials.size(); ++i) {
+    const auto& m = s.materials[i];
+    o << "  [" << i << "] " << (m.name.empty() ? "(unnamed)" : m.name);
+    if (m.baseColorTexture >= 0) o << ": base colour texture " << m.baseColorTexture;
+    else if (m.baseColorFactor.size() == 4)
+      o << ": base colour " << m.baseColorFactor[0] << " " << m.baseColorFactor[1] << " " << m.baseColorFactor[2];
+    o << "\n";
+  }
+  o << "textures: " << s.textures.size() << "\n";
+  for (std::size_t i = 0; i < s.textures.size(); ++i) {
+    const auto& t = s.textures[i];
+    o << "  [" << i << "] " << (t.uri.empty() ? "(embedded)" : t.uri) << ": " << t.width << "x" << t.height << " "
+      << t.mimeType << ", " << human_bytes(t.bytes) << "\n";
+  }
+  o << "buffers: " << s.buffers.size() << "\n";
+  for (std::size_t i = 0; i < s.buffers.size(); ++i)
+    o << "  [" << i << "] " << (s.buffers[i].uri.empty() ? "(GLB binary chunk)" : s.buffers[i].uri) << ": "
+      << human_bytes(s.buffers[i].bytes) << " (" << s.buffers[i].bytes << " bytes)\n";
+  if (!s.extensionsUsed.empty()) {
+    o << "extensions used:";
+    for (const auto& e : s.extensionsUsed) o << " " << e;
+    o << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace texmesh
