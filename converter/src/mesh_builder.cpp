@@ -60,7 +60,8 @@ TriangleMesh build_triangle_mesh(const ObjData& obj, const std::vector<std::uint
     for (std::uint32_t i = 0; i < f.cornerCount; ++i) polygon.push_back(obj.corners[f.firstCorner + i].position);
     if (f.cornerCount > 3) ++stats.polygonsTriangulated;
     const std::size_t made = triangulate_polygon(polygon, obj.positions, local);
-    if (made + 2 < f.cornerCount) ++stats.polygonsWithRepeatedCorners;
+    if (made == 0) ++stats.degenerateTrianglesDropped;  // fewer than 3 distinct corners
+    else if (made + 2 < f.cornerCount) ++stats.polygonsWithRepeatedCorners;
     for (std::size_t t = 0; t < made; ++t) {
       const std::uint32_t c[3] = {f.firstCorner + local[3 * t], f.firstCorner + local[3 * t + 1], f.firstCorner + local[3 * t + 2]};
       const std::uint32_t p0 = obj.corners[c[0]].position, p1 = obj.corners[c[1]].position, p2 = obj.corners[c[2]].position;

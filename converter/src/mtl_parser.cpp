@@ -1,6 +1,5 @@
 #include "mtl_parser.h"
 
-#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -16,6 +15,13 @@ std::string_view trim(std::string_view s) {
   while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
   while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
   return s;
+}
+
+bool is_number(std::string_view t) {
+  if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+  double v = 0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  return !t.empty() && ec == std::errc() && end == t.data() + t.size();
 }
 
 std::string_view next_token(std::string_view& s) {
@@ -129,8 +135,8 @@ class MtlParser {
       for (int i = 0; i < arity; ++i) {
         std::string_view save = probe;
         const std::string_view arg = next_token(probe);
-        // -o/-s/-t take 1 to 3 numbers; stop at the first non-number.
-        if (arity == 3 && i > 0 && (arg.empty() || !(std::isdigit(static_cast<unsigned char>(arg.front())) || arg.front() == '-' || arg.front() == '.'))) {
+        // -o/-s/-t take 1 to 3 numbers: stop at the first token that is not one.
+        if (arity == 3 && i > 0 && !is_number(arg)) {
           probe = save;
           break;
         }

@@ -74,13 +74,15 @@ std::size_t triangulate_polygon(std::span<const std::uint32_t> polygon, const st
     prev[i] = (i + n - 1) % n;
     next[i] = (i + 1) % n;
   }
+  auto same_place = [&](std::size_t p, std::size_t q) { return u[p] == u[q] && v[p] == v[q]; };
   auto is_ear = [&](std::size_t b) {
     const std::size_t a = prev[b], c = next[b];
     if (cross(a, b, c) <= 0) return false;  // reflex or degenerate corner
     for (std::size_t p = next[c]; p != a; p = next[p]) {
-      if (polygon[ring[p]] == polygon[ring[a]] || polygon[ring[p]] == polygon[ring[b]] || polygon[ring[p]] == polygon[ring[c]])
-        continue;  // the same vertex visited twice (keyholed polygons) does not block the ear
-      if (cross(a, b, p) > 0 && cross(b, c, p) > 0 && cross(c, a, p) > 0) return false;
+      // A corner at the same place as a, b or c (a keyholed polygon visits a vertex twice) does not block;
+      // any other corner inside the ear or on its edges does.
+      if (same_place(p, a) || same_place(p, b) || same_place(p, c)) continue;
+      if (cross(a, b, p) >= 0 && cross(b, c, p) >= 0 && cross(c, a, p) >= 0) return false;
     }
     return true;
   };

@@ -1,0 +1,44 @@
+// Helpers for tests that need files: a fresh temporary folder, and the shared data folder if present.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace texmesh::test {
+
+inline std::filesystem::path shared_data() { return std::filesystem::path(TEXMESH_SHARED_DATA); }
+
+// Skips the calling test with a clear message when ../shared is not beside the checkout.
+#define TEXMESH_REQUIRE_SHARED_DATA()                                                                 \
+  do {                                                                                                \
+    if (!std::filesystem::is_directory(::texmesh::test::shared_data()))                               \
+      GTEST_SKIP() << "needs the shared test data at " << ::texmesh::test::shared_data().string()     \
+                   << " (../shared beside the checkout); skipped";                                    \
+  } while (0)
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string templ = (std::filesystem::temp_directory_path() / "texmesh-test-XXXXXX").string();
+    path_ = mkdtemp(templ.data());
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path write(const std::string& name, const std::string& content) const {
+    const auto p = path_ / name;
+    std::filesystem::create_directories(p.parent_path());
+    std::ofstream(p, std::ios::binary) << content;
+    return p;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace texmesh::test

@@ -1,0 +1,42 @@
+#include "texmesh/image_header.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace texmesh {
+namespace {
+
+std::span<const std::uint8_t> span_of(const std::string& s) { return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()}; }
+
+TEST(ImageHeader, Png) {
+  const std::string png("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\x01\x00\0\0\x00\x80\x08\x06\0\0\0\0\0\0\0", 33);
+  const auto h = read_image_header(span_of(png));
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->mimeType, "image/png");
+  EXPECT_EQ(h->width, 256);
+  EXPECT_EQ(h->height, 128);
+  EXPECT_EQ(h->channels, 4);
+}
+
+TEST(ImageHeader, JpegAfterApplicationSegments) {
+  // SOI, APP0 (16 bytes), SOF0 for 640x480 with 3 components.
+  const std::string jpeg("\xFF\xD8\xFF\xE0\x00\x10JFIF\0\x01\x01\0\0\x01\0\x01\0\0"
+                         "\xFF\xC0\x00\x11\x08\x01\xE0\x02\x80\x03\x01\x22\x00\x02\x11\x01\x03\x11\x01",
+                         41);
+  const auto h = read_image_header(span_of(jpeg));
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->mimeType, "image/jpeg");
+  EXPECT_EQ(h->width, 640);
+  EXPECT_EQ(h->height, 480);
+  EXPECT_EQ(h->channels, 3);
+}
+
+TEST(ImageHeader, GarbageAndTruncation) {
+  EXPECT_FALSE(read_image_header(span_of("not an image")));
+  EXPECT_FALSE(read_image_header(span_of(std::string("\xFF\xD8\xFF\xE0\x00\x10JF", 8))));
+  EXPECT_FALSE(read_image_header(span_of(std::string("\x89PNG\r\n\x1a\n", 8))));
+}
+
+}  // namespace
+}  // namespace texmesh
