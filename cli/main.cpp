@@ -9,6 +9,7 @@
 
 int main(int argc, char** argv) {
   using namespace texmesh::cli;
+  install_cancel_handlers();
   CLI::App app{"texmesh-gltf: textured 3D scans to glTF 2.0 bundles that stream adaptively.", "texmesh-gltf"};
   app.set_version_flag("--version", texmesh::generator_name());
   app.require_subcommand(1);
@@ -32,7 +33,6 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  install_cancel_handlers();
   try {
     for (const Command& c : commands)
       if (c.app->parsed()) return c.run();

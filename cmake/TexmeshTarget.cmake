@@ -11,9 +11,13 @@ function(texmesh_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)
 endfunction()
 
-# texmesh_unit_test(NAME src... LIBS lib...): a GoogleTest binary registered with ctest, label "unit".
+# texmesh_unit_test(NAME SOURCES src... LIBS lib... [LABEL l]): a GoogleTest binary registered with ctest,
+# labelled "unit" unless told otherwise.
 function(texmesh_unit_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL unit)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   texmesh_target_defaults(${name})
   texmesh_tinygltf_first(${name})
@@ -21,7 +25,7 @@ function(texmesh_unit_test name)
   target_compile_definitions(${name} PRIVATE
     TEXMESH_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
     TEXMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 # Debian's libdraco.so carries its own, differently built copy of tinygltf and exports its symbols. An

@@ -1,5 +1,6 @@
 # The extension's data model, its JSON through tinygltf values, its binary tables and its rules.
 add_library(texmesh_gltf_ext
+  src/accessor_data.cpp
   src/gltf_file.cpp
   src/image_header.cpp
   src/inspect.cpp

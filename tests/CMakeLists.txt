@@ -1,1 +1,28 @@
+# Integration tests: the converter end to end, the CLI as users run it, and the real components that
+# judge our output (Khronos glTF-Validator, three.js in headless Chromium).
+find_package(tinyobjloader REQUIRED)
 
+function(texmesh_integration_test name)
+  texmesh_unit_test(${name} ${ARGN} LABEL integration)
+  target_compile_definitions(${name} PRIVATE TEXMESH_CLI="$<TARGET_FILE:texmesh-gltf>")
+  add_dependencies(${name} texmesh-gltf)
+endfunction()
+
+texmesh_integration_test(round_trip_tests SOURCES integration/round_trip_test.cpp
+  LIBS texmesh::converter tinyobjloader::tinyobjloader)
+texmesh_integration_test(cli_tests SOURCES integration/cli_test.cpp LIBS texmesh::gltf_ext)
+
+# Bundles of every real scan (.gltf and .glb), made once by the CLI and judged by the tools below.
+set(TEXMESH_TEST_BUNDLES ${CMAKE_BINARY_DIR}/test-bundles)
+add_test(NAME convert_scans
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/convert_scans.sh $<TARGET_FILE:texmesh-gltf> ${PROJECT_SOURCE_DIR}/../shared/data ${TEXMESH_TEST_BUNDLES})
+set_tests_properties(convert_scans PROPERTIES FIXTURES_SETUP scan_bundles SKIP_RETURN_CODE 77 LABELS integration)
+
+add_test(NAME khronos_validator
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/validate_bundles.sh ${TEXMESH_TEST_BUNDLES})
+set_tests_properties(khronos_validator PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js")
+
+add_test(NAME browser_render
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/render_bundles.sh ${TEXMESH_TEST_BUNDLES} ${CMAKE_BINARY_DIR}/test-screenshots)
+set_tests_properties(browser_render PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js;browser"
+  TIMEOUT 900 RUN_SERIAL TRUE)

@@ -1,1 +1,1 @@
-
+add_subdirectory(make_test_scan)

@@ -1,0 +1,22 @@
+// Reads accessor contents out of a loaded tinygltf model with every offset and size checked, so a
+// hostile file yields an error, never an out-of-bounds read.
+#pragma once
+
+#include <tiny_gltf.h>
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace texmesh {
+
+// The bytes of a buffer view, checked against its buffer. Throws UserError.
+std::span<const std::uint8_t> buffer_view_bytes(const tinygltf::Model& model, int view);
+
+// All components of a FLOAT accessor (e.g. 3 per VEC3 element), honouring byteStride. Throws UserError.
+std::vector<float> read_float_accessor(const tinygltf::Model& model, int accessor);
+
+// An UNSIGNED_BYTE/SHORT/INT scalar accessor widened to 32 bits. Throws UserError.
+std::vector<std::uint32_t> read_index_accessor(const tinygltf::Model& model, int accessor);
+
+}  // namespace texmesh

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Every test, on a fresh machine: installs what it needs, builds, runs the whole ctest suite (unit,
+# integration, Khronos validator, browser), then an ASan+UBSan build of the unit and integration tests.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$root"
+jobs=$(nproc)
+
+scripts/install-deps.sh
+
+echo "== release build and all tests"
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build build/release -j "$jobs"
+ctest --test-dir build/release --output-on-failure -j "$jobs"
+
+echo "== AddressSanitizer + UndefinedBehaviorSanitizer build, unit and integration tests"
+cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTEXMESH_SANITIZE=ON -DTEXMESH_BUILD_BENCH=OFF >/dev/null
+cmake --build build/asan -j "$jobs"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build/asan --output-on-failure -j "$jobs" -L "unit|integration" -LE js
+
+echo "== all tests passed"

@@ -1,0 +1,156 @@
+// The command line as users meet it: exit codes, one-line errors, help text, output that appears whole
+// or not at all (even when the run is killed), and inspect's JSON.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <map>
+
+#include "../../converter/test/test_files.h"
+#include "process.h"
+
+namespace texmesh {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run;
+using test::TempDir;
+
+const std::string kCli = TEXMESH_CLI;
+
+std::vector<std::string> lines(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start < s.size()) {
+    const auto nl = s.find('\n', start);
+    out.push_back(s.substr(start, nl == std::string::npos ? std::string::npos : nl - start));
+    if (nl == std::string::npos) break;
+    start = nl + 1;
+  }
+  return out;
+}
+
+std::size_t entries(const fs::path& dir) {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
+  return n;
+}
+
+TEST(Cli, HelpForEverySubcommandHasExamples) {
+  for (const char* sub : {"convert", "inspect"}) {
+    const auto r = run({kCli, sub, "--help"});
+    EXPECT_EQ(r.exitCode, 0) << sub;
+    EXPECT_NE(r.out.find("Example"), std::string::npos) << sub;
+    // every option line carries an example
+    for (const auto& line : lines(r.out)) {
+      if (line.rfind("  -", 0) == 0 && line.find("--help") == std::string::npos) {
+        EXPECT_NE(line.find("e.g."), std::string::npos) << sub << ": " << line;
+      }
+    }
+  }
+  EXPECT_EQ(run({kCli, "--version"}).exitCode, 0);
+}
+
+TEST(Cli, UsageErrorsAreOneLineWithExitCode2) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{kCli}, {kCli, "convert"}, {kCli, "convert", "a.obj"},
+                                                {kCli, "bogus"}, {kCli, "convert", "a.obj", "-o", "x", "--no-such-flag"}}) {
+    const auto r = run(args);
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+  }
+}
+
+TEST(Cli, EveryEdgeCaseConvertsOrFailsWithOneLineNamingFileAndLine) {
+  TEXMESH_REQUIRE_SHARED_DATA();
+  TempDir out;
+  const std::map<std::string, std::string> failing = {
+      {"cube_mtllib_after_g.obj", ":2: material library"}, {"number_formats.obj", ":11: malformed number '3.1+e2'"},
+      {"point_cloud.obj", ": no faces"}, {"testline.obj", ": no faces"}, {"testpoints.obj", ": no faces"}};
+  for (const auto& e : fs::directory_iterator(test::shared_data() / "obj-edge-cases")) {
+    if (e.path().extension() != ".obj") continue;
+    const std::string name = e.path().filename().string();
+    const fs::path target = out.path() / e.path().stem();
+    const auto r = run({kCli, "-q", "convert", e.path().string(), "-o", target.string()});
+    const auto it = failing.find(name);
+    if (it == failing.end()) {
+      EXPECT_EQ(r.exitCode, 0) << name << ": " << r.err;
+      EXPECT_TRUE(fs::exists(target / (e.path().stem().string() + ".gltf"))) << name;
+      continue;
+    }
+    EXPECT_EQ(r.exitCode, 2) << name;
+    const auto err = lines(r.err);
+    ASSERT_EQ(err.size(), 1u) << name << ": " << r.err;
+    EXPECT_EQ(err[0].rfind("texmesh-gltf: error: " + e.path().string() + it->second, 0), 0u) << err[0];
+    EXPECT_FALSE(fs::exists(target)) << name << ": a failed run must not create its output";
+  }
+  EXPECT_EQ(entries(out.path()), 17u) << "17 bundles and no staging folders";
+}
+
+TEST(Cli, FailedRunLeavesAnExistingOutputAsItWas) {
+  TEXMESH_REQUIRE_SHARED_DATA();
+  TempDir out;
+  const fs::path target = out.path() / "bundle";
+  fs::create_directory(target);
+  std::ofstream(target / "precious.txt") << "keep me";
+  // Without --force a non-empty target is refused before any work.
+  auto r = run({kCli, "convert", (test::shared_data() / "meshes/spot/spot.obj").string(), "-o", target.string()});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("exists and is not empty (pass --force to replace it)"), std::string::npos);
+  // With --force but a broken input, it stays as it was too.
+  r = run({kCli, "convert", (test::shared_data() / "obj-edge-cases/number_formats.obj").string(), "-o", target.string(), "--force"});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_EQ(entries(target), 1u);
+  EXPECT_EQ(entries(out.path()), 1u) << "no staging folder is left behind";
+}
+
+TEST(Cli, KilledOrInterruptedRunLeavesNoPartialOutput) {
+  TEXMESH_REQUIRE_SHARED_DATA();
+  TempDir out;
+  const std::string scan = (test::shared_data() / "meshes/smithsonian_usnm_1145291/usnm_1145291.obj").string();
+  const fs::path target = out.path() / "bundle";
+  for (int sig : {SIGKILL, SIGINT, SIGTERM}) {
+    test::Process p({kCli, "convert", scan, "-o", target.string()});
+    // Signal once the run is under way: its staging folder exists beside the target.
+    const fs::path staging = out.path() / (".bundle.texmesh-staging-" + std::to_string(p.pid()));
+    for (int i = 0; i < 1000 && !fs::exists(staging); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    p.signal(sig);
+    const auto r = p.wait();
+    if (r.exitCode == 0) continue;  // finished before the signal: nothing to check on this machine
+    EXPECT_FALSE(fs::exists(target)) << "signal " << sig;
+    if (sig != SIGKILL) {
+      EXPECT_EQ(r.exitCode, 130) << r.err;
+      EXPECT_NE(r.err.find("interrupted"), std::string::npos);
+      EXPECT_FALSE(fs::exists(staging)) << "an interrupted run removes its staging folder";
+    }
+  }
+  // The next run succeeds and sweeps away what a killed run left.
+  const auto r = run({kCli, "-q", "convert", scan, "-o", target.string(), "--force"});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(entries(out.path()), 1u);
+}
+
+TEST(Cli, InspectPrintsTextAndJson) {
+  TEXMESH_REQUIRE_SHARED_DATA();
+  TempDir out;
+  const fs::path target = out.path() / "spot";
+  ASSERT_EQ(run({kCli, "-q", "convert", (test::shared_data() / "meshes/spot/spot.obj").string(), "-o", target.string(), "--glb"}).exitCode, 0);
+  const auto text = run({kCli, "inspect", (target / "spot.glb").string()});
+  EXPECT_EQ(text.exitCode, 0);
+  EXPECT_NE(text.out.find("5856 triangles"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("1024x1024 image/png"), std::string::npos) << text.out;
+  const auto r = run({kCli, "inspect", (target / "spot.glb").string(), "--json"});
+  ASSERT_EQ(r.exitCode, 0);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["container"], "glb");
+  EXPECT_EQ(j["meshes"][0]["triangles"], 5856);
+  EXPECT_EQ(j["textures"][0]["width"], 1024);
+  EXPECT_GT(j["buffers"][0]["bytes"].get<int>(), 78000);  // the embedded texture is in the binary chunk
+
+  const auto missing = run({kCli, "inspect", (out.path() / "nope.gltf").string()});
+  EXPECT_EQ(missing.exitCode, 2);
+  EXPECT_EQ(lines(missing.err).size(), 1u);
+}
+
+}  // namespace
+}  // namespace texmesh

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Converts every real scan and every edge-case file that converts into bundles for the validator and
+# browser tests: <out>/<scan>-gltf/ and <out>/<scan>-glb/. Exit 77 (skip) without ../shared.
+set -euo pipefail
+cli=$1 data=$2 out=$3
+if [ ! -d "$data/meshes" ]; then
+  echo "SKIP: needs the shared test data at $data (../shared beside the checkout)"
+  exit 77
+fi
+rm -rf "$out"
+mkdir -p "$out"
+for obj in "$data"/meshes/*/*.obj; do
+  case "$obj" in *spot_triangulated.obj|*spot_quadrangulated.obj) continue ;; esac
+  name=$(basename "$obj" .obj)
+  "$cli" -q convert "$obj" -o "$out/$name-gltf"
+  "$cli" -q convert "$obj" -o "$out/$name-glb" --glb
+  echo "converted $obj"
+done
+# The peer corpus: every file that converts must give a valid bundle too.
+mkdir -p "$out/edge-cases"
+for obj in "$data"/obj-edge-cases/*.obj; do
+  name=$(basename "$obj" .obj)
+  if "$cli" -q convert "$obj" -o "$out/edge-cases/$name" 2>/dev/null; then echo "converted $obj"; fi
+done
