@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 #include "triangulate.h"
 
@@ -22,18 +21,32 @@ Vec3 vec(const std::vector<float>& p, std::uint32_t i) { return {p[3 * std::size
 // A corner's normal comes from the file (kind 0, the vn index) or from a computed slot (kind 1).
 std::uint64_t normal_key(std::uint32_t kind, std::uint32_t id) { return (std::uint64_t(kind) << 32) | id; }
 
+// Finds or adds an entry keyed by (position, key). Most positions carry one or two entries (one more per
+// seam through them), so a short chain per position beats hashing.
+template <typename Key>
+class PerPositionIndex {
+ public:
+  explicit PerPositionIndex(std::size_t positions) : head_(positions, kNoIndex) {}
+  // Returns the entry's id and whether it was just added; ids are dense, in order of first sight.
+  std::pair<std::uint32_t, bool> find_or_add(std::uint32_t position, const Key& key) {
+    for (std::uint32_t e = head_[position]; e != kNoIndex; e = next_[e])
+      if (keys_[e] == key) return {e, false};
+    const auto id = static_cast<std::uint32_t>(keys_.size());
+    keys_.push_back(key);
+    next_.push_back(head_[position]);
+    head_[position] = id;
+    return {id, true};
+  }
+
+ private:
+  std::vector<std::uint32_t> head_, next_;
+  std::vector<Key> keys_;
+};
+
 struct VertexKey {
-  std::uint32_t position, texcoord;
+  std::uint32_t texcoord;
   std::uint64_t normal;
   bool operator==(const VertexKey&) const = default;
-};
-struct VertexKeyHash {
-  std::size_t operator()(const VertexKey& k) const {
-    std::uint64_t h = k.position * 0x9E3779B97F4A7C15ull;
-    h ^= (k.texcoord + 0x632BE59BD9B4E019ull) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
-    h ^= (k.normal + 0x165667B19E3779F9ull) * 0x94D049BB133111EBull + (h << 6) + (h >> 2);
-    return static_cast<std::size_t>(h ^ (h >> 31));
-  }
 };
 
 bool usable_file_normal(const ObjData& obj, std::uint32_t n) {
@@ -81,16 +94,11 @@ TriangleMesh build_triangle_mesh(const ObjData& obj, const std::vector<std::uint
   progress.begin("normals", triangle_count);
   std::vector<std::uint64_t> corner_normal(tri_corners.size());
   std::vector<double> slot_sum;  // xyz per computed slot
-  std::unordered_map<std::uint64_t, std::uint32_t> smooth_slot;
-  auto new_slot = [&]() {
-    slot_sum.insert(slot_sum.end(), {0.0, 0.0, 0.0});
-    return static_cast<std::uint32_t>(slot_sum.size() / 3 - 1);
-  };
-  // Each triangle remembers its face for the smoothing group; recover it from the corner's face by a walk.
+  // A slot is shared by a position's corners within one smoothing group; a faceted face has its own.
+  PerPositionIndex<std::uint64_t> slots(obj.positions.size() / 3);
   std::vector<std::uint32_t> corner_face(obj.corners.size());
   for (std::uint32_t fi = 0; fi < obj.faces.size(); ++fi)
     for (std::uint32_t i = 0; i < obj.faces[fi].cornerCount; ++i) corner_face[obj.faces[fi].firstCorner + i] = fi;
-  std::unordered_map<std::uint64_t, std::uint32_t> flat_slot;  // (face, position) -> slot for faceted faces
   for (std::size_t t = 0; t < triangle_count; ++t) {
     Vec3 p[3];
     for (int k = 0; k < 3; ++k) p[k] = vec(obj.positions, obj.corners[tri_corners[3 * t + k]].position);
@@ -103,17 +111,11 @@ TriangleMesh build_triangle_mesh(const ObjData& obj, const std::vector<std::uint
         corner_normal[3 * t + k] = normal_key(0, c.normal);
         continue;
       }
-      const ObjFace& f = obj.faces[corner_face[ci]];
-      std::uint32_t slot;
-      if (f.smoothing != 0) {
-        const auto [it, inserted] = smooth_slot.try_emplace((std::uint64_t(f.smoothing) << 32) | c.position, 0);
-        if (inserted) it->second = new_slot();
-        slot = it->second;
-      } else {
-        const auto [it, inserted] = flat_slot.try_emplace((std::uint64_t(corner_face[ci]) << 32) | c.position, 0);
-        if (inserted) it->second = new_slot();
-        slot = it->second;
-      }
+      const std::uint32_t face = corner_face[ci];
+      const std::uint32_t group = obj.faces[face].smoothing;
+      const std::uint64_t slot_key = group != 0 ? group : (std::uint64_t(1) << 32) | face;
+      const auto [slot, added] = slots.find_or_add(c.position, slot_key);
+      if (added) slot_sum.insert(slot_sum.end(), {0.0, 0.0, 0.0});
       corner_normal[3 * t + k] = normal_key(1, slot);
       if (area2 > 0) {  // angle-weighted face normal
         const Vec3 e1 = sub(p[(k + 1) % 3], p[k]), e2 = sub(p[(k + 2) % 3], p[k]);
@@ -134,13 +136,11 @@ TriangleMesh build_triangle_mesh(const ObjData& obj, const std::vector<std::uint
   TriangleMesh mesh;
   const bool with_uv = options.keepTexcoords && !obj.texcoords.empty();
   const bool with_color = !obj.colors.empty();
-  std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> vertex_of;
-  vertex_of.reserve(obj.positions.size() / 3 * 2);
+  PerPositionIndex<VertexKey> vertex_of(obj.positions.size() / 3);
   std::vector<std::uint32_t> corner_vertex(tri_corners.size());
   for (std::size_t i = 0; i < tri_corners.size(); ++i) {
     const ObjCorner& c = obj.corners[tri_corners[i]];
-    const VertexKey key{c.position, with_uv ? c.texcoord : kNoIndex, corner_normal[i]};
-    const auto [it, inserted] = vertex_of.try_emplace(key, static_cast<std::uint32_t>(mesh.positions.size() / 3));
+    const auto [vertex, inserted] = vertex_of.find_or_add(c.position, VertexKey{with_uv ? c.texcoord : kNoIndex, corner_normal[i]});
     if (inserted) {
       for (int k = 0; k < 3; ++k) mesh.positions.push_back(obj.positions[3 * std::size_t(c.position) + k]);
       if (with_color)
@@ -163,7 +163,7 @@ TriangleMesh build_triangle_mesh(const ObjData& obj, const std::vector<std::uint
       if (!from_file) ++stats.normalsComputed;
       mesh.normals.insert(mesh.normals.end(), {float(n.x), float(n.y), float(n.z)});
     }
-    corner_vertex[i] = it->second;
+    corner_vertex[i] = vertex;
     if ((i & 0x3FFFF) == 0) progress.advance(i / 3);
   }
   progress.end();

@@ -53,6 +53,31 @@ class Parser {
     ++ignored_[std::string(keyword)];
   }
 
+  // Sizes the arrays from a quick count of statement keywords, so parsing never reallocates them.
+  void reserve(std::string_view text) {
+    std::size_t v = 0, vt = 0, vn = 0, f = 0;
+    for (std::size_t pos = 0; pos < text.size();) {
+      while (pos < text.size() && is_space(text[pos])) ++pos;
+      if (pos + 1 < text.size()) {
+        const char a = text[pos], b = text[pos + 1];
+        if (a == 'v') {
+          if (is_space(b)) ++v;
+          else if (b == 't') ++vt;
+          else if (b == 'n') ++vn;
+        } else if (a == 'f' && is_space(b)) {
+          ++f;
+        }
+      }
+      const std::size_t eol = text.find('\n', pos);
+      pos = eol == std::string_view::npos ? text.size() : eol + 1;
+    }
+    data_.positions.reserve(3 * v);
+    data_.texcoords.reserve(2 * vt);
+    data_.normals.reserve(3 * vn);
+    data_.faces.reserve(f);
+    data_.corners.reserve(3 * f);
+  }
+
   ObjData finish() {
     check_forward_references();
     if (!data_.colors.empty() && colored_vertices_ != data_.positions.size() / 3) {
@@ -241,6 +266,7 @@ class Parser {
 
 ObjData parse_obj(std::string_view text, const std::string& file, const ObjLimits& limits) {
   Parser parser(file, limits);
+  parser.reserve(text);
   std::uint64_t line = 0;
   std::string joined;  // a statement continued with a trailing backslash
   std::uint64_t joined_line = 0;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 namespace texmesh {
 namespace {
@@ -20,11 +21,11 @@ TEST(ImageHeader, Png) {
 }
 
 TEST(ImageHeader, JpegAfterApplicationSegments) {
-  // SOI, APP0 (16 bytes), SOF0 for 640x480 with 3 components.
-  const std::string jpeg("\xFF\xD8\xFF\xE0\x00\x10JFIF\0\x01\x01\0\0\x01\0\x01\0\0"
-                         "\xFF\xC0\x00\x11\x08\x01\xE0\x02\x80\x03\x01\x22\x00\x02\x11\x01\x03\x11\x01",
-                         41);
-  const auto h = read_image_header(span_of(jpeg));
+  // SOI, APP0 (length 16), SOF0 for 640x480 with 3 components.
+  const std::vector<std::uint8_t> jpeg = {0xFF, 0xD8, 0xFF, 0xE0, 0x00, 0x10, 'J', 'F', 'I', 'F', 0, 1, 1, 0, 0, 1, 0, 1, 0, 0,
+                                          0xFF, 0xC0, 0x00, 0x11, 0x08, 0x01, 0xE0, 0x02, 0x80, 0x03, 0x01, 0x22, 0x00,
+                                          0x02, 0x11, 0x01, 0x03, 0x11, 0x01};
+  const auto h = read_image_header(jpeg);
   ASSERT_TRUE(h);
   EXPECT_EQ(h->mimeType, "image/jpeg");
   EXPECT_EQ(h->width, 640);

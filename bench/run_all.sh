@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Runs every benchmark and prints Markdown tables (copied into docs/benchmarks.md).
+# Usage: bench/run_all.sh BUILD_DIR [SHARED_DATA_DIR]
+set -euo pipefail
+build=$1 data=${2:-}
+gen="$build/bench-data"
+mkdir -p "$gen"
+[ -f "$gen/vase1m/vase.obj" ] || "$build/tools/make_test_scan/make_test_scan" -o "$gen/vase1m" --name vase --triangles 1000000 --texture 2048 >/dev/null
+inputs=("$gen/vase1m/vase.obj")
+if [ -n "$data" ] && [ -f "$data/meshes/smithsonian_usnm_1145291/usnm_1145291.obj" ]; then
+  inputs=("$data/meshes/smithsonian_usnm_1145291/usnm_1145291.obj" "${inputs[@]}")
+fi
+echo "## Ingestion ($(date -u +%Y-%m-%d), $(nproc) cores)"
+"$build/bench/bench_ingest" --repetitions 5 "${inputs[@]}"
