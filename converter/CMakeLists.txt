@@ -2,6 +2,13 @@
 add_library(texmesh_converter
   src/convert.cpp
   src/core_model.cpp
+  src/decimation.cpp
+  src/level_writer.cpp
+  src/lod.cpp
+  src/scale_space.cpp
+  src/scale_space_1d.cpp
+  src/surface_distance.cpp
+  src/surface_topology.cpp
   src/gltf_builder.cpp
   src/image_io.cpp
   src/mesh_builder.cpp

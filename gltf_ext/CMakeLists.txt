@@ -1,6 +1,7 @@
 # The extension's data model, its JSON through tinygltf values, its binary tables and its rules.
 add_library(texmesh_gltf_ext
   src/accessor_data.cpp
+  src/extension.cpp
   src/gltf_file.cpp
   src/image_header.cpp
   src/inspect.cpp

@@ -1,10 +1,13 @@
 #include "texmesh/convert.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 
 #include "core_model.h"
+#include "level_writer.h"
+#include "texmesh/extension.h"
 #include "staged_directory.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/user_error.h"
@@ -37,17 +40,26 @@ std::vector<std::string> image_stems(const Scan& scan) {
   return stems;
 }
 
+std::string percent(double fraction) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f%%", 100 * fraction);
+  return buf;
+}
+
 // Reads the written bundle back and compares it with what was meant to be written.
-void verify_bundle(const fs::path& core, const Scan& scan) {
+void verify_bundle(const fs::path& core, const LodSet& lods, std::size_t fallback) {
   const tinygltf::Model m = load_gltf(core);
   auto fail = [&](const std::string& what) { throw std::runtime_error(core.string() + ": written bundle does not read back: " + what); };
-  if (m.meshes.size() != 1 || m.meshes[0].primitives.size() != scan.mesh.primitives.size()) fail("mesh or primitive count differs");
+  const StreamingExtension ext = read_extension(m);
+  if (ext.levels.size() != lods.levels.size() || std::size_t(ext.fallbackLevel) != fallback) fail("level records differ");
+  const Level& shown = ext.levels[fallback];
+  if (m.meshes.size() != 1 || m.meshes[0].primitives.size() != shown.primitives.size()) fail("mesh or primitive count differs");
   std::size_t triangles = 0;
   for (const auto& p : m.meshes[0].primitives) {
-    if (m.accessors[static_cast<std::size_t>(p.attributes.at("POSITION"))].count != scan.mesh.vertexCount()) fail("vertex count differs");
+    if (m.accessors[static_cast<std::size_t>(p.attributes.at("POSITION"))].count != shown.vertexCount) fail("vertex count differs");
     triangles += m.accessors[static_cast<std::size_t>(p.indices)].count / 3;
   }
-  if (triangles != scan.mesh.triangleCount()) fail("triangle count differs");
+  if (triangles != shown.triangleCount) fail("triangle count differs");
   for (const auto& image : m.images) {
     std::error_code ec;
     if (!image.uri.empty() && !fs::is_regular_file(core.parent_path() / image.uri, ec)) fail("image " + image.uri + " is missing");
@@ -76,18 +88,43 @@ ConvertResult convert(const ConvertOptions& options, Progress& progress) {
   }
   progress.end();
 
+  const LodSet lods = build_lods(scan.mesh, options.lod, progress);
+  std::size_t fallback = static_cast<std::size_t>(std::max(0, options.fallbackLevel));
+  if (fallback >= lods.levels.size()) {
+    progress.notice("--fallback-level " + std::to_string(options.fallbackLevel) + " asked for, but the scan has " +
+                    std::to_string(lods.levels.size()) + " level(s); the core shows the finest");
+    fallback = lods.levels.size() - 1;
+  }
+  if (lods.levels.size() > 1 && !options.lod.targets.empty()) {
+    const double reached = double(lods.levels.front().triangleCount) / double(scan.mesh.triangleCount());
+    const double wanted = *std::min_element(options.lod.targets.begin(), options.lod.targets.end());
+    if (reached > wanted * 1.05)
+      progress.notice("the coarsest level keeps " + percent(reached) + " of the triangles (" + percent(wanted) +
+                      " asked for): UV seams, boundaries and the error bound allow no more removals");
+  } else if (lods.levels.size() == 1 && !options.lod.targets.empty()) {
+    progress.notice("no coarser level could be made (the mesh is too small or every removal is refused); the bundle has the original level only");
+  }
+  std::vector<std::uint32_t> primitive_materials;
+  for (const Primitive& p : scan.mesh.primitives) primitive_materials.push_back(p.material);
+
   progress.begin("writing glTF", 0);
   CoreModelOptions core;
   core.binUri = options.glb ? "" : scan.name + ".bin";
   core.doubleSided = options.doubleSided;
   core.generator = generator_name();
-  const tinygltf::Model model = build_core_model(scan, images, core);
+  const TriangleMesh core_mesh = level_mesh(lods, fallback, primitive_materials);
+  tinygltf::Model model = build_core_model(scan, core_mesh, images, core);
+  StreamingExtension ext;
+  ext.mesh = 0;
+  ext.fallbackLevel = static_cast<int>(fallback);
+  ext.levels = add_level_data(model, lods, primitive_materials, scan.name);
+  write_extension(model, ext);
   const fs::path core_file = staged.path() / (scan.name + (options.glb ? ".glb" : ".gltf"));
   save_gltf(model, core_file, options.glb);
   progress.end();
 
   progress.begin("checking the written bundle", 0);
-  verify_bundle(core_file, scan);
+  verify_bundle(core_file, lods, fallback);
   progress.end();
 
   ConvertResult result;
@@ -101,6 +138,8 @@ ConvertResult convert(const ConvertOptions& options, Progress& progress) {
   result.triangles = scan.mesh.triangleCount();
   result.materials = scan.materials.size();
   result.textures = scan.textures.size();
+  result.levels = lods.levels.size();
+  result.coreTriangles = core_mesh.triangleCount();
   return result;
 }
 

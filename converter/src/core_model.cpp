@@ -4,13 +4,13 @@
 
 namespace texmesh {
 
-tinygltf::Model build_core_model(const Scan& scan, const std::vector<ExportedImage>& images, const CoreModelOptions& options) {
+tinygltf::Model build_core_model(const Scan& scan, const TriangleMesh& mesh, const std::vector<ExportedImage>& images,
+                                 const CoreModelOptions& options) {
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = options.generator;
   GltfBuilder builder(model);
   const int buffer = builder.add_buffer(options.binUri);
-  const TriangleMesh& mesh = scan.mesh;
 
   tinygltf::Primitive shape;
   shape.mode = TINYGLTF_MODE_TRIANGLES;

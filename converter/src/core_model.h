@@ -17,7 +17,9 @@ struct CoreModelOptions {
   std::string generator;
 };
 
-// `images[i]` is the exported form of scan.textures[i]; images with `embedded` bytes go into the buffer.
-tinygltf::Model build_core_model(const Scan& scan, const std::vector<ExportedImage>& images, const CoreModelOptions& options);
+// The core shows `mesh` (the fallback level) with the scan's materials; `images[i]` is the exported form
+// of scan.textures[i], and images with `embedded` bytes go into the core buffer.
+tinygltf::Model build_core_model(const Scan& scan, const TriangleMesh& mesh, const std::vector<ExportedImage>& images,
+                                 const CoreModelOptions& options);
 
 }  // namespace texmesh

@@ -54,6 +54,8 @@ struct CorpusCase {
   const char* error;      // expected message after the path, when failing
 };
 
+void PrintTo(const CorpusCase& c, std::ostream* os) { *os << c.file; }
+
 class EdgeCaseCorpus : public testing::TestWithParam<CorpusCase> {};
 
 TEST_P(EdgeCaseCorpus, ConvertsOrFailsCleanly) {

@@ -1,10 +1,12 @@
 #include "texmesh/inspect.h"
 
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <set>
 #include <sstream>
 
+#include "texmesh/extension.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/image_header.h"
 
@@ -90,6 +92,31 @@ BundleSummary summarize_bundle(const fs::path& path) {
   for (const auto& b : m.buffers) s.buffers.push_back({b.uri, b.data.size()});
   s.extensionsUsed = m.extensionsUsed;
   s.extensionsRequired = m.extensionsRequired;
+  if (has_extension(m)) {
+    const StreamingExtension ext = read_extension(m);
+    s.hasExtension = true;
+    s.fallbackLevel = ext.fallbackLevel;
+    const std::uint32_t finest = ext.levels.back().vertexCount;
+    auto view_bytes = [&](int accessor) -> std::uint64_t {
+      if (accessor < 0 || std::size_t(accessor) >= m.accessors.size()) return 0;
+      const int view = m.accessors[std::size_t(accessor)].bufferView;
+      return view >= 0 && std::size_t(view) < m.bufferViews.size() ? m.bufferViews[std::size_t(view)].byteLength : 0;
+    };
+    for (const Level& l : ext.levels) {
+      BundleSummary::LevelRow row;
+      row.scale = l.scale;
+      row.sigma = l.sigma;
+      row.vertices = l.vertexCount;
+      row.removed = finest - std::min(finest, l.vertexCount);
+      row.triangles = l.triangleCount;
+      row.featurePoints = l.featurePointCount;
+      row.errorMax = l.error.max;
+      row.errorRms = l.error.rms;
+      for (const auto& [name, accessor] : l.vertices) row.bytes += view_bytes(accessor);
+      for (const auto& p : l.primitives) row.bytes += view_bytes(p.indices);
+      s.levels.push_back(row);
+    }
+  }
   return s;
 }
 
@@ -115,6 +142,14 @@ nlohmann::json to_json(const BundleSummary& s) {
   for (const auto& b : s.buffers) j["buffers"].push_back({{"uri", b.uri}, {"bytes", b.bytes}});
   j["extensionsUsed"] = s.extensionsUsed;
   j["extensionsRequired"] = s.extensionsRequired;
+  if (s.hasExtension) {
+    json levels = json::array();
+    for (const auto& l : s.levels)
+      levels.push_back({{"scale", l.scale}, {"sigma", l.sigma}, {"vertices", l.vertices}, {"verticesRemoved", l.removed},
+                        {"triangles", l.triangles}, {"featurePoints", l.featurePoints}, {"errorMax", l.errorMax},
+                        {"errorRms", l.errorRms}, {"bytes", l.bytes}});
+    j["streaming"] = {{"fallbackLevel", s.fallbackLevel}, {"levels", levels}};
+  }
   return j;
 }
 
@@ -148,6 +183,19 @@ std::string to_text(const BundleSummary& s) {
   for (std::size_t i = 0; i < s.buffers.size(); ++i)
     o << "  [" << i << "] " << (s.buffers[i].uri.empty() ? "(GLB binary chunk)" : s.buffers[i].uri) << ": "
       << human_bytes(s.buffers[i].bytes) << " (" << s.buffers[i].bytes << " bytes)\n";
+  if (s.hasExtension) {
+    o << "levels of detail (" << kExtensionName << "; the core shows level " << s.fallbackLevel << "):\n";
+    char line[256];
+    std::snprintf(line, sizeof line, "  %5s %5s %12s %9s %9s %9s %8s %12s %12s %10s\n", "level", "scale", "sigma", "vertices", "removed",
+                  "faces", "features", "error max", "error rms", "bytes");
+    o << line;
+    for (std::size_t i = 0; i < s.levels.size(); ++i) {
+      const auto& l = s.levels[i];
+      std::snprintf(line, sizeof line, "  %5zu %5d %12.6g %9u %9u %9u %8u %12.6g %12.6g %10llu\n", i, l.scale, l.sigma, l.vertices, l.removed,
+                    l.triangles, l.featurePoints, l.errorMax, l.errorRms, static_cast<unsigned long long>(l.bytes));
+      o << line;
+    }
+  }
   if (!s.extensionsUsed.empty()) {
     o << "extensions used:";
     for (const auto& e : s.extensionsUsed) o << " " << e;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "texmesh/lod.h"
 #include "texmesh/obj_reader.h"
 #include "texmesh/progress.h"
 
@@ -19,6 +20,8 @@ struct ConvertOptions {
   bool force = false;               // replace a non-empty output folder
   bool doubleSided = true;
   ObjReadOptions read;
+  LodOptions lod;
+  int fallbackLevel = 0;  // the level the core glTF shows, counted from the coarsest
 };
 
 struct BundleFile {
@@ -33,6 +36,8 @@ struct ConvertResult {
   std::size_t triangles = 0;
   std::size_t materials = 0;
   std::size_t textures = 0;
+  std::size_t levels = 0;
+  std::size_t coreTriangles = 0;  // the fallback level's
 };
 
 ConvertResult convert(const ConvertOptions& options, Progress& progress);

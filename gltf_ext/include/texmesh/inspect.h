@@ -42,6 +42,18 @@ struct BundleSummary {
   std::vector<Buffer> buffers;
   std::vector<std::string> extensionsUsed;
   std::vector<std::string> extensionsRequired;
+
+  // The streaming extension, when present.
+  struct LevelRow {
+    int scale = 0;
+    double sigma = 0;
+    std::uint32_t vertices = 0, removed = 0, triangles = 0, featurePoints = 0;
+    double errorMax = 0, errorRms = 0;
+    std::uint64_t bytes = 0;  // what refining to this level fetches: its new vertices and its indices
+  };
+  bool hasExtension = false;
+  int fallbackLevel = 0;
+  std::vector<LevelRow> levels;
 };
 
 // Throws UserError when the file cannot be read as glTF.

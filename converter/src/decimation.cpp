@@ -1,0 +1,384 @@
+#include "decimation.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace texmesh {
+namespace {
+
+using Vec3 = std::array<double, 3>;
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3 cross(const Vec3& a, const Vec3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// Garland-Heckbert quadric: the weighted sum of squared distances to a set of planes.
+struct Quadric {
+  double a2 = 0, ab = 0, ac = 0, ad = 0, b2 = 0, bc = 0, bd = 0, c2 = 0, cd = 0, d2 = 0, weight = 0;
+  void add_plane(const Vec3& n, double d, double w) {
+    a2 += w * n[0] * n[0], ab += w * n[0] * n[1], ac += w * n[0] * n[2], ad += w * n[0] * d;
+    b2 += w * n[1] * n[1], bc += w * n[1] * n[2], bd += w * n[1] * d;
+    c2 += w * n[2] * n[2], cd += w * n[2] * d, d2 += w * d * d;
+    weight += w;
+  }
+  void operator+=(const Quadric& o) {
+    a2 += o.a2, ab += o.ab, ac += o.ac, ad += o.ad, b2 += o.b2, bc += o.bc, bd += o.bd, c2 += o.c2, cd += o.cd, d2 += o.d2;
+    weight += o.weight;
+  }
+  // Mean squared distance of p to the planes.
+  double mean_error(const Vec3& p) const {
+    const double x = p[0], y = p[1], z = p[2];
+    const double e = a2 * x * x + 2 * ab * x * y + 2 * ac * x * z + 2 * ad * x + b2 * y * y + 2 * bc * y * z + 2 * bd * y +
+                     c2 * z * z + 2 * cd * z + d2;
+    return weight > 0 ? std::max(0.0, e) / weight : 0;
+  }
+};
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+
+class Decimator {
+ public:
+  Decimator(const TriangleMesh& mesh, const SurfaceTopology& s, const DecimationOptions& o) : mesh_(mesh), s_(s), o_(o) {
+    std::vector<std::array<std::uint32_t, 4>> all;  // (prim, a, b, c) in mesh triangle order
+    for (std::uint32_t p = 0; p < mesh.primitives.size(); ++p)
+      for (std::size_t i = 0; i + 2 < mesh.primitives[p].indices.size(); i += 3)
+        all.push_back({p, mesh.primitives[p].indices[i], mesh.primitives[p].indices[i + 1], mesh.primitives[p].indices[i + 2]});
+    const std::size_t nv = s.vertexCount();
+    incident_.resize(nv);
+    quadric_.resize(nv);
+    for (std::uint32_t mt : s.meshTriangle) {
+      const auto& t = all[mt];
+      const auto id = static_cast<std::uint32_t>(tri_.size());
+      tri_.push_back({t[1], t[2], t[3]});
+      prim_.push_back(t[0]);
+      for (int k = 0; k < 3; ++k) incident_[surface(tri_.back()[std::size_t(k)])].push_back(id);
+    }
+    tri_alive_.assign(tri_.size(), 1);
+    alive_tris_ = tri_.size();
+    alive_.assign(nv, 1);
+    cost_.assign(nv, kInfinity);
+    dirty_.assign(nv, 1);
+    refcount_.assign(mesh.vertexCount(), 0);
+    for (const auto& t : tri_)
+      for (std::uint32_t a : t) ++refcount_[a];
+    last_use_.assign(mesh.vertexCount(), 0);
+    build_quadrics();
+  }
+
+  std::size_t alive_triangles() const { return alive_tris_; }
+  std::size_t initial_triangles() const { return tri_.size(); }
+
+  // Tries to remove v under `bound`; returns true when it did.
+  bool try_remove(std::uint32_t v, double bound) {
+    if (!alive_[v] || s_.nonManifold[v]) return false;
+    if (!dirty_[v] && cost_[v] > bound) return false;
+    Candidate best = evaluate(v, bound);
+    cost_[v] = best.cost;
+    dirty_[v] = 0;
+    if (best.target == kNone || best.cost > bound) return false;
+    collapse(v, best);
+    return true;
+  }
+
+  // The alive triangles per primitive, in mesh vertex indices.
+  DecimatedLevel snapshot(double target, double bound) const {
+    DecimatedLevel level;
+    level.target = target;
+    level.boundReached = bound;
+    level.indices.resize(mesh_.primitives.size());
+    for (std::size_t t = 0; t < tri_.size(); ++t) {
+      if (!tri_alive_[t]) continue;
+      auto& idx = level.indices[prim_[t]];
+      idx.insert(idx.end(), tri_[t].begin(), tri_[t].end());
+      ++level.triangles;
+    }
+    return level;
+  }
+
+  void mark_used(std::vector<std::uint32_t>& levels_used, std::uint32_t level) const {
+    for (std::size_t a = 0; a < refcount_.size(); ++a)
+      if (refcount_[a] > 0) levels_used[a] = level;
+  }
+
+  std::vector<std::uint64_t> last_use() const {
+    std::vector<std::uint64_t> out = last_use_;
+    for (std::size_t a = 0; a < refcount_.size(); ++a)
+      if (refcount_[a] > 0) out[a] = std::numeric_limits<std::uint64_t>::max();
+    return out;
+  }
+
+ private:
+  struct Candidate {
+    double cost = kInfinity;
+    std::uint32_t target = kNone;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> remap;  // v's mesh vertex -> u's mesh vertex
+  };
+
+  std::uint32_t surface(std::uint32_t mesh_vertex) const { return s_.surfaceOf[mesh_vertex]; }
+  Vec3 position(std::uint32_t mesh_vertex) const {
+    const float* p = &mesh_.positions[3 * std::size_t(mesh_vertex)];
+    return {p[0], p[1], p[2]};
+  }
+  Vec3 surface_position(std::uint32_t sv) const {
+    const float* p = &s_.positions[3 * std::size_t(sv)];
+    return {p[0], p[1], p[2]};
+  }
+  double uv_area(std::uint32_t a, std::uint32_t b, std::uint32_t c) const {
+    const float* t = mesh_.texcoords.data();
+    return (double(t[2 * b]) - t[2 * a]) * (double(t[2 * c + 1]) - t[2 * a + 1]) -
+           (double(t[2 * b + 1]) - t[2 * a + 1]) * (double(t[2 * c]) - t[2 * a]);
+  }
+
+  void build_quadrics() {
+    for (const auto& t : tri_) {
+      const Vec3 p0 = position(t[0]), p1 = position(t[1]), p2 = position(t[2]);
+      Vec3 n = cross(sub(p1, p0), sub(p2, p0));
+      const double len = std::sqrt(dot(n, n));
+      if (len <= 0) continue;
+      n = {n[0] / len, n[1] / len, n[2] / len};
+      const double area = len / 2;
+      for (int k = 0; k < 3; ++k) quadric_[surface(t[std::size_t(k)])].add_plane(n, -dot(n, p0), area);
+    }
+    // Boundary edges get a plane through them, perpendicular to their face, weighted heavily: the
+    // outline of an open scan is its silhouette and must stay where it is.
+    std::vector<std::uint64_t> edges;
+    for (std::size_t i = 0; i < tri_.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = surface(tri_[i][std::size_t(k)]), b = surface(tri_[i][std::size_t((k + 1) % 3)]);
+        edges.push_back((std::uint64_t(std::min(a, b)) << 32) | std::max(a, b));
+      }
+    std::vector<std::uint64_t> sorted = edges;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t i = 0; i < tri_.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint64_t e = edges[3 * i + std::size_t(k)];
+        const auto range = std::equal_range(sorted.begin(), sorted.end(), e);
+        if (range.second - range.first != 1) continue;
+        const Vec3 p0 = position(tri_[i][std::size_t(k)]), p1 = position(tri_[i][std::size_t((k + 1) % 3)]), p2 = position(tri_[i][std::size_t((k + 2) % 3)]);
+        const Vec3 edge = sub(p1, p0), face_n = cross(edge, sub(p2, p0));
+        Vec3 n = cross(edge, face_n);
+        const double len = std::sqrt(dot(n, n)), elen2 = dot(edge, edge);
+        if (len <= 0) continue;
+        n = {n[0] / len, n[1] / len, n[2] / len};
+        const double w = 10 * elen2;
+        quadric_[surface(tri_[i][std::size_t(k)])].add_plane(n, -dot(n, p0), w);
+        quadric_[surface(tri_[i][std::size_t((k + 1) % 3)])].add_plane(n, -dot(n, p0), w);
+      }
+  }
+
+  // Incident lists hold live triangles only: collapse() takes dead ones out.
+  const std::vector<std::uint32_t>& live_incident(std::uint32_t v) const { return incident_[v]; }
+
+  void unlink(std::uint32_t sv, std::uint32_t t) {
+    auto& list = incident_[sv];
+    const auto it = std::find(list.begin(), list.end(), t);
+    if (it != list.end()) {
+      *it = list.back();
+      list.pop_back();
+    }
+  }
+
+  int corner_of(std::uint32_t t, std::uint32_t sv) const {
+    for (int k = 0; k < 3; ++k)
+      if (surface(tri_[t][std::size_t(k)]) == sv) return k;
+    return -1;
+  }
+
+  void neighbours(std::uint32_t v, const std::vector<std::uint32_t>& tris, std::vector<std::uint32_t>& out) const {
+    out.clear();
+    for (std::uint32_t t : tris)
+      for (std::uint32_t a : tri_[t])
+        if (surface(a) != v) out.push_back(surface(a));
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+
+  // The cheapest valid removal of v, checking candidates in order of cost and stopping at the first
+  // valid one; candidates dearer than `bound` are not checked at all (their cost is only a lower bound
+  // for later passes, kept until v's neighbourhood changes).
+  Candidate evaluate(std::uint32_t v, double bound) {
+    Candidate best;
+    const auto& tv = live_incident(v);
+    if (tv.empty()) return best;
+    neighbours(v, tv, nv_);
+    by_cost_.clear();
+    for (std::uint32_t u : nv_)
+      if (alive_[u]) by_cost_.push_back({std::sqrt(quadric_[v].mean_error(surface_position(u))), u});
+    std::sort(by_cost_.begin(), by_cost_.end());
+    for (const auto& [cost, u] : by_cost_) {
+      if (cost > bound) {
+        best.cost = cost;  // a lower bound: nothing cheaper is valid
+        return best;
+      }
+      if (check(v, u, tv, best)) {
+        best.cost = cost;
+        best.target = u;
+        return best;
+      }
+    }
+    return best;  // nothing valid at all
+  }
+
+  // Whether removing v into u passes every check; fills `c.remap` when it does.
+  bool check(std::uint32_t v, std::uint32_t u, const std::vector<std::uint32_t>& tv, Candidate& c) {
+    const Vec3 pu = surface_position(u);
+    const bool uv = !mesh_.texcoords.empty();
+    shared_.clear();
+    for (std::uint32_t t : tv)
+      if (corner_of(t, u) >= 0) shared_.push_back(t);
+    // A boundary vertex may only slide along its boundary edge; an interior one may go anywhere.
+    if (s_.boundary[v] ? shared_.size() != 1 : shared_.size() != 2) return false;
+    // Link condition: v and u may share no neighbour but the apexes of the triangles on edge (v, u).
+    opposite_.clear();
+    for (std::uint32_t t : shared_)
+      for (std::uint32_t a : tri_[t])
+        if (surface(a) != v && surface(a) != u) opposite_.push_back(surface(a));
+    std::sort(opposite_.begin(), opposite_.end());
+    const auto& tu = live_incident(u);
+    neighbours(u, tu, nu_);
+    common_.clear();
+    std::set_intersection(nv_.begin(), nv_.end(), nu_.begin(), nu_.end(), std::back_inserter(common_));
+    if (common_ != opposite_) return false;
+    // Each of v's copies must map onto the copy of u that shares its chart (its UV and normal): the
+    // copies meet on the collapsing edge's triangles. A copy that does not reach the edge would tear its chart.
+    c.remap.clear();
+    for (std::uint32_t t : shared_) {
+      const std::uint32_t av = tri_[t][std::size_t(corner_of(t, v))], au = tri_[t][std::size_t(corner_of(t, u))];
+      const auto m = std::find_if(c.remap.begin(), c.remap.end(), [&](const auto& r) { return r.first == av; });
+      if (m == c.remap.end()) c.remap.push_back({av, au});
+      else if (m->second != au) return false;
+    }
+    for (std::uint32_t t : tv) {
+      if (corner_of(t, u) >= 0) continue;
+      const int k = corner_of(t, v);
+      const std::uint32_t av = tri_[t][std::size_t(k)];
+      const auto m = std::find_if(c.remap.begin(), c.remap.end(), [&](const auto& r) { return r.first == av; });
+      if (m == c.remap.end()) return false;
+      std::array<std::uint32_t, 3> moved = tri_[t];
+      moved[std::size_t(k)] = m->second;
+      // The face must not flip or fold over, nor collapse to nothing.
+      const Vec3 p0 = position(tri_[t][0]), p1 = position(tri_[t][1]), p2 = position(tri_[t][2]);
+      const Vec3 n_old = cross(sub(p1, p0), sub(p2, p0));
+      Vec3 q[3] = {p0, p1, p2};
+      q[k] = pu;
+      const Vec3 n_new = cross(sub(q[1], q[0]), sub(q[2], q[0]));
+      const double lo = std::sqrt(dot(n_old, n_old)), ln = std::sqrt(dot(n_new, n_new));
+      if (ln <= 1e-12 * lo || dot(n_old, n_new) < o_.minFaceCosine * lo * ln) return false;
+      // The same in the texture: the UV triangle keeps its orientation and some area.
+      if (uv) {
+        const double before = uv_area(tri_[t][0], tri_[t][1], tri_[t][2]), after = uv_area(moved[0], moved[1], moved[2]);
+        if (before != 0 && (after == 0 || (before > 0) != (after > 0))) return false;
+      }
+      // No triangle may end up twice (a tetrahedron folding onto itself).
+      std::array<std::uint32_t, 3> y{surface(moved[0]), surface(moved[1]), surface(moved[2])};
+      std::sort(y.begin(), y.end());
+      for (std::uint32_t other : tu) {
+        std::array<std::uint32_t, 3> x{surface(tri_[other][0]), surface(tri_[other][1]), surface(tri_[other][2])};
+        std::sort(x.begin(), x.end());
+        if (x == y) return false;
+      }
+    }
+    return true;
+  }
+
+  void collapse(std::uint32_t v, const Candidate& c) {
+    const std::uint32_t u = c.target;
+    ++clock_;
+    std::vector<std::uint32_t> touched;
+    for (std::uint32_t t : incident_[v]) {
+      if (!tri_alive_[t]) continue;
+      for (std::uint32_t a : tri_[t]) touched.push_back(surface(a));
+      if (corner_of(t, u) >= 0) {
+        tri_alive_[t] = 0;
+        --alive_tris_;
+        for (std::uint32_t a : tri_[t]) {
+          release(a);
+          if (surface(a) != v) unlink(surface(a), t);
+        }
+        continue;
+      }
+      const int k = corner_of(t, v);
+      const std::uint32_t from = tri_[t][std::size_t(k)];
+      const auto m = std::find_if(c.remap.begin(), c.remap.end(), [&](const auto& r) { return r.first == from; });
+      tri_[t][std::size_t(k)] = m->second;
+      ++refcount_[m->second];
+      release(from);
+      incident_[u].push_back(t);
+    }
+    incident_[v].clear();
+    incident_[v].shrink_to_fit();
+    quadric_[u] += quadric_[v];
+    alive_[v] = 0;
+    // Only the vertices whose one-ring changed need a new look; elsewhere a cached cost is still a lower bound.
+    for (std::uint32_t w : touched) dirty_[w] = 1;
+  }
+
+  void release(std::uint32_t a) {
+    if (--refcount_[a] == 0) last_use_[a] = clock_;
+  }
+
+  const TriangleMesh& mesh_;
+  const SurfaceTopology& s_;
+  const DecimationOptions& o_;
+  std::vector<std::array<std::uint32_t, 3>> tri_;
+  std::vector<std::uint32_t> prim_;
+  std::vector<std::uint8_t> tri_alive_;
+  std::size_t alive_tris_ = 0;
+  std::vector<std::vector<std::uint32_t>> incident_;
+  std::vector<std::uint8_t> alive_, dirty_;
+  std::vector<Quadric> quadric_;
+  std::vector<double> cost_;
+  std::vector<std::uint32_t> refcount_;
+  std::vector<std::uint64_t> last_use_;
+  std::uint64_t clock_ = 0;
+  std::vector<std::uint32_t> nv_, nu_, shared_, opposite_, common_;  // scratch
+  std::vector<std::pair<double, std::uint32_t>> by_cost_;
+};
+
+}  // namespace
+
+Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, const std::vector<std::uint32_t>& priority,
+                    const DecimationOptions& options, Progress& progress) {
+  Decimation out;
+  DecimatedLevel finest;
+  finest.target = 1;
+  for (const Primitive& p : mesh.primitives) {
+    finest.indices.push_back(p.indices);
+    finest.triangles += static_cast<std::uint32_t>(p.indices.size() / 3);
+  }
+  out.levels.push_back(std::move(finest));
+  out.levelsUsed.assign(mesh.vertexCount(), 1);
+
+  Decimator d(mesh, surface, options);
+  const double initial = double(d.initial_triangles());
+  std::vector<double> targets = options.targets;
+  std::sort(targets.rbegin(), targets.rend());
+  const double diag = surface.diagonal > 0 ? surface.diagonal : 1;
+  const double max_bound = options.maxError * diag;
+  double bound = 1e-5 * diag;
+  std::size_t next = 0;
+  progress.begin("levels of detail", d.initial_triangles());
+  while (next < targets.size()) {
+    for (std::uint32_t v : priority) {
+      if (!d.try_remove(v, bound)) continue;
+      if (double(d.alive_triangles()) <= targets[next] * initial) {
+        DecimatedLevel level = d.snapshot(targets[next], bound);
+        if (level.triangles < out.levels.back().triangles) {
+          d.mark_used(out.levelsUsed, static_cast<std::uint32_t>(out.levels.size() + 1));
+          out.levels.push_back(std::move(level));
+        }
+        if (++next == targets.size()) break;
+      }
+      if ((d.alive_triangles() & 0xFFF) == 0) progress.advance(d.initial_triangles() - d.alive_triangles());
+    }
+    if (bound >= max_bound) break;
+    bound = std::min(bound * 1.5, max_bound);
+  }
+  progress.end();
+  out.lastUse = d.last_use();
+  return out;
+}
+
+}  // namespace texmesh

@@ -1,0 +1,125 @@
+#include "texmesh/lod.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "decimation.h"
+#include "scale_space.h"
+#include "surface_distance.h"
+#include "surface_topology.h"
+
+namespace texmesh {
+namespace {
+
+std::vector<std::uint32_t> flatten(const std::vector<std::vector<std::uint32_t>>& per_primitive) {
+  std::vector<std::uint32_t> all;
+  for (const auto& p : per_primitive) all.insert(all.end(), p.begin(), p.end());
+  return all;
+}
+
+// The scale whose feature set (vertices of rank >= i) is closest in size to the level's surface.
+int equivalent_scale(const ScaleSpace& space, std::size_t level_surface_vertices, int at_least) {
+  int best = at_least;
+  double best_gap = std::numeric_limits<double>::infinity();
+  for (int i = std::max(1, at_least); i < int(space.sigmas.size()); ++i) {
+    std::size_t persistent = 0;
+    for (std::int16_t r : space.rank) persistent += r >= i;
+    const double gap = std::fabs(double(persistent) - double(level_surface_vertices));
+    if (gap < best_gap) best_gap = gap, best = i;
+  }
+  return best;
+}
+
+}  // namespace
+
+LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress& progress) {
+  progress.begin("surface topology", 0);
+  const SurfaceTopology surface = build_surface_topology(mesh);
+  progress.end();
+
+  ScaleSpaceOptions ss;
+  ss.analysis = options.analysis == LodOptions::Analysis::Cylindrical ? ScaleSpaceOptions::Analysis::Cylindrical
+                                                                      : ScaleSpaceOptions::Analysis::Surface;
+  ss.axis = options.axis;
+  ss.sigmas = options.sigmas;
+  ss.scales = options.scales;
+  ss.windowSigmas = options.windowSigmas;
+  ss.threads = options.threads;
+  const ScaleSpace space = analyze_scale_space(surface, ss, progress);
+
+  DecimationOptions dec;
+  dec.targets = options.targets;
+  dec.maxError = options.maxError;
+  const Decimation decimation = decimate(mesh, surface, removal_priority(space), dec, progress);
+
+  // Rank order: vertices used by more levels first; within a level's block, the later a vertex stopped
+  // being used, the earlier it comes.
+  const std::size_t nv = mesh.vertexCount();
+  std::vector<std::uint32_t> order(nv);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    if (decimation.levelsUsed[a] != decimation.levelsUsed[b]) return decimation.levelsUsed[a] > decimation.levelsUsed[b];
+    if (decimation.lastUse[a] != decimation.lastUse[b]) return decimation.lastUse[a] > decimation.lastUse[b];
+    return a < b;
+  });
+  std::vector<std::uint32_t> new_index(nv);
+  for (std::uint32_t i = 0; i < nv; ++i) new_index[order[i]] = i;
+
+  LodSet out;
+  out.sigmas = space.sigmas;
+  out.featureCounts = space.featureCounts;
+  auto reorder = [&](const std::vector<float>& in, std::size_t k) {
+    std::vector<float> r(in.size());
+    for (std::size_t i = 0; i < nv; ++i)
+      for (std::size_t c = 0; c < k; ++c) r[i * k + c] = in[std::size_t(order[i]) * k + c];
+    return r;
+  };
+  out.mesh.positions = reorder(mesh.positions, 3);
+  out.mesh.normals = reorder(mesh.normals, 3);
+  if (!mesh.texcoords.empty()) out.mesh.texcoords = reorder(mesh.texcoords, 2);
+  if (!mesh.colors.empty()) out.mesh.colors = reorder(mesh.colors, 3);
+  out.vertexRank.resize(nv);
+  for (std::size_t i = 0; i < nv; ++i) out.vertexRank[i] = space.rank[surface.surfaceOf[order[i]]];
+
+  const std::size_t levels = decimation.levels.size();
+  const std::vector<std::uint32_t> original = flatten(decimation.levels.front().indices);
+  progress.begin("measuring level error", levels);
+  const SurfaceErrorMeter meter(mesh.positions, original, options.errorSamples, options.threads);
+  int scale_floor = 0;
+  std::vector<LodLevelInfo> finest_first;
+  for (std::size_t l = 0; l < levels; ++l) {
+    const DecimatedLevel& d = decimation.levels[l];
+    LodLevelInfo info;
+    info.triangleCount = d.triangles;
+    info.vertexCount = static_cast<std::uint32_t>(
+        std::count_if(decimation.levelsUsed.begin(), decimation.levelsUsed.end(), [&](std::uint32_t u) { return u >= l + 1; }));
+    for (const auto& prim : d.indices) {
+      info.indices.emplace_back(prim.size());
+      for (std::size_t i = 0; i < prim.size(); ++i) info.indices.back()[i] = new_index[prim[i]];
+    }
+    std::vector<std::uint8_t> alive(surface.vertexCount(), 0);
+    for (const auto& prim : d.indices)
+      for (std::uint32_t v : prim) alive[surface.surfaceOf[v]] = 1;
+    const std::size_t surface_vertices = std::size_t(std::count(alive.begin(), alive.end(), 1));
+    info.scale = l == 0 ? 0 : equivalent_scale(space, surface_vertices, scale_floor);
+    scale_floor = info.scale;
+    info.sigma = space.sigmas[std::size_t(info.scale)];
+    info.featurePointCount = count_features_at(space, info.scale, alive);
+    if (l > 0) {
+      const SurfaceError e = meter.measure(mesh.positions, flatten(d.indices));
+      info.errorMax = e.max;
+      info.errorRms = e.rms;
+    }
+    finest_first.push_back(std::move(info));
+    progress.advance(l + 1);
+  }
+  progress.end();
+  out.levels.assign(std::make_move_iterator(finest_first.rbegin()), std::make_move_iterator(finest_first.rend()));
+  out.mesh.primitives = mesh.primitives;
+  for (std::size_t p = 0; p < out.mesh.primitives.size(); ++p) out.mesh.primitives[p].indices = out.levels.back().indices[p];
+  return out;
+}
+
+}  // namespace texmesh

@@ -1,0 +1,233 @@
+#include "surface_distance.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "parallel.h"
+
+namespace texmesh {
+namespace {
+
+using Vec = std::array<double, 3>;
+
+// Squared distance from p to triangle (a, b, c): Ericson, Real-Time Collision Detection, 5.1.5.
+double point_triangle_distance2(const double* p, const Vec& a, const Vec& b, const Vec& c) {
+  auto sub = [](const Vec& x, const Vec& y) { return Vec{x[0] - y[0], x[1] - y[1], x[2] - y[2]}; };
+  auto dot = [](const Vec& x, const Vec& y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  const Vec pp{p[0], p[1], p[2]};
+  const Vec ab = sub(b, a), ac = sub(c, a), ap = sub(pp, a);
+  auto dist2 = [&](const Vec& q) {
+    const Vec d = sub(pp, q);
+    return dot(d, d);
+  };
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return dist2(a);
+  const Vec bp = sub(pp, b);
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return dist2(b);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double v = d1 / (d1 - d3);
+    return dist2({a[0] + v * ab[0], a[1] + v * ab[1], a[2] + v * ab[2]});
+  }
+  const Vec cp = sub(pp, c);
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return dist2(c);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double w = d2 / (d2 - d6);
+    return dist2({a[0] + w * ac[0], a[1] + w * ac[1], a[2] + w * ac[2]});
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return dist2({b[0] + w * (c[0] - b[0]), b[1] + w * (c[1] - b[1]), b[2] + w * (c[2] - b[2])});
+  }
+  const double denom = 1 / (va + vb + vc);
+  const double v = vb * denom, w = vc * denom;
+  return dist2({a[0] + ab[0] * v + ac[0] * w, a[1] + ab[1] * v + ac[1] * w, a[2] + ab[2] * v + ac[2] * w});
+}
+
+// `count` points spread over the triangles by area, from a fixed seed.
+std::vector<double> area_samples(const std::vector<float>& pos, const std::vector<std::uint32_t>& tris, std::size_t count, std::uint64_t seed) {
+  std::vector<double> pts;
+  const std::size_t nt = tris.size() / 3;
+  if (nt == 0 || count == 0) return pts;
+  std::vector<double> cumulative(nt);
+  double total = 0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const float* a = &pos[3 * std::size_t(tris[3 * t])];
+    const float* b = &pos[3 * std::size_t(tris[3 * t + 1])];
+    const float* c = &pos[3 * std::size_t(tris[3 * t + 2])];
+    const double e1[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+    const double e2[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
+    const double x = e1[1] * e2[2] - e1[2] * e2[1], y = e1[2] * e2[0] - e1[0] * e2[2], z = e1[0] * e2[1] - e1[1] * e2[0];
+    total += std::sqrt(x * x + y * y + z * z);
+    cumulative[t] = total;
+  }
+  if (total <= 0) return pts;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  pts.reserve(3 * count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const double pick = unit(rng) * total;
+    const std::size_t t = std::min<std::size_t>(nt - 1, std::size_t(std::lower_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin()));
+    double r1 = unit(rng), r2 = unit(rng);
+    if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
+    const float* a = &pos[3 * std::size_t(tris[3 * t])];
+    const float* b = &pos[3 * std::size_t(tris[3 * t + 1])];
+    const float* c = &pos[3 * std::size_t(tris[3 * t + 2])];
+    for (int d = 0; d < 3; ++d) pts.push_back(a[d] + r1 * (double(b[d]) - a[d]) + r2 * (double(c[d]) - a[d]));
+  }
+  return pts;
+}
+
+// The vertices the triangles use, or `count` of them chosen evenly at random when there are more.
+std::vector<double> vertex_samples(const std::vector<float>& pos, const std::vector<std::uint32_t>& tris, std::size_t count) {
+  std::vector<std::uint32_t> used(tris.begin(), tris.end());
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  if (used.size() > count) {
+    std::mt19937_64 rng(0x51ED2705u);
+    std::shuffle(used.begin(), used.end(), rng);
+    used.resize(count);
+  }
+  std::vector<double> pts;
+  for (std::uint32_t v : used) pts.insert(pts.end(), {pos[3 * std::size_t(v)], pos[3 * std::size_t(v) + 1], pos[3 * std::size_t(v) + 2]});
+  return pts;
+}
+
+struct Partial {
+  double max = 0, sum2 = 0;
+  std::size_t n = 0;
+};
+
+Partial distances(const std::vector<double>& pts, const TriangleBvh& surface, int threads) {
+  const std::size_t n = pts.size() / 3;
+  std::vector<double> d(n);
+  parallel_for(n, threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) d[i] = surface.distance(&pts[3 * i]);
+  });
+  Partial p;
+  p.n = n;
+  for (double x : d) p.max = std::max(p.max, x), p.sum2 += x * x;
+  return p;
+}
+
+}  // namespace
+
+TriangleBvh::TriangleBvh(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles) : positions_(positions) {
+  const std::size_t nt = triangles.size() / 3;
+  std::vector<std::uint32_t> order(nt);
+  std::iota(order.begin(), order.end(), 0u);
+  std::vector<float> centroid(3 * nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int d = 0; d < 3; ++d)
+      centroid[3 * t + std::size_t(d)] = (positions[3 * std::size_t(triangles[3 * t]) + std::size_t(d)] +
+                                          positions[3 * std::size_t(triangles[3 * t + 1]) + std::size_t(d)] +
+                                          positions[3 * std::size_t(triangles[3 * t + 2]) + std::size_t(d)]) / 3.0f;
+  struct Task {
+    std::uint32_t node, first, count;
+  };
+  nodes_.push_back({});
+  std::vector<Task> stack{{0, 0, static_cast<std::uint32_t>(nt)}};
+  while (!stack.empty()) {
+    const Task task = stack.back();
+    stack.pop_back();
+    Node& n = nodes_[task.node];
+    for (int d = 0; d < 3; ++d) n.lo[d] = INFINITY, n.hi[d] = -INFINITY;
+    for (std::uint32_t i = task.first; i < task.first + task.count; ++i)
+      for (int k = 0; k < 3; ++k)
+        for (int d = 0; d < 3; ++d) {
+          const float x = positions[3 * std::size_t(triangles[3 * std::size_t(order[i]) + std::size_t(k)]) + std::size_t(d)];
+          n.lo[d] = std::min(n.lo[d], x);
+          n.hi[d] = std::max(n.hi[d], x);
+        }
+    if (task.count <= 4) {
+      n.first = task.first;
+      n.count = task.count;
+      continue;
+    }
+    int axis = 0;
+    for (int d = 1; d < 3; ++d)
+      if (n.hi[d] - n.lo[d] > n.hi[axis] - n.lo[axis]) axis = d;
+    const std::uint32_t mid = task.first + task.count / 2;
+    std::nth_element(order.begin() + task.first, order.begin() + mid, order.begin() + task.first + task.count,
+                     [&](std::uint32_t a, std::uint32_t b) { return centroid[3 * a + std::size_t(axis)] < centroid[3 * b + std::size_t(axis)]; });
+    const auto left = static_cast<std::uint32_t>(nodes_.size());
+    n.first = left;
+    n.count = 0;
+    nodes_.push_back({});
+    nodes_.push_back({});
+    stack.push_back({left, task.first, mid - task.first});
+    stack.push_back({left + 1, mid, task.first + task.count - mid});
+  }
+  tris_.resize(triangles.size());
+  for (std::size_t i = 0; i < nt; ++i)
+    for (int k = 0; k < 3; ++k) tris_[3 * i + std::size_t(k)] = triangles[3 * std::size_t(order[i]) + std::size_t(k)];
+}
+
+double TriangleBvh::triangle_distance2(std::uint32_t t, const double p[3]) const {
+  auto vtx = [&](std::uint32_t v) {
+    return Vec{positions_[3 * std::size_t(v)], positions_[3 * std::size_t(v) + 1], positions_[3 * std::size_t(v) + 2]};
+  };
+  return point_triangle_distance2(p, vtx(tris_[3 * std::size_t(t)]), vtx(tris_[3 * std::size_t(t) + 1]), vtx(tris_[3 * std::size_t(t) + 2]));
+}
+
+double TriangleBvh::distance(const double p[3]) const {
+  if (nodes_.empty() || tris_.empty()) return INFINITY;
+  auto box_distance2 = [&](const Node& n) {
+    double d2 = 0;
+    for (int d = 0; d < 3; ++d) {
+      const double x = p[d] < n.lo[d] ? n.lo[d] - p[d] : (p[d] > n.hi[d] ? p[d] - n.hi[d] : 0);
+      d2 += x * x;
+    }
+    return d2;
+  };
+  double best = INFINITY;
+  std::uint32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& n = nodes_[stack[--top]];
+    if (box_distance2(n) >= best) continue;
+    if (n.count > 0) {
+      for (std::uint32_t i = n.first; i < n.first + n.count; ++i) best = std::min(best, triangle_distance2(i, p));
+      continue;
+    }
+    const double dl = box_distance2(nodes_[n.first]), dr = box_distance2(nodes_[n.first + 1]);
+    // Visit the nearer child first (pushed last).
+    if (dl < dr) {
+      if (dr < best) stack[top++] = n.first + 1;
+      if (dl < best) stack[top++] = n.first;
+    } else {
+      if (dl < best) stack[top++] = n.first;
+      if (dr < best) stack[top++] = n.first + 1;
+    }
+  }
+  return std::sqrt(best);
+}
+
+SurfaceErrorMeter::SurfaceErrorMeter(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles,
+                                     std::size_t samples, int threads)
+    : original_(positions, triangles), samples_(samples), threads_(hardware_threads(threads)) {
+  samples_on_original_ = area_samples(positions, triangles, samples, 0x7E3A5CA1u);
+  const std::vector<double> vertices = vertex_samples(positions, triangles, samples);
+  samples_on_original_.insert(samples_on_original_.end(), vertices.begin(), vertices.end());
+}
+
+SurfaceError SurfaceErrorMeter::measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles) const {
+  const TriangleBvh other(positions, triangles);
+  const Partial to_other = distances(samples_on_original_, other, threads_);
+  const Partial to_original = distances(area_samples(positions, triangles, samples_, 0x3C6EF372u), original_, threads_);
+  SurfaceError e;
+  e.max = std::max(to_other.max, to_original.max);
+  const std::size_t n = to_other.n + to_original.n;
+  e.rms = n ? std::sqrt((to_other.sum2 + to_original.sum2) / double(n)) : 0;
+  return e;
+}
+
+}  // namespace texmesh

@@ -1,0 +1,50 @@
+// Distance between two triangle surfaces by sampling: points spread over each surface by area (a fixed
+// seed, so results repeat) and the vertices, each measured to the nearest point of the other surface
+// through a bounding-volume hierarchy. Used for the levels' geometric error and for comparing with
+// other simplifiers the same way.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace texmesh {
+
+struct SurfaceError {
+  double max = 0;  // largest sampled distance, either direction (a sampled Hausdorff distance)
+  double rms = 0;  // root mean square over all samples of both directions
+};
+
+class TriangleBvh {
+ public:
+  TriangleBvh(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles);
+  // Distance from p to the nearest point of the surface.
+  double distance(const double p[3]) const;
+
+ private:
+  struct Node {
+    float lo[3], hi[3];
+    std::uint32_t first, count;  // leaf: triangles [first, first + count); inner: count = 0, children first, first + 1
+  };
+  double triangle_distance2(std::uint32_t t, const double p[3]) const;
+  const std::vector<float>& positions_;
+  std::vector<std::uint32_t> tris_;  // reordered copy of the triangle list
+  std::vector<Node> nodes_;
+};
+
+// Measures surfaces against one original: built once (its hierarchy and its samples), then asked about
+// each simplified surface. Samples on the original: `samples` points spread by area plus up to `samples`
+// of its vertices (where removed detail shows most); on the other surface: `samples` points by area.
+class SurfaceErrorMeter {
+ public:
+  SurfaceErrorMeter(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, std::size_t samples,
+                    int threads = 0);
+  SurfaceError measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles) const;
+
+ private:
+  TriangleBvh original_;
+  std::vector<double> samples_on_original_;
+  std::size_t samples_;
+  int threads_;
+};
+
+}  // namespace texmesh

@@ -1,0 +1,128 @@
+#include "surface_topology.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+
+namespace texmesh {
+namespace {
+
+std::uint32_t float_bits(float f) {
+  if (f == 0.0f) f = 0.0f;  // -0 and +0 are the same place
+  std::uint32_t b;
+  std::memcpy(&b, &f, 4);
+  return b;
+}
+
+}  // namespace
+
+SurfaceTopology build_surface_topology(const TriangleMesh& mesh) {
+  SurfaceTopology t;
+  const std::size_t n = mesh.vertexCount();
+
+  // Weld by exact position: sort vertex ids by their coordinates' bits.
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  auto key = [&](std::uint32_t v) {
+    return std::array<std::uint32_t, 3>{float_bits(mesh.positions[3 * v]), float_bits(mesh.positions[3 * v + 1]),
+                                        float_bits(mesh.positions[3 * v + 2])};
+  };
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+  t.surfaceOf.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i == 0 || key(order[i]) != key(order[i - 1])) {
+      for (int k = 0; k < 3; ++k) t.positions.push_back(mesh.positions[3 * order[i] + std::size_t(k)]);
+    }
+    t.surfaceOf[order[i]] = static_cast<std::uint32_t>(t.positions.size() / 3 - 1);
+  }
+  const std::size_t nv = t.vertexCount();
+
+  std::uint32_t mesh_tri = 0;
+  for (const Primitive& p : mesh.primitives)
+    for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3, ++mesh_tri) {
+      const std::uint32_t a = t.surfaceOf[p.indices[i]], b = t.surfaceOf[p.indices[i + 1]], c = t.surfaceOf[p.indices[i + 2]];
+      if (a == b || b == c || a == c) continue;  // two corners at one place: no area, no topology
+      t.triangles.insert(t.triangles.end(), {a, b, c});
+      t.meshTriangle.push_back(mesh_tri);
+    }
+
+  // Edges with their triangle counts: sort the (min, max) pairs of every triangle side.
+  std::vector<std::uint64_t> edges;
+  edges.reserve(t.triangles.size());
+  for (std::size_t i = 0; i < t.triangles.size(); i += 3)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = t.triangles[i + std::size_t(k)], b = t.triangles[i + std::size_t((k + 1) % 3)];
+      edges.push_back((std::uint64_t(std::min(a, b)) << 32) | std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  t.boundary.assign(nv, 0);
+  t.nonManifold.assign(nv, 0);
+  std::vector<std::uint32_t> degree(nv, 0);
+  double edge_sum = 0;
+  std::size_t edge_count = 0;
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    const auto a = static_cast<std::uint32_t>(edges[i] >> 32), b = static_cast<std::uint32_t>(edges[i] & 0xFFFFFFFFu);
+    const std::size_t uses = j - i;
+    if (uses == 1) t.boundary[a] = t.boundary[b] = 1;
+    if (uses >= 3) t.nonManifold[a] = t.nonManifold[b] = 1;
+    ++degree[a];
+    ++degree[b];
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double d = double(t.positions[3 * a + std::size_t(k)]) - t.positions[3 * b + std::size_t(k)];
+      d2 += d * d;
+    }
+    edge_sum += std::sqrt(d2);
+    ++edge_count;
+    i = j;
+  }
+  t.meanEdgeLength = edge_count ? edge_sum / double(edge_count) : 0;
+
+  t.offsets.assign(nv + 1, 0);
+  for (std::size_t v = 0; v < nv; ++v) t.offsets[v + 1] = t.offsets[v] + degree[v];
+  t.neighbors.resize(t.offsets[nv]);
+  std::vector<std::uint32_t> fill(t.offsets.begin(), t.offsets.end() - 1);
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    const auto a = static_cast<std::uint32_t>(edges[i] >> 32), b = static_cast<std::uint32_t>(edges[i] & 0xFFFFFFFFu);
+    t.neighbors[fill[a]++] = b;
+    t.neighbors[fill[b]++] = a;
+    i = j;
+  }
+
+  // Area-weighted vertex normals on the welded surface, so seam copies agree.
+  std::vector<double> nsum(3 * nv, 0.0);
+  for (std::size_t i = 0; i < t.triangles.size(); i += 3) {
+    const float* p0 = &t.positions[3 * std::size_t(t.triangles[i])];
+    const float* p1 = &t.positions[3 * std::size_t(t.triangles[i + 1])];
+    const float* p2 = &t.positions[3 * std::size_t(t.triangles[i + 2])];
+    const double e1[3] = {double(p1[0]) - p0[0], double(p1[1]) - p0[1], double(p1[2]) - p0[2]};
+    const double e2[3] = {double(p2[0]) - p0[0], double(p2[1]) - p0[1], double(p2[2]) - p0[2]};
+    const double c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d) nsum[3 * std::size_t(t.triangles[i + std::size_t(k)]) + std::size_t(d)] += c[d];
+  }
+  t.normals.resize(3 * nv);
+  for (std::size_t v = 0; v < nv; ++v) {
+    const double len = std::sqrt(nsum[3 * v] * nsum[3 * v] + nsum[3 * v + 1] * nsum[3 * v + 1] + nsum[3 * v + 2] * nsum[3 * v + 2]);
+    for (int d = 0; d < 3; ++d) t.normals[3 * v + std::size_t(d)] = len > 0 ? float(nsum[3 * v + std::size_t(d)] / len) : (d == 1 ? 1.0f : 0.0f);
+  }
+
+  float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (std::size_t v = 0; v < nv; ++v)
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], t.positions[3 * v + std::size_t(d)]);
+      hi[d] = std::max(hi[d], t.positions[3 * v + std::size_t(d)]);
+    }
+  double diag2 = 0;
+  for (int d = 0; d < 3; ++d) diag2 += nv ? (double(hi[d]) - lo[d]) * (double(hi[d]) - lo[d]) : 0;
+  t.diagonal = std::sqrt(diag2);
+  return t;
+}
+
+}  // namespace texmesh

@@ -1,0 +1,98 @@
+// The TEXMESH_adaptive_streaming extension as plain data (spec/README.md), and its JSON form through
+// tinygltf values. Binary tables are referenced by buffer view index; see tables.h for their layout.
+#pragma once
+
+#include <tiny_gltf.h>
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace texmesh {
+
+inline constexpr const char* kExtensionName = "TEXMESH_adaptive_streaming";
+inline constexpr int kExtensionVersion = 1;
+
+struct GeometricError {
+  double max = 0;  // model units
+  double rms = 0;
+};
+
+struct LevelPrimitive {
+  int material = -1;  // glTF material index, as in the core primitive at the same position
+  int indices = -1;   // accessor: triangle indices into the rank-ordered vertex array
+};
+
+struct Level {
+  int scale = 0;         // scale-space index i of this level (0 = the original surface)
+  double sigma = 0;      // that scale's Gaussian standard deviation, model units
+  std::uint32_t vertexCount = 0;    // the level uses vertices [0, vertexCount)
+  std::uint32_t triangleCount = 0;  // summed over primitives
+  std::uint32_t featurePointCount = 0;
+  GeometricError error;
+  // Accessors of this level's new vertices [previous level's vertexCount, vertexCount), per attribute.
+  std::map<std::string, int> vertices;
+  std::vector<LevelPrimitive> primitives;
+};
+
+// Where the Gamma table of one scale lives and which Gamma values it covers.
+struct GammaTable {
+  double first = 0;
+  double step = 0.02;
+  std::uint32_t count = 0;
+  int totalSizes = -1;  // buffer view: uint64[count], D_i(Gamma) in bytes
+  int qualities = -1;   // buffer view: uint8[count][tiles], ladder index of each tile's quality
+};
+
+struct TileScale {
+  int defaultQuality = 80;                  // Q_i
+  std::array<int, 2> qualityRange{40, 100};  // bounds of q_i, both ladder entries
+  double deltaQ = 60;                        // dQ_i of eq. 5
+  double meanEta = 0;                        // the mean of eta_i over the tiles (the paper's default Gamma)
+  std::uint32_t featurePoints = 0;           // feature points of the scale mapped into the texture
+  int featureCounts = -1;                    // buffer view: uint32[tiles], f_i(x, y)
+  GammaTable gamma;
+};
+
+struct TiledTexture {
+  int texture = -1;  // the glTF texture whose image is the fallback
+  std::uint32_t width = 0, height = 0;          // full-resolution size in texels
+  std::uint32_t tileWidth = 0, tileHeight = 0;  // multiples of 16
+  std::uint32_t columns = 0, rows = 0;          // at most 16 each
+  std::vector<int> qualities;                   // the ladder, strictly ascending, 1..100
+  std::string tileUri;        // template with {q}, {x}, {y}
+  std::string jpegTablesUri;  // template with {q}
+  std::string packUri;        // template with {q}; empty when tiles are not packed
+  int sizes = -1;             // buffer view: uint32[qualities][tiles], bytes as transferred
+  int usedTiles = -1;         // buffer view: uint8[tiles], 1 when some triangle's UVs reach the tile
+  std::vector<TileScale> scales;  // one per level, same order
+
+  std::uint32_t tileCount() const { return columns * rows; }
+};
+
+struct StreamingExtension {
+  int version = kExtensionVersion;
+  int mesh = 0;
+  int fallbackLevel = 0;
+  std::vector<Level> levels;  // coarsest first
+  std::vector<TiledTexture> textures;
+  int tables = -1;  // buffer holding the binary tables
+};
+
+tinygltf::Value to_value(const StreamingExtension& ext);
+
+// Reads the extension object; throws UserError "<json pointer>: <reason>" (pointer relative to the
+// glTF root) for a missing member, a wrong type or an out-of-range number.
+StreamingExtension extension_from_value(const tinygltf::Value& value);
+
+// The extension of a loaded model, or nullptr-like empty optional semantics: throws UserError when the
+// model does not carry it.
+StreamingExtension read_extension(const tinygltf::Model& model);
+bool has_extension(const tinygltf::Model& model);
+
+// Adds or replaces the extension on a model and lists it in extensionsUsed.
+void write_extension(tinygltf::Model& model, const StreamingExtension& ext);
+
+}  // namespace texmesh
