@@ -46,7 +46,8 @@ Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
                 "Use flat materials when an MTL library or texture is missing or unreadable (e.g. --allow-missing-texture)");
   sub->add_flag("--allow-outside-paths", options->read.allowOutsidePaths,
                 "Let mtllib/map_Kd paths point outside the OBJ's folder (e.g. --allow-outside-paths)");
-  sub->add_flag("!--single-sided", options->doubleSided,
+  auto single_sided = std::make_shared<bool>(false);
+  sub->add_flag("--single-sided", *single_sided,
                 "Cull back faces; the default shows both sides, since scans are rarely closed (e.g. --single-sided)");
 
   auto analysis = std::make_shared<std::string>("surface");
@@ -76,7 +77,8 @@ Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
       ->check(CLI::Range(1e-6, 1.0))
       ->capture_default_str();
 
-  return {sub, [options, analysis, axis, levels, &global]() {
+  return {sub, [options, analysis, axis, levels, single_sided, &global]() {
+            options->doubleSided = !*single_sided;
             options->lod.analysis = *analysis == "cylindrical" ? LodOptions::Analysis::Cylindrical : LodOptions::Analysis::Surface;
             options->lod.axis = *axis == "x" ? 0 : (*axis == "y" ? 1 : 2);
             options->lod.targets = parse_level_targets(*levels);

@@ -42,10 +42,15 @@ TEST(Cli, HelpForEverySubcommandHasExamples) {
     const auto r = run({kCli, sub, "--help"});
     EXPECT_EQ(r.exitCode, 0) << sub;
     EXPECT_NE(r.out.find("Example"), std::string::npos) << sub;
-    // every option line carries an example
+    // every option's entry (its line and any wrapped continuation) carries an example
+    std::vector<std::string> entries;
     for (const auto& line : lines(r.out)) {
-      if (line.rfind("  -", 0) == 0 && line.find("--help") == std::string::npos) {
-        EXPECT_NE(line.find("e.g."), std::string::npos) << sub << ": " << line;
+      if (line.rfind("  -", 0) == 0) entries.push_back(line);
+      else if (line.rfind("        ", 0) == 0 && !entries.empty()) entries.back() += line;
+    }
+    for (const auto& entry : entries) {
+      if (entry.find("--help") == std::string::npos) {
+        EXPECT_NE(entry.find("e.g."), std::string::npos) << sub << ": " << entry;
       }
     }
   }
@@ -137,13 +142,16 @@ TEST(Cli, InspectPrintsTextAndJson) {
   ASSERT_EQ(run({kCli, "-q", "convert", (test::shared_data() / "meshes/spot/spot.obj").string(), "-o", target.string(), "--glb"}).exitCode, 0);
   const auto text = run({kCli, "inspect", (target / "spot.glb").string()});
   EXPECT_EQ(text.exitCode, 0);
-  EXPECT_NE(text.out.find("5856 triangles"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("292 triangles"), std::string::npos) << "the core shows the coarsest level\n" << text.out;
+  EXPECT_NE(text.out.find("levels of detail (TEXMESH_adaptive_streaming; the core shows level 0)"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("1024x1024 image/png"), std::string::npos) << text.out;
   const auto r = run({kCli, "inspect", (target / "spot.glb").string(), "--json"});
   ASSERT_EQ(r.exitCode, 0);
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["container"], "glb");
-  EXPECT_EQ(j["meshes"][0]["triangles"], 5856);
+  EXPECT_EQ(j["meshes"][0]["triangles"], 292);
+  EXPECT_EQ(j["streaming"]["levels"].back()["triangles"], 5856);
+  EXPECT_EQ(j["streaming"]["levels"].back()["verticesRemoved"], 0);
   EXPECT_EQ(j["textures"][0]["width"], 1024);
   EXPECT_GT(j["buffers"][0]["bytes"].get<int>(), 78000);  // the embedded texture is in the binary chunk
 

@@ -1,5 +1,6 @@
-// Convert, read the bundle back with tinygltf, and compare it with an independent reading of the same OBJ
-// by tinyobjloader: the same triangles, positions and texture coordinates, material by material.
+// Convert, read the finest level back from the written files with tinygltf, and compare it with an
+// independent reading of the same OBJ by tinyobjloader: the same triangles, positions and texture
+// coordinates, material by material, in file order.
 #include <gtest/gtest.h>
 #include <tiny_obj_loader.h>
 
@@ -9,7 +10,9 @@
 #include "../../converter/test/test_files.h"
 #include "texmesh/accessor_data.h"
 #include "texmesh/convert.h"
+#include "texmesh/extension.h"
 #include "texmesh/gltf_file.h"
+#include "texmesh/level_reader.h"
 
 namespace texmesh {
 namespace {
@@ -49,13 +52,16 @@ std::map<std::string, Triangles> reference_triangles(const std::filesystem::path
   return out;
 }
 
+// The finest level as a streaming client assembles it from the written files.
 std::map<std::string, Triangles> bundle_triangles(const std::filesystem::path& core) {
   const tinygltf::Model m = load_gltf(core);
+  const StreamingExtension ext = read_extension(m);
+  const LevelGeometry g = read_level_geometry(m, ext, ext.levels.size() - 1);
   std::map<std::string, Triangles> out;
-  for (const auto& p : m.meshes.at(0).primitives) {
-    const auto pos = read_float_accessor(m, p.attributes.at("POSITION"));
-    const auto uv = read_float_accessor(m, p.attributes.at("TEXCOORD_0"));
-    const auto idx = read_index_accessor(m, p.indices);
+  for (const auto& p : g.primitives) {
+    const auto& pos = g.positions;
+    const auto& uv = g.texcoords;
+    const auto& idx = p.indices;
     auto& tris = out[m.materials.at(std::size_t(p.material)).name];
     for (std::size_t t = 0; t < idx.size(); t += 3) {
       std::array<Corner, 3> tri{};
