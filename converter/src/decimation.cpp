@@ -64,6 +64,12 @@ class Decimator {
     for (const auto& t : tri_)
       for (std::uint32_t a : t) ++refcount_[a];
     last_use_.assign(mesh.vertexCount(), 0);
+    uv_orientations_.assign(mesh.vertexCount(), 0);
+    if (!mesh.texcoords.empty())
+      for (const auto& t : tri_) {
+        const double a = uv_area(t[0], t[1], t[2]);
+        for (std::uint32_t v : t) uv_orientations_[v] |= a > 0 ? 1 : (a < 0 ? 2 : 0);
+      }
     build_quadrics();
   }
 
@@ -266,10 +272,21 @@ class Decimator {
       const Vec3 n_new = cross(sub(q[1], q[0]), sub(q[2], q[0]));
       const double lo = std::sqrt(dot(n_old, n_old)), ln = std::sqrt(dot(n_new, n_new));
       if (ln <= 1e-12 * lo || dot(n_old, n_new) < o_.minFaceCosine * lo * ln) return false;
-      // The same in the texture: the UV triangle keeps its orientation and some area.
+      // ...nor face away from the original surface at any of its corners (so turns cannot add up).
+      for (std::uint32_t a : moved) {
+        const float* sn = &s_.normals[3 * std::size_t(surface(a))];
+        if (n_new[0] * sn[0] + n_new[1] * sn[1] + n_new[2] * sn[2] <= 0) return false;
+      }
+      // The same in the texture: the UV triangle keeps its orientation and some area (a triangle the
+      // input left without UV area has no orientation to keep, so it is not changed at all).
       if (uv) {
         const double before = uv_area(tri_[t][0], tri_[t][1], tri_[t][2]), after = uv_area(moved[0], moved[1], moved[2]);
-        if (before != 0 && (after == 0 || (before > 0) != (after > 0))) return false;
+        if (before == 0 || after == 0 || (before > 0) != (after > 0)) return false;
+        // Where the input's layout folds (triangles of both orientations meet), a triangle must not carry
+        // its orientation to a corner whose input triangles all had the other one: it would overlap them.
+        const std::uint8_t side = after > 0 ? 1 : 2;
+        for (std::uint32_t a : moved)
+          if (!(uv_orientations_[a] & side)) return false;
       }
       // No triangle may end up twice (a tetrahedron folding onto itself).
       std::array<std::uint32_t, 3> y{surface(moved[0]), surface(moved[1]), surface(moved[2])};
@@ -332,6 +349,7 @@ class Decimator {
   std::vector<double> cost_;
   std::vector<std::uint32_t> refcount_;
   std::vector<std::uint64_t> last_use_;
+  std::vector<std::uint8_t> uv_orientations_;  // per mesh vertex: bit 0 a positive, bit 1 a negative UV triangle in the input
   std::uint64_t clock_ = 0;
   std::vector<std::uint32_t> nv_, nu_, shared_, opposite_, common_;  // scratch
   std::vector<std::pair<double, std::uint32_t>> by_cost_;

@@ -1,8 +1,11 @@
 // Renders a .gltf/.glb with three.js GLTFLoader in headless Debian Chromium (driven by playwright-core),
 // saves a screenshot, and checks that the model covers the view and that its textures change what is
 // seen (rendered once as loaded and once with every texture removed).
-// Usage: node render.mjs MODEL [--screenshot out.png] [--expect-textured] [--json]
+// With --expect-core-only it also checks that the loader fetched exactly the core files of the bundle (the
+// .gltf, the buffer its mesh uses and its images) and reports them against the whole bundle's bytes.
+// Usage: node render.mjs MODEL... [--screenshots DIR] [--expect-textured] [--expect-core-only] [--json]
 // Exit: 0 checks passed, 1 a check failed, 2 usage or browser failure.
+import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
@@ -12,9 +15,9 @@ const here = path.dirname(fileURLToPath(import.meta.url));
 const args = process.argv.slice(2);
 const flag = (name) => args.includes(name);
 const value = (name) => (args.includes(name) ? args[args.indexOf(name) + 1] : undefined);
-const model = args.find((a, i) => !a.startsWith('--') && !(i > 0 && args[i - 1] === '--screenshot'));
-if (!model) {
-  console.error('usage: node render.mjs MODEL [--screenshot out.png] [--expect-textured] [--json]');
+const models = args.filter((a, i) => !a.startsWith('--') && !(i > 0 && args[i - 1] === '--screenshots'));
+if (models.length === 0) {
+  console.error('usage: node render.mjs MODEL... [--screenshots DIR] [--expect-textured] [--expect-core-only] [--json]');
   process.exit(2);
 }
 
@@ -79,13 +82,36 @@ loader.load(new URLSearchParams(location.search).get('model'), (gltf) => {
 }, undefined, (err) => { window.__result = { error: String(err && err.message ? err.message : err) }; });
 </script></body></html>`;
 
-const modelPath = path.resolve(model);
-const server = await startServer(
-  { '/three/': path.join(here, 'node_modules/three'), '/bundle/': path.dirname(modelPath) },
-  { '/': page_html },
-);
+// The files a standard loader needs for the core: the .gltf itself, the buffer its mesh uses, its images.
+function coreFiles(modelPath) {
+  const files = new Set([path.basename(modelPath)]);
+  if (!modelPath.endsWith('.gltf')) return files;
+  const json = JSON.parse(fs.readFileSync(modelPath, 'utf8'));
+  const used = new Set();
+  for (const mesh of json.meshes ?? [])
+    for (const p of mesh.primitives)
+      for (const acc of [...Object.values(p.attributes), p.indices].filter((x) => x !== undefined))
+        used.add(json.bufferViews[json.accessors[acc].bufferView].buffer);
+  for (const b of used) if (json.buffers[b].uri) files.add(json.buffers[b].uri);
+  for (const img of json.images ?? []) if (img.uri) files.add(img.uri);
+  return files;
+}
+
+function dirBytes(dir) {
+  let total = 0;
+  for (const e of fs.readdirSync(dir, { withFileTypes: true })) {
+    try {
+      total += e.isDirectory() ? dirBytes(path.join(dir, e.name)) : fs.statSync(path.join(dir, e.name)).size;
+    } catch {
+      // a file that went away while we looked
+    }
+  }
+  return total;
+}
+
 let browser;
 let exitCode = 0;
+const results = [];
 try {
   browser = await chromium.launch({
     executablePath: '/usr/bin/chromium',
@@ -93,36 +119,61 @@ try {
     args: ['--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-background-networking',
       '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'],
   });
-  const page = await browser.newPage({ viewport: { width: 512, height: 512 } });
-  const consoleErrors = [];
-  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
-  page.on('pageerror', (e) => consoleErrors.push(String(e)));
-  await page.goto(`http://127.0.0.1:${server.port}/?model=/bundle/${encodeURIComponent(path.basename(modelPath))}`);
-  await page.waitForFunction(() => window.__result !== undefined, null, { timeout: 120000 });
-  const result = await page.evaluate(() => window.__result);
-  if (value('--screenshot')) await page.locator('canvas').screenshot({ path: value('--screenshot') });
-  const bundleBytes = server.served.filter((s) => s.root === '/bundle/');
-  result.fetched = bundleBytes;
-  result.fetchedBytes = bundleBytes.reduce((a, s) => a + s.bytes, 0);
-  result.consoleErrors = consoleErrors;
-  const problems = [];
-  if (result.error) problems.push(`load failed: ${result.error}`);
-  else {
-    if (result.coverage < 0.02) problems.push(`the model covers only ${(100 * result.coverage).toFixed(2)}% of the view`);
-    if (flag('--expect-textured')) {
-      if (result.maps.length === 0 || result.maps.some((m) => m.width === 0)) problems.push('no texture was loaded');
-      if (result.textureEffect < 3) problems.push(`textures barely change the image (mean difference ${result.textureEffect.toFixed(2)} levels)`);
+  for (const model of models) {
+    const modelPath = path.resolve(model);
+    const server = await startServer(
+      { '/three/': path.join(here, 'node_modules/three'), '/bundle/': path.dirname(modelPath) },
+      { '/': page_html },
+    );
+    try {
+      const page = await browser.newPage({ viewport: { width: 512, height: 512 } });
+      const consoleErrors = [];
+      page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+      page.on('pageerror', (e) => consoleErrors.push(String(e)));
+      await page.goto(`http://127.0.0.1:${server.port}/?model=/bundle/${encodeURIComponent(path.basename(modelPath))}`);
+      await page.waitForFunction(() => window.__result !== undefined, null, { timeout: 120000 });
+      const result = await page.evaluate(() => window.__result);
+      if (value('--screenshots')) {
+        fs.mkdirSync(value('--screenshots'), { recursive: true });
+        const name = path.basename(path.dirname(modelPath)) + '-' + path.basename(modelPath).replace(/\.(gltf|glb)$/, '') + '.png';
+        await page.locator('canvas').screenshot({ path: path.join(value('--screenshots'), name) });
+      }
+      await page.close();
+      const bundleBytes = server.served.filter((s) => s.root === '/bundle/');
+      result.model = model;
+      result.fetched = bundleBytes.map((s) => ({ file: s.path.slice('/bundle/'.length), bytes: s.bytes }));
+      result.fetchedBytes = bundleBytes.reduce((a, s) => a + s.bytes, 0);
+      result.bundleBytes = dirBytes(path.dirname(modelPath));
+      result.consoleErrors = consoleErrors;
+      const problems = [];
+      if (result.error) problems.push(`load failed: ${result.error}`);
+      else {
+        if (result.coverage < 0.02) problems.push(`the model covers only ${(100 * result.coverage).toFixed(2)}% of the view`);
+        if (flag('--expect-textured')) {
+          if (result.maps.length === 0 || result.maps.some((m) => m.width === 0)) problems.push('no texture was loaded');
+          if (result.textureEffect < 3) problems.push(`textures barely change the image (mean difference ${result.textureEffect.toFixed(2)} levels)`);
+        }
+        if (flag('--expect-core-only')) {
+          const expected = coreFiles(modelPath);
+          const got = new Set(result.fetched.map((f) => decodeURIComponent(f.file)));
+          for (const f of got) if (!expected.has(f)) problems.push(`fetched ${f}, which is not part of the core`);
+          for (const f of expected) if (!got.has(f)) problems.push(`did not fetch core file ${f}`);
+        }
+      }
+      result.problems = problems;
+      results.push(result);
+      if (!flag('--json'))
+        console.log(`${model}: coverage ${(100 * (result.coverage ?? 0)).toFixed(1)}%, texture effect ${(result.textureEffect ?? 0).toFixed(1)}, ${result.triangles ?? 0} triangles, ${result.maps?.length ?? 0} textures, fetched ${result.fetchedBytes} of ${result.bundleBytes} bundle bytes (${(100 * result.fetchedBytes / result.bundleBytes).toFixed(1)}%)${problems.length ? ' -- ' + problems.join('; ') : ''}`);
+      if (problems.length) exitCode = 1;
+    } finally {
+      await server.close();
     }
   }
-  result.problems = problems;
-  if (flag('--json')) console.log(JSON.stringify(result, null, 2));
-  else console.log(`${model}: coverage ${(100 * (result.coverage ?? 0)).toFixed(1)}%, texture effect ${(result.textureEffect ?? 0).toFixed(1)}, ${result.triangles ?? 0} triangles, ${result.maps?.length ?? 0} textures, fetched ${result.fetchedBytes} bytes${problems.length ? ' -- ' + problems.join('; ') : ''}`);
-  exitCode = problems.length ? 1 : 0;
+  if (flag('--json')) console.log(JSON.stringify(results, null, 2));
 } catch (e) {
   console.error(`render.mjs: ${e.message ?? e}`);
   exitCode = 2;
 } finally {
   if (browser) await browser.close();
-  await server.close();
 }
 process.exit(exitCode);

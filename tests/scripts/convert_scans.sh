@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Converts every real scan and every edge-case file that converts into bundles for the validator and
-# browser tests: <out>/<scan>-gltf/ and <out>/<scan>-glb/. Exit 77 (skip) without ../shared.
+# browser tests: <out>/<scan>-gltf/, <out>/<scan>-glb/, and every level of every scan as a plain GLB in
+# <out>/levels/. Exit 77 (skip) without ../shared.
 set -euo pipefail
 cli=$1 data=$2 out=$3
 if [ ! -d "$data/meshes" ]; then
@@ -14,7 +15,12 @@ for obj in "$data"/meshes/*/*.obj; do
   name=$(basename "$obj" .obj)
   "$cli" -q convert "$obj" -o "$out/$name-gltf"
   "$cli" -q convert "$obj" -o "$out/$name-glb" --glb
-  echo "converted $obj"
+  levels=$("$cli" inspect "$out/$name-gltf/$name.gltf" --json | node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>console.log(JSON.parse(s).streaming.levels.length))')
+  mkdir -p "$out/levels"
+  for ((k = 0; k < levels; k++)); do
+    "$cli" -q extract "$out/$name-gltf/$name.gltf" --level $k -o "$out/levels/$name-level$k.glb"
+  done
+  echo "converted $obj ($levels levels)"
 done
 # The peer corpus: every file that converts must give a valid bundle too.
 mkdir -p "$out/edge-cases"
