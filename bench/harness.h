@@ -39,6 +39,7 @@ inline double resident_mb() {
 inline double child_peak_rss_mb(const std::function<void()>& fn) {
   int fds[2];
   if (pipe(fds) != 0) return -1;
+  std::fflush(stdout);
   const pid_t pid = fork();
   if (pid == 0) {
     close(fds[0]);

@@ -12,3 +12,7 @@ if [ -n "$data" ] && [ -f "$data/meshes/smithsonian_usnm_1145291/usnm_1145291.ob
 fi
 echo "## Ingestion ($(date -u +%Y-%m-%d), $(nproc) cores)"
 "$build/bench/bench_ingest" --repetitions 5 "${inputs[@]}"
+
+echo
+echo "## Levels of detail ($(date -u +%Y-%m-%d), $(nproc) cores)"
+"$build/bench/bench_lod" "${inputs[@]}"

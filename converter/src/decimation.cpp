@@ -79,13 +79,24 @@ class Decimator {
   // Tries to remove v under `bound`; returns true when it did.
   bool try_remove(std::uint32_t v, double bound) {
     if (!alive_[v] || s_.nonManifold[v]) return false;
-    if (!dirty_[v] && cost_[v] > bound) return false;
-    Candidate best = evaluate(v, bound);
-    cost_[v] = best.cost;
-    dirty_[v] = 0;
-    if (best.target == kNone || best.cost > bound) return false;
-    collapse(v, best);
-    return true;
+    if (dirty_[v] || cost_[v] <= bound) {
+      Candidate best = evaluate(v, bound);
+      cost_[v] = best.cost;
+      dirty_[v] = 0;
+      if (best.target != kNone && best.cost <= bound) {
+        collapse(v, best);
+        return true;
+      }
+    }
+    cheapest_deferred_ = std::min(cheapest_deferred_, cost_[v]);
+    return false;
+  }
+
+  // The least cost among the removals deferred since the last call: the next bound worth a pass.
+  double take_cheapest_deferred() {
+    const double c = cheapest_deferred_;
+    cheapest_deferred_ = kInfinity;
+    return c;
   }
 
   // The alive triangles per primitive, in mesh vertex indices.
@@ -192,13 +203,14 @@ class Decimator {
     return -1;
   }
 
+  // The distinct one-ring of v (a handful of vertices: a linear scan beats sorting).
   void neighbours(std::uint32_t v, const std::vector<std::uint32_t>& tris, std::vector<std::uint32_t>& out) const {
     out.clear();
     for (std::uint32_t t : tris)
-      for (std::uint32_t a : tri_[t])
-        if (surface(a) != v) out.push_back(surface(a));
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
+      for (std::uint32_t a : tri_[t]) {
+        const std::uint32_t w = surface(a);
+        if (w != v && std::find(out.begin(), out.end(), w) == out.end()) out.push_back(w);
+      }
   }
 
   // The cheapest valid removal of v, checking candidates in order of cost and stopping at the first
@@ -236,17 +248,7 @@ class Decimator {
       if (corner_of(t, u) >= 0) shared_.push_back(t);
     // A boundary vertex may only slide along its boundary edge; an interior one may go anywhere.
     if (s_.boundary[v] ? shared_.size() != 1 : shared_.size() != 2) return false;
-    // Link condition: v and u may share no neighbour but the apexes of the triangles on edge (v, u).
-    opposite_.clear();
-    for (std::uint32_t t : shared_)
-      for (std::uint32_t a : tri_[t])
-        if (surface(a) != v && surface(a) != u) opposite_.push_back(surface(a));
-    std::sort(opposite_.begin(), opposite_.end());
     const auto& tu = live_incident(u);
-    neighbours(u, tu, nu_);
-    common_.clear();
-    std::set_intersection(nv_.begin(), nv_.end(), nu_.begin(), nu_.end(), std::back_inserter(common_));
-    if (common_ != opposite_) return false;
     // Each of v's copies must map onto the copy of u that shares its chart (its UV and normal): the
     // copies meet on the collapsing edge's triangles. A copy that does not reach the edge would tear its chart.
     c.remap.clear();
@@ -297,6 +299,16 @@ class Decimator {
         if (x == y) return false;
       }
     }
+    // Link condition (last: it is the dearest check): v and u may share no neighbour but the apexes of
+    // the triangles on edge (v, u), or the collapse would pinch the surface into a non-manifold edge.
+    opposite_.clear();
+    for (std::uint32_t t : shared_)
+      for (std::uint32_t a : tri_[t])
+        if (surface(a) != v && surface(a) != u) opposite_.push_back(surface(a));
+    neighbours(u, tu, nu_);
+    for (std::uint32_t x : nv_)
+      if (x != u && std::find(nu_.begin(), nu_.end(), x) != nu_.end() && std::find(opposite_.begin(), opposite_.end(), x) == opposite_.end())
+        return false;
     return true;
   }
 
@@ -351,7 +363,8 @@ class Decimator {
   std::vector<std::uint64_t> last_use_;
   std::vector<std::uint8_t> uv_orientations_;  // per mesh vertex: bit 0 a positive, bit 1 a negative UV triangle in the input
   std::uint64_t clock_ = 0;
-  std::vector<std::uint32_t> nv_, nu_, shared_, opposite_, common_;  // scratch
+  double cheapest_deferred_ = kInfinity;
+  std::vector<std::uint32_t> nv_, nu_, shared_, opposite_;  // scratch
   std::vector<std::pair<double, std::uint32_t>> by_cost_;
 };
 
@@ -391,8 +404,10 @@ Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, co
       }
       if ((d.alive_triangles() & 0xFFF) == 0) progress.advance(d.initial_triangles() - d.alive_triangles());
     }
-    if (bound >= max_bound) break;
-    bound = std::min(bound * 1.5, max_bound);
+    // The next pass runs at a larger bound, but never at one where nothing deferred would fit.
+    const double cheapest = d.take_cheapest_deferred();
+    if (bound >= max_bound || cheapest > max_bound) break;
+    bound = std::min(std::max(bound * 1.5, cheapest), max_bound);
   }
   progress.end();
   out.lastUse = d.last_use();

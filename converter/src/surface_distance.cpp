@@ -119,7 +119,7 @@ Partial distances(const std::vector<double>& pts, const TriangleBvh& surface, in
 
 }  // namespace
 
-TriangleBvh::TriangleBvh(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles) : positions_(positions) {
+TriangleBvh::TriangleBvh(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles) {
   const std::size_t nt = triangles.size() / 3;
   std::vector<std::uint32_t> order(nt);
   std::iota(order.begin(), order.end(), 0u);
@@ -165,20 +165,15 @@ TriangleBvh::TriangleBvh(const std::vector<float>& positions, const std::vector<
     stack.push_back({left, task.first, mid - task.first});
     stack.push_back({left + 1, mid, task.first + task.count - mid});
   }
-  tris_.resize(triangles.size());
+  corners_.resize(9 * nt);
   for (std::size_t i = 0; i < nt; ++i)
-    for (int k = 0; k < 3; ++k) tris_[3 * i + std::size_t(k)] = triangles[3 * std::size_t(order[i]) + std::size_t(k)];
-}
-
-double TriangleBvh::triangle_distance2(std::uint32_t t, const double p[3]) const {
-  auto vtx = [&](std::uint32_t v) {
-    return Vec{positions_[3 * std::size_t(v)], positions_[3 * std::size_t(v) + 1], positions_[3 * std::size_t(v) + 2]};
-  };
-  return point_triangle_distance2(p, vtx(tris_[3 * std::size_t(t)]), vtx(tris_[3 * std::size_t(t) + 1]), vtx(tris_[3 * std::size_t(t) + 2]));
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d)
+        corners_[9 * i + 3 * std::size_t(k) + std::size_t(d)] = positions[3 * std::size_t(triangles[3 * std::size_t(order[i]) + std::size_t(k)]) + std::size_t(d)];
 }
 
 double TriangleBvh::distance(const double p[3]) const {
-  if (nodes_.empty() || tris_.empty()) return INFINITY;
+  if (nodes_.empty() || corners_.empty()) return INFINITY;
   auto box_distance2 = [&](const Node& n) {
     double d2 = 0;
     for (int d = 0; d < 3; ++d) {
@@ -195,7 +190,10 @@ double TriangleBvh::distance(const double p[3]) const {
     const Node& n = nodes_[stack[--top]];
     if (box_distance2(n) >= best) continue;
     if (n.count > 0) {
-      for (std::uint32_t i = n.first; i < n.first + n.count; ++i) best = std::min(best, triangle_distance2(i, p));
+      for (std::uint32_t i = n.first; i < n.first + n.count; ++i) {
+        const float* c = &corners_[9 * std::size_t(i)];
+        best = std::min(best, point_triangle_distance2(p, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]}));
+      }
       continue;
     }
     const double dl = box_distance2(nodes_[n.first]), dr = box_distance2(nodes_[n.first + 1]);

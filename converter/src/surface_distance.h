@@ -25,9 +25,7 @@ class TriangleBvh {
     float lo[3], hi[3];
     std::uint32_t first, count;  // leaf: triangles [first, first + count); inner: count = 0, children first, first + 1
   };
-  double triangle_distance2(std::uint32_t t, const double p[3]) const;
-  const std::vector<float>& positions_;
-  std::vector<std::uint32_t> tris_;  // reordered copy of the triangle list
+  std::vector<float> corners_;  // 9 floats per triangle, in leaf order: no indirection when querying
   std::vector<Node> nodes_;
 };
 

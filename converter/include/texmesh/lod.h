@@ -19,7 +19,7 @@ struct LodOptions {
   double windowSigmas = 1.4;           // cylindrical filter half-width in sigmas (the paper's)
   std::vector<double> targets{0.5, 0.25, 0.1, 0.05};  // triangle fractions of the coarser levels
   double maxError = 0.05;              // largest geometric bound, fraction of the bounding-box diagonal
-  std::size_t errorSamples = 50000;    // surface samples per side when measuring a level's error
+  std::size_t errorSamples = 20000;    // surface samples per side when measuring a level's error
   int threads = 0;                     // 0 = all cores
 };
 

@@ -1,0 +1,164 @@
+// Levels-of-detail benchmark: time per stage of texmesh's scale-space analysis and level chain, with
+// peak memory, side by side with gltfpack (meshoptimizer's simplifier, which also keeps the vertex
+// buffer) at the same triangle counts; both results measured by the same surface sampler.
+// Usage: bench_lod [--gltfpack PATH] [--threads N] FILE.obj...
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "../converter/src/surface_distance.h"
+#include "harness.h"
+#include "texmesh/accessor_data.h"
+#include "texmesh/convert.h"
+#include "texmesh/gltf_file.h"
+#include "texmesh/lod.h"
+#include "texmesh/obj_reader.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Records how long each step reported through Progress took.
+class StageTimer final : public texmesh::Progress {
+ public:
+  void begin(std::string_view step, std::uint64_t) override {
+    step_ = std::string(step);
+    start_ = Clock::now();
+  }
+  void advance(std::uint64_t) override {}
+  void end() override { seconds[step_] += std::chrono::duration<double>(Clock::now() - start_).count(); }
+  void notice(std::string_view) override {}
+  std::map<std::string, double> seconds;
+
+ private:
+  std::string step_;
+  Clock::time_point start_;
+};
+
+double run_process(const std::vector<std::string>& argv) {
+  std::fflush(stdout);  // a forked child would print what is still buffered a second time
+  const auto t0 = Clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execvp(args[0], args.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Positions and flattened triangles of the first mesh of a glTF/GLB (all primitives).
+void mesh_of(const std::filesystem::path& file, std::vector<float>& positions, std::vector<std::uint32_t>& triangles) {
+  const tinygltf::Model m = texmesh::load_gltf(file);
+  positions.clear();
+  triangles.clear();
+  for (const auto& p : m.meshes.at(0).primitives) {
+    const auto pos = texmesh::read_float_accessor(m, p.attributes.at("POSITION"));
+    const auto base = static_cast<std::uint32_t>(positions.size() / 3);
+    positions.insert(positions.end(), pos.begin(), pos.end());
+    for (std::uint32_t i : texmesh::read_index_accessor(m, p.indices)) triangles.push_back(base + i);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string gltfpack = "gltfpack";
+  int threads = 0;
+  std::vector<std::string> files;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--gltfpack" && i + 1 < argc) gltfpack = argv[++i];
+    else if (a == "--threads" && i + 1 < argc) threads = std::stoi(argv[++i]);
+    else files.push_back(a);
+  }
+  if (files.empty()) {
+    std::fprintf(stderr, "usage: bench_lod [--gltfpack PATH] [--threads N] FILE.obj...\n");
+    return 2;
+  }
+  const std::vector<double> targets{0.5, 0.25, 0.1, 0.05};
+  for (const std::string& file : files) {
+    texmesh::SilentProgress quiet;
+    const texmesh::Scan scan = texmesh::read_obj(file, {}, quiet);
+    texmesh::LodOptions options;
+    options.targets = targets;
+    options.threads = threads;
+
+    StageTimer timer;
+    const auto t0 = Clock::now();
+    const texmesh::LodSet lods = texmesh::build_lods(scan.mesh, options, timer);
+    const double chain = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double rss = texmesh::bench::child_peak_rss_mb([&] {
+      texmesh::SilentProgress p;
+      texmesh::build_lods(scan.mesh, options, p);
+    });
+
+    // The original as a plain glTF for gltfpack (no levels, float positions).
+    const auto dir = std::filesystem::temp_directory_path() / ("texmesh-bench-lod-" + std::to_string(getpid()));
+    texmesh::ConvertOptions plain;
+    plain.input = file;
+    plain.outputDir = dir / "plain";
+    plain.force = true;
+    plain.lod.targets = {};
+    const auto core = texmesh::convert(plain, quiet).coreFile;
+
+    std::vector<float> original_positions;
+    std::vector<std::uint32_t> original_triangles;
+    mesh_of(core, original_positions, original_triangles);
+    const texmesh::SurfaceErrorMeter meter(original_positions, original_triangles, options.errorSamples, threads);
+
+    std::printf("\n### %s: %zu triangles, %zu vertices\n\n", std::filesystem::path(file).filename().c_str(), scan.mesh.triangleCount(),
+                scan.mesh.vertexCount());
+    std::printf("texmesh level chain: %.2f s in all (", chain);
+    for (const auto& [stage, s] : timer.seconds) std::printf("%s %.2f s; ", stage.c_str(), s);
+    std::printf("peak RSS %.0f MB)\n\n", rss);
+    std::printf("| target | texmesh triangles | texmesh RMS | texmesh max | gltfpack triangles | gltfpack RMS | gltfpack max | gltfpack s | RMS ratio |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|\n");
+    double gltfpack_coarsest = 0;
+    for (double target : targets) {
+      // Our level closest to the target, measured again with this meter (the chain's own measure agrees).
+      const texmesh::LodLevelInfo* ours = nullptr;
+      for (const auto& l : lods.levels)
+        if (!ours || std::fabs(double(l.triangleCount) / scan.mesh.triangleCount() - target) <
+                         std::fabs(double(ours->triangleCount) / scan.mesh.triangleCount() - target))
+          ours = &l;
+      std::vector<std::uint32_t> ours_flat;
+      for (const auto& p : ours->indices) ours_flat.insert(ours_flat.end(), p.begin(), p.end());
+      const texmesh::SurfaceError mine = meter.measure(lods.mesh.positions, ours_flat);
+
+      const auto out = dir / ("gltfpack-" + std::to_string(int(target * 100)) + ".glb");
+      char ratio[32];
+      std::snprintf(ratio, sizeof ratio, "%g", target);
+      const double seconds = run_process({gltfpack, "-i", core.string(), "-o", out.string(), "-si", ratio, "-noq"});
+      if (seconds < 0) {
+        std::printf("| %g | %u | %.3g | %.3g | gltfpack failed | | | | |\n", target, ours->triangleCount, mine.rms, mine.max);
+        continue;
+      }
+      std::vector<float> gp_positions;
+      std::vector<std::uint32_t> gp_triangles;
+      mesh_of(out, gp_positions, gp_triangles);
+      const texmesh::SurfaceError theirs = meter.measure(gp_positions, gp_triangles);
+      gltfpack_coarsest = seconds;
+      std::printf("| %g | %u | %.3g | %.3g | %zu | %.3g | %.3g | %.2f | %.2fx |\n", target, ours->triangleCount, mine.rms, mine.max,
+                  gp_triangles.size() / 3, theirs.rms, theirs.max, seconds, theirs.rms > 0 ? mine.rms / theirs.rms : 0.0);
+    }
+    if (gltfpack_coarsest > 0)
+      std::printf("\nwhole texmesh chain (analysis + %zu levels + error measurement) vs one gltfpack run at 5%%: %.2fx the time\n",
+                  lods.levels.size() - 1, chain / gltfpack_coarsest);
+    std::filesystem::remove_all(dir);
+    std::fflush(stdout);
+  }
+  return 0;
+}
