@@ -16,3 +16,9 @@ echo "## Ingestion ($(date -u +%Y-%m-%d), $(nproc) cores)"
 echo
 echo "## Levels of detail ($(date -u +%Y-%m-%d), $(nproc) cores)"
 "$build/bench/bench_lod" "${inputs[@]}"
+
+echo
+echo "## Codec sizes (bytes)"
+if [ -n "$data" ] && [ -d "$data/meshes" ]; then
+  "$(dirname "$0")/codec_sizes.sh" "$build/cli/texmesh-gltf" "$data"
+fi

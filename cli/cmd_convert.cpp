@@ -41,6 +41,10 @@ Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
       ->required();
   sub->add_option("-o,--output", options->outputDir, "The bundle folder to write (e.g. -o bundles/statue/)")->required();
   sub->add_flag("--glb", options->glb, "Write the core model as one .glb with embedded textures (e.g. --glb)");
+  sub->add_flag("--draco", options->draco,
+                "Compress the core mesh with KHR_draco_mesh_compression; lossy, and loaders then need a Draco decoder (e.g. --draco)");
+  sub->add_flag("--meshopt", options->meshopt,
+                "Also store the level data with EXT_meshopt_compression (order-preserving; uncompressed files stay) (e.g. --meshopt)");
   sub->add_flag("-f,--force", options->force, "Replace the output folder if it exists and is not empty (e.g. -f)");
   sub->add_flag("--allow-missing-texture", options->read.allowMissingTexture,
                 "Use flat materials when an MTL library or texture is missing or unreadable (e.g. --allow-missing-texture)");

@@ -3,6 +3,7 @@ add_library(texmesh_converter
   src/convert.cpp
   src/core_model.cpp
   src/decimation.cpp
+  src/draco_core.cpp
   src/level_writer.cpp
   src/lod.cpp
   src/scale_space.cpp

@@ -11,7 +11,7 @@ endfunction()
 texmesh_integration_test(round_trip_tests SOURCES integration/round_trip_test.cpp
   LIBS texmesh::converter tinyobjloader::tinyobjloader)
 texmesh_integration_test(cli_tests SOURCES integration/cli_test.cpp LIBS texmesh::gltf_ext)
-texmesh_integration_test(lod_bundle_tests SOURCES integration/lod_bundle_test.cpp LIBS texmesh::converter)
+texmesh_integration_test(lod_bundle_tests SOURCES integration/lod_bundle_test.cpp LIBS texmesh::converter draco::draco meshoptimizer::meshoptimizer)
 
 # Bundles of every real scan (.gltf and .glb), made once by the CLI and judged by the tools below.
 set(TEXMESH_TEST_BUNDLES ${CMAKE_BINARY_DIR}/test-bundles)

@@ -47,7 +47,7 @@ std::string percent(double fraction) {
 }
 
 // Reads the written bundle back and compares it with what was meant to be written.
-void verify_bundle(const fs::path& core, const LodSet& lods, std::size_t fallback) {
+void verify_bundle(const fs::path& core, const LodSet& lods, std::size_t fallback, bool draco) {
   const tinygltf::Model m = load_gltf(core);
   auto fail = [&](const std::string& what) { throw std::runtime_error(core.string() + ": written bundle does not read back: " + what); };
   const StreamingExtension ext = read_extension(m);
@@ -56,7 +56,8 @@ void verify_bundle(const fs::path& core, const LodSet& lods, std::size_t fallbac
   if (m.meshes.size() != 1 || m.meshes[0].primitives.size() != shown.primitives.size()) fail("mesh or primitive count differs");
   std::size_t triangles = 0;
   for (const auto& p : m.meshes[0].primitives) {
-    if (m.accessors[static_cast<std::size_t>(p.attributes.at("POSITION"))].count != shown.vertexCount) fail("vertex count differs");
+    // Draco primitives carry their own point sets; uncompressed ones share the level's vertex prefix.
+    if (!draco && m.accessors[static_cast<std::size_t>(p.attributes.at("POSITION"))].count != shown.vertexCount) fail("vertex count differs");
     triangles += m.accessors[static_cast<std::size_t>(p.indices)].count / 3;
   }
   if (triangles != shown.triangleCount) fail("triangle count differs");
@@ -88,7 +89,8 @@ ConvertResult convert(const ConvertOptions& options, Progress& progress) {
   }
   progress.end();
 
-  const LodSet lods = build_lods(scan.mesh, options.lod, progress);
+  LodSet lods = build_lods(scan.mesh, options.lod, progress);
+  if (options.meshopt) match_meshopt_rotation(lods);
   std::size_t fallback = static_cast<std::size_t>(std::max(0, options.fallbackLevel));
   if (fallback >= lods.levels.size()) {
     progress.notice("--fallback-level " + std::to_string(options.fallbackLevel) + " asked for, but the scan has " +
@@ -112,19 +114,22 @@ ConvertResult convert(const ConvertOptions& options, Progress& progress) {
   core.binUri = options.glb ? "" : scan.name + ".bin";
   core.doubleSided = options.doubleSided;
   core.generator = generator_name();
+  core.draco = options.draco;
   const TriangleMesh core_mesh = level_mesh(lods, fallback, primitive_materials);
   tinygltf::Model model = build_core_model(scan, core_mesh, images, core);
   StreamingExtension ext;
   ext.mesh = 0;
   ext.fallbackLevel = static_cast<int>(fallback);
-  ext.levels = add_level_data(model, lods, primitive_materials, scan.name);
+  LevelDataOptions level_data;
+  level_data.meshopt = options.meshopt;
+  ext.levels = add_level_data(model, lods, primitive_materials, scan.name, level_data);
   write_extension(model, ext);
   const fs::path core_file = staged.path() / (scan.name + (options.glb ? ".glb" : ".gltf"));
   save_gltf(model, core_file, options.glb);
   progress.end();
 
   progress.begin("checking the written bundle", 0);
-  verify_bundle(core_file, lods, fallback);
+  verify_bundle(core_file, lods, fallback, options.draco);
   progress.end();
 
   ConvertResult result;

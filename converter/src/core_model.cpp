@@ -1,5 +1,6 @@
 #include "core_model.h"
 
+#include "draco_core.h"
 #include "gltf_builder.h"
 
 namespace texmesh {
@@ -12,23 +13,26 @@ tinygltf::Model build_core_model(const Scan& scan, const TriangleMesh& mesh, con
   GltfBuilder builder(model);
   const int buffer = builder.add_buffer(options.binUri);
 
-  tinygltf::Primitive shape;
-  shape.mode = TINYGLTF_MODE_TRIANGLES;
-  shape.attributes["POSITION"] = builder.add_float_accessor(buffer, mesh.positions, TINYGLTF_TYPE_VEC3, 3, true);
-  shape.attributes["NORMAL"] = builder.add_float_accessor(buffer, mesh.normals, TINYGLTF_TYPE_VEC3, 3, false);
-  if (!mesh.texcoords.empty())
-    shape.attributes["TEXCOORD_0"] = builder.add_float_accessor(buffer, mesh.texcoords, TINYGLTF_TYPE_VEC2, 2, false);
-  if (!mesh.colors.empty())
-    shape.attributes["COLOR_0"] = builder.add_float_accessor(buffer, mesh.colors, TINYGLTF_TYPE_VEC3, 3, false);
-
   tinygltf::Mesh out_mesh;
   out_mesh.name = scan.name;
-  const auto vertex_count = static_cast<std::uint32_t>(mesh.vertexCount());
-  for (const Primitive& p : mesh.primitives) {
-    tinygltf::Primitive prim = shape;  // every primitive shares the vertex attributes
-    prim.indices = builder.add_index_accessor(buffer, p.indices, vertex_count);
-    prim.material = static_cast<int>(p.material);
-    out_mesh.primitives.push_back(std::move(prim));
+  if (options.draco) {
+    add_draco_primitives(model, buffer, mesh, out_mesh);
+  } else {
+    tinygltf::Primitive shape;
+    shape.mode = TINYGLTF_MODE_TRIANGLES;
+    shape.attributes["POSITION"] = builder.add_float_accessor(buffer, mesh.positions, TINYGLTF_TYPE_VEC3, 3, true);
+    shape.attributes["NORMAL"] = builder.add_float_accessor(buffer, mesh.normals, TINYGLTF_TYPE_VEC3, 3, false);
+    if (!mesh.texcoords.empty())
+      shape.attributes["TEXCOORD_0"] = builder.add_float_accessor(buffer, mesh.texcoords, TINYGLTF_TYPE_VEC2, 2, false);
+    if (!mesh.colors.empty())
+      shape.attributes["COLOR_0"] = builder.add_float_accessor(buffer, mesh.colors, TINYGLTF_TYPE_VEC3, 3, false);
+    const auto vertex_count = static_cast<std::uint32_t>(mesh.vertexCount());
+    for (const Primitive& p : mesh.primitives) {
+      tinygltf::Primitive prim = shape;  // every primitive shares the vertex attributes
+      prim.indices = builder.add_index_accessor(buffer, p.indices, vertex_count);
+      prim.material = static_cast<int>(p.material);
+      out_mesh.primitives.push_back(std::move(prim));
+    }
   }
   model.meshes.push_back(std::move(out_mesh));
 

@@ -15,6 +15,7 @@ struct CoreModelOptions {
   std::string binUri;       // the core buffer's file; empty for GLB (binary chunk)
   bool doubleSided = true;  // scans are open surfaces more often than not
   std::string generator;
+  bool draco = false;  // compress the core primitives with KHR_draco_mesh_compression (lossy, required)
 };
 
 // The core shows `mesh` (the fallback level) with the scan's materials; `images[i]` is the exported form

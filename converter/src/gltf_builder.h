@@ -23,6 +23,12 @@ class GltfBuilder {
   int add_float_accessor(int buffer, std::span<const float> data, int type, int components, bool with_bounds);
   // Triangle indices as UNSIGNED_SHORT when every index fits, else UNSIGNED_INT.
   int add_index_accessor(int buffer, std::span<const std::uint32_t> indices, std::uint32_t vertex_count);
+  // Unit vectors as normalized BYTE VEC3, one 4-byte element each (KHR_mesh_quantization's NORMAL form).
+  int add_byte_normal_accessor(int buffer, std::span<const float> normals);
+
+  // Gives `view` an EXT_meshopt_compression form in `buffer` (its uncompressed data stays the fallback):
+  // vertex views as ATTRIBUTES of their element size, index views as TRIANGLES.
+  void compress_view_meshopt(int view, int buffer, int accessor);
 
   tinygltf::Model& model() { return model_; }
 

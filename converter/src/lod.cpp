@@ -5,6 +5,8 @@
 #include <limits>
 #include <numeric>
 
+#include <meshoptimizer.h>
+
 #include "decimation.h"
 #include "scale_space.h"
 #include "surface_distance.h"
@@ -30,6 +32,46 @@ int equivalent_scale(const ScaleSpace& space, std::size_t level_surface_vertices
     if (gap < best_gap) best_gap = gap, best = i;
   }
   return best;
+}
+
+// Within what the prefix rule fixes, order for locality: each coarser level's triangles for the vertex
+// cache (the finest keeps the input's order), and each level's block of new vertices in the order its
+// triangles first use them. GPUs fetch less, and delta codecs (EXT_meshopt_compression, gzip) find
+// neighbouring data next to each other.
+void order_for_locality(LodSet& lods) {
+  for (std::size_t k = 0; k + 1 < lods.levels.size(); ++k)
+    for (auto& indices : lods.levels[k].indices)
+      if (!indices.empty()) meshopt_optimizeVertexCache(indices.data(), indices.data(), indices.size(), lods.levels[k].vertexCount);
+  const std::size_t nv = lods.mesh.vertexCount();
+  std::vector<std::uint32_t> new_index(nv, 0xFFFFFFFFu);
+  std::uint32_t next = 0, block_start = 0;
+  for (const LodLevelInfo& level : lods.levels) {
+    for (const auto& indices : level.indices)
+      for (std::uint32_t v : indices)
+        if (v >= block_start && new_index[v] == 0xFFFFFFFFu) new_index[v] = next++;
+    for (std::uint32_t v = block_start; v < level.vertexCount; ++v)
+      if (new_index[v] == 0xFFFFFFFFu) new_index[v] = next++;  // not reached: every block vertex is used by its level
+    block_start = level.vertexCount;
+  }
+  std::vector<std::uint32_t> old_of(nv);
+  for (std::uint32_t v = 0; v < nv; ++v) old_of[new_index[v]] = v;
+  auto permute = [&](std::vector<float>& a, std::size_t k) {
+    if (a.empty()) return;
+    std::vector<float> r(a.size());
+    for (std::size_t i = 0; i < nv; ++i)
+      for (std::size_t c = 0; c < k; ++c) r[i * k + c] = a[std::size_t(old_of[i]) * k + c];
+    a.swap(r);
+  };
+  permute(lods.mesh.positions, 3);
+  permute(lods.mesh.normals, 3);
+  permute(lods.mesh.texcoords, 2);
+  permute(lods.mesh.colors, 3);
+  std::vector<std::int16_t> rank(nv);
+  for (std::size_t i = 0; i < nv; ++i) rank[i] = lods.vertexRank[old_of[i]];
+  lods.vertexRank.swap(rank);
+  for (LodLevelInfo& level : lods.levels)
+    for (auto& indices : level.indices)
+      for (std::uint32_t& v : indices) v = new_index[v];
 }
 
 }  // namespace
@@ -117,6 +159,7 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
   }
   progress.end();
   out.levels.assign(std::make_move_iterator(finest_first.rbegin()), std::make_move_iterator(finest_first.rend()));
+  order_for_locality(out);
   out.mesh.primitives = mesh.primitives;
   for (std::size_t p = 0; p < out.mesh.primitives.size(); ++p) out.mesh.primitives[p].indices = out.levels.back().indices[p];
   return out;

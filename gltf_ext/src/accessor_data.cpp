@@ -1,5 +1,6 @@
 #include "texmesh/accessor_data.h"
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 
@@ -43,14 +44,35 @@ std::span<const std::uint8_t> buffer_view_bytes(const tinygltf::Model& m, int in
 
 std::vector<float> read_float_accessor(const tinygltf::Model& m, int index) {
   const auto& a = accessor_at(m, index);
-  if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) throw UserError("accessor " + std::to_string(index) + " is not FLOAT");
   const int components = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
   if (components <= 0) throw UserError("accessor " + std::to_string(index) + " has an unknown type");
-  const std::size_t element = std::size_t(components) * 4;
+  const auto n = std::size_t(components);
+  std::size_t size = 0;
+  switch (a.componentType) {
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: size = 4; break;
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: size = 1; break;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: size = 2; break;
+    default: throw UserError("accessor " + std::to_string(index) + " has no float form");
+  }
+  if (size != 4 && !a.normalized) throw UserError("accessor " + std::to_string(index) + " is an integer type that is not normalized");
   std::size_t stride = 0;
-  const auto bytes = element_bytes(m, a, element, stride);
-  std::vector<float> out(a.count * std::size_t(components));
-  for (std::size_t i = 0; i < a.count; ++i) std::memcpy(out.data() + i * std::size_t(components), bytes.data() + i * stride, element);
+  const auto bytes = element_bytes(m, a, size * n, stride);
+  std::vector<float> out(a.count * n);
+  for (std::size_t i = 0; i < a.count; ++i)
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::uint8_t* p = bytes.data() + i * stride + c * size;
+      float& v = out[i * n + c];
+      // glTF's normalized integers: c / max, clamped at -1 for the signed types.
+      switch (a.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, p, 4); break;
+        case TINYGLTF_COMPONENT_TYPE_BYTE: v = std::max(float(static_cast<std::int8_t>(*p)) / 127.0f, -1.0f); break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = float(*p) / 255.0f; break;
+        case TINYGLTF_COMPONENT_TYPE_SHORT: v = std::max(float(static_cast<std::int16_t>(p[0] | (p[1] << 8))) / 32767.0f, -1.0f); break;
+        default: v = float(std::uint16_t(p[0] | (p[1] << 8))) / 65535.0f; break;
+      }
+    }
   return out;
 }
 

@@ -1,6 +1,10 @@
 #include "texmesh/gltf_file.h"
 
+#include <cstring>
 #include <fstream>
+#include <iterator>
+
+#include <nlohmann/json.hpp>
 
 #include "texmesh/user_error.h"
 
@@ -18,29 +22,154 @@ std::string first_line(std::string s) {
   return nl == std::string::npos ? s : s.substr(0, nl);
 }
 
+
+// tinygltf refuses a primitive whose index accessor has no buffer view, which is exactly how
+// KHR_draco_mesh_compression primitives are written. Such primitives lose their "indices" for the parse
+// and get them back afterwards.
+struct DracoIndices {
+  std::size_t mesh, primitive;
+  int accessor;
+};
+
+std::string hide_draco_indices(const std::string& json_text, std::vector<DracoIndices>& hidden, const std::string& file) {
+  if (json_text.find("KHR_draco_mesh_compression") == std::string::npos) return json_text;
+  nlohmann::json j = nlohmann::json::parse(json_text, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("meshes") || !j["meshes"].is_array()) return json_text;  // tinygltf reports it
+  for (std::size_t m = 0; m < j["meshes"].size(); ++m) {
+    auto& mesh = j["meshes"][m];
+    if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+    for (std::size_t p = 0; p < mesh["primitives"].size(); ++p) {
+      auto& prim = mesh["primitives"][p];
+      if (!prim.is_object() || !prim.contains("indices") || !prim["indices"].is_number_integer()) continue;
+      if (!prim.contains("extensions") || !prim["extensions"].is_object() || !prim["extensions"].contains("KHR_draco_mesh_compression")) continue;
+      hidden.push_back({m, p, prim["indices"].get<int>()});
+      prim.erase("indices");
+    }
+  }
+  (void)file;
+  return j.dump();
+}
+
+std::vector<std::uint8_t> glb_with_json(const std::vector<std::uint8_t>& glb, const std::string& json) {
+  // GLB: 12-byte header, then chunks (length, type, data padded to 4). Only the first (JSON) changes.
+  std::uint32_t json_length = 0;
+  std::memcpy(&json_length, glb.data() + 12, 4);
+  const std::size_t rest = 20 + std::size_t(json_length);
+  std::string padded = json;
+  while (padded.size() % 4) padded.push_back(' ');
+  std::vector<std::uint8_t> out(glb.begin(), glb.begin() + 12);
+  const auto jl = static_cast<std::uint32_t>(padded.size());
+  const std::uint32_t json_type = 0x4E4F534A;
+  out.insert(out.end(), reinterpret_cast<const std::uint8_t*>(&jl), reinterpret_cast<const std::uint8_t*>(&jl) + 4);
+  out.insert(out.end(), reinterpret_cast<const std::uint8_t*>(&json_type), reinterpret_cast<const std::uint8_t*>(&json_type) + 4);
+  out.insert(out.end(), padded.begin(), padded.end());
+  if (rest < glb.size()) out.insert(out.end(), glb.begin() + std::ptrdiff_t(rest), glb.end());
+  const auto total = static_cast<std::uint32_t>(out.size());
+  std::memcpy(out.data() + 8, &total, 4);
+  return out;
+}
+
 }  // namespace
 
 tinygltf::Model load_gltf(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw UserError(path.string() + ": file not found");
-  char magic[4] = {};
-  std::ifstream(path, std::ios::binary).read(magic, 4);
-  const bool glb = std::string(magic, 4) == "glTF";
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size > 0xFFFFFFF0u) throw UserError(path.string() + ": too large for a glTF file (" + std::to_string(size) + " bytes)");
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size))) throw UserError(path.string() + ": read failed");
+  const bool glb = size >= 20 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+
+  std::vector<DracoIndices> hidden;
+  if (glb) {
+    std::uint32_t json_length = 0;
+    std::memcpy(&json_length, bytes.data() + 12, 4);
+    if (20 + std::uint64_t(json_length) <= size) {
+      const std::string json(reinterpret_cast<const char*>(bytes.data()) + 20, json_length);
+      const std::string shown = hide_draco_indices(json, hidden, path.string());
+      if (!hidden.empty()) bytes = glb_with_json(bytes, shown);
+    }
+  }
+  std::string text;
+  if (!glb) {
+    text.assign(bytes.begin(), bytes.end());
+    text = hide_draco_indices(text, hidden, path.string());
+  }
+
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(skip_image_decoding, nullptr);
   tinygltf::Model model;
   std::string err, warn;
-  const bool ok = glb ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
-                      : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
+  const std::string base = std::filesystem::absolute(path).parent_path().string();
+  const bool ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), base)
+                      : loader.LoadASCIIFromString(&model, &err, &warn, text.data(), static_cast<unsigned>(text.size()), base);
   if (!ok) throw UserError(path.string() + ": cannot read glTF: " + first_line(err.empty() ? warn : err));
+  for (const DracoIndices& h : hidden)
+    if (h.mesh < model.meshes.size() && h.primitive < model.meshes[h.mesh].primitives.size())
+      model.meshes[h.mesh].primitives[h.primitive].indices = h.accessor;
   return model;
 }
+
+namespace {
+
+nlohmann::json to_json(const tinygltf::Value& v) {
+  switch (v.Type()) {
+    case tinygltf::BOOL_TYPE: return v.Get<bool>();
+    case tinygltf::INT_TYPE: return v.Get<int>();
+    case tinygltf::REAL_TYPE: return v.Get<double>();
+    case tinygltf::STRING_TYPE: return v.Get<std::string>();
+    case tinygltf::ARRAY_TYPE: {
+      nlohmann::json a = nlohmann::json::array();
+      for (const auto& e : v.Get<tinygltf::Value::Array>()) a.push_back(to_json(e));
+      return a;
+    }
+    case tinygltf::OBJECT_TYPE: {
+      nlohmann::json o = nlohmann::json::object();
+      for (const auto& [k, e] : v.Get<tinygltf::Value::Object>()) o[k] = to_json(e);
+      return o;
+    }
+    default: return nullptr;
+  }
+}
+
+// tinygltf 2.7 does not write buffer views' extensions (EXT_meshopt_compression lives there): put them in.
+void add_buffer_view_extensions(const tinygltf::Model& model, const std::filesystem::path& path, bool glb) {
+  bool any = false;
+  for (const auto& v : model.bufferViews) any = any || !v.extensions.empty();
+  if (!any) return;
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  in.close();
+  std::string json_text;
+  if (glb) {
+    std::uint32_t length = 0;
+    std::memcpy(&length, bytes.data() + 12, 4);
+    json_text.assign(reinterpret_cast<const char*>(bytes.data()) + 20, length);
+  } else {
+    json_text.assign(bytes.begin(), bytes.end());
+  }
+  nlohmann::json j = nlohmann::json::parse(json_text);
+  for (std::size_t i = 0; i < model.bufferViews.size(); ++i)
+    for (const auto& [name, value] : model.bufferViews[i].extensions) j["bufferViews"][i]["extensions"][name] = to_json(value);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (glb) {
+    const auto rebuilt = glb_with_json(bytes, j.dump());
+    out.write(reinterpret_cast<const char*>(rebuilt.data()), std::streamsize(rebuilt.size()));
+  } else {
+    out << j.dump(2);
+  }
+  if (!out) throw UserError(path.string() + ": cannot write glTF");
+}
+
+}  // namespace
 
 void save_gltf(const tinygltf::Model& model, const std::filesystem::path& path, bool glb) {
   tinygltf::TinyGLTF writer;
   writer.SetImageWriter(nullptr, nullptr);  // images are files we already placed
   if (!writer.WriteGltfSceneToFile(&model, path.string(), false, false, !glb, glb))
     throw UserError(path.string() + ": cannot write glTF");
+  add_buffer_view_extensions(model, path, glb);
 }
 
 }  // namespace texmesh

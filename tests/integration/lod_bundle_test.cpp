@@ -1,7 +1,10 @@
 // The levels of detail as written: every real scan is converted and its files are read back the way a
 // streaming client reads them; the properties the extension promises are checked on those bytes.
+#include <draco/compression/decode.h>
 #include <gtest/gtest.h>
+#include <meshoptimizer.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -175,6 +178,106 @@ INSTANTIATE_TEST_SUITE_P(Scans, LevelsOfScan,
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return n;
                          });
+
+}  // namespace
+}  // namespace texmesh
+
+// --- compressed forms ---
+
+namespace texmesh {
+namespace {
+
+class CompressedLevels : public testing::Test {
+ protected:
+  tinygltf::Model convert_with(bool meshopt, bool draco) {
+    ConvertOptions options;
+    options.input = test::shared_data() / "meshes" / "danish_statue_maria" / "Maria.obj";
+    options.outputDir = dir_.path() / (std::string(meshopt ? "m" : "") + (draco ? "d" : ""));
+    options.meshopt = meshopt;
+    options.draco = draco;
+    SilentProgress progress;
+    return load_gltf(convert(options, progress).coreFile);
+  }
+  test::TempDir dir_;
+};
+
+TEST_F(CompressedLevels, MeshoptDecodesToTheSameBytesInTheSameOrder) {
+  TEXMESH_REQUIRE_SHARED_DATA();
+  const tinygltf::Model m = convert_with(true, false);
+  std::size_t compressed_views = 0, packed = 0, plain = 0;
+  for (std::size_t i = 0; i < m.bufferViews.size(); ++i) {
+    const auto& view = m.bufferViews[i];
+    const auto it = view.extensions.find("EXT_meshopt_compression");
+    if (it == view.extensions.end()) continue;
+    ++compressed_views;
+    const auto& e = it->second;
+    const auto& source = m.buffers.at(std::size_t(e.Get("buffer").GetNumberAsInt())).data;
+    const auto offset = std::size_t(e.Get("byteOffset").GetNumberAsInt()), length = std::size_t(e.Get("byteLength").GetNumberAsInt());
+    const auto stride = std::size_t(e.Get("byteStride").GetNumberAsInt()), count = std::size_t(e.Get("count").GetNumberAsInt());
+    const std::string mode = e.Get("mode").Get<std::string>();
+    ASSERT_LE(offset + length, source.size());
+    std::vector<std::uint8_t> decoded(count * stride);
+    const int rc = mode == "TRIANGLES" ? meshopt_decodeIndexBuffer(decoded.data(), count, stride, source.data() + offset, length)
+                                       : meshopt_decodeVertexBuffer(decoded.data(), count, stride, source.data() + offset, length);
+    ASSERT_EQ(rc, 0) << "view " << i;
+    const auto fallback = buffer_view_bytes(m, int(i));
+    ASSERT_EQ(decoded.size(), fallback.size()) << "view " << i;
+    EXPECT_TRUE(std::equal(decoded.begin(), decoded.end(), fallback.begin())) << "view " << i << " (" << mode << ") decodes differently";
+    packed += length;
+    plain += fallback.size();
+  }
+  EXPECT_GT(compressed_views, 10u);
+  EXPECT_LT(packed, plain * 0.8) << "meshopt should save at least a fifth";
+  // Normals are bytes in both forms; positions and texture coordinates stay exact floats.
+  const StreamingExtension ext = read_extension(m);
+  const auto& normal = m.accessors[std::size_t(ext.levels[0].vertices.at("NORMAL"))];
+  EXPECT_EQ(normal.componentType, TINYGLTF_COMPONENT_TYPE_BYTE);
+  EXPECT_TRUE(normal.normalized);
+  EXPECT_EQ(m.accessors[std::size_t(ext.levels[0].vertices.at("POSITION"))].componentType, TINYGLTF_COMPONENT_TYPE_FLOAT);
+}
+
+TEST_F(CompressedLevels, DracoCoreIsTheFallbackLevelWithinItsQuantisation) {
+  TEXMESH_REQUIRE_SHARED_DATA();
+  const tinygltf::Model m = convert_with(false, true);
+  ASSERT_TRUE(std::count(m.extensionsRequired.begin(), m.extensionsRequired.end(), "KHR_draco_mesh_compression"));
+  const StreamingExtension ext = read_extension(m);
+  const LevelGeometry fallback = read_level_geometry(m, ext, std::size_t(ext.fallbackLevel));
+  const auto& prim = m.meshes.at(0).primitives.at(0);
+  const auto& draco_ext = prim.extensions.at("KHR_draco_mesh_compression");
+  const auto bytes = buffer_view_bytes(m, draco_ext.Get("bufferView").GetNumberAsInt());
+  draco::DecoderBuffer buffer;
+  buffer.Init(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  draco::Decoder decoder;
+  auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+  ASSERT_TRUE(decoded.ok());
+  const draco::Mesh& dm = *decoded.value();
+  EXPECT_EQ(dm.num_faces() * 3, fallback.primitives[0].indices.size());
+  EXPECT_EQ(dm.num_points(), m.accessors.at(std::size_t(prim.attributes.at("POSITION"))).count);
+  // Every decoded position is one of the level's, moved by at most the 14-bit quantisation step.
+  const draco::PointAttribute* pos = dm.GetNamedAttribute(draco::GeometryAttribute::POSITION);
+  float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
+  for (std::size_t v = 0; v < fallback.vertexCount(); ++v)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], fallback.positions[3 * v + std::size_t(k)]), hi[k] = std::max(hi[k], fallback.positions[3 * v + std::size_t(k)]);
+  const float step = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}) / float((1 << 14) - 1);
+  std::size_t same_order = 0;
+  for (draco::PointIndex p(0); p < dm.num_points(); ++p) {
+    float q[3];
+    pos->GetMappedValue(p, q);
+    float best = 1e30f;
+    for (std::size_t v = 0; v < fallback.vertexCount(); ++v) {
+      float d = 0;
+      for (int k = 0; k < 3; ++k) d = std::max(d, std::fabs(q[k] - fallback.positions[3 * v + std::size_t(k)]));
+      best = std::min(best, d);
+    }
+    ASSERT_LE(best, step) << "decoded point " << p.value();
+    float d0 = 0;
+    for (int k = 0; k < 3; ++k) d0 = std::max(d0, std::fabs(q[k] - fallback.positions[3 * std::size_t(p.value()) + std::size_t(k)]));
+    same_order += d0 <= step;
+  }
+  // Draco reorders the points (which is why level data never uses it): record how much survived.
+  RecordProperty("draco_points_in_original_order", int(same_order));
+  EXPECT_LT(same_order, dm.num_points()) << "Draco kept the order here; the spec still does not rely on it";
+}
 
 }  // namespace
 }  // namespace texmesh

@@ -22,6 +22,8 @@ struct ConvertOptions {
   ObjReadOptions read;
   LodOptions lod;
   int fallbackLevel = 0;  // the level the core glTF shows, counted from the coarsest
+  bool draco = false;     // core primitives with KHR_draco_mesh_compression (lossy; loaders need a Draco decoder)
+  bool meshopt = false;   // level data also as EXT_meshopt_compression (order-preserving; fallback kept)
 };
 
 struct BundleFile {
