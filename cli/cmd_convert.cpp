@@ -30,6 +30,32 @@ std::vector<double> parse_level_targets(const std::string& text) {
   return out;
 }
 
+// "10:100:5" -> 10, 15, ..., 100; "40:100" -> {40, 100}; "20,50,80" -> that list.
+std::vector<int> parse_ladder(const std::string& text) {
+  std::vector<int> parts;
+  std::string item;
+  const char sep = text.find(',') != std::string::npos ? ',' : ':';
+  for (std::size_t i = 0; i <= text.size(); ++i) {
+    if (i == text.size() || text[i] == sep) {
+      char* end = nullptr;
+      const long v = std::strtol(item.c_str(), &end, 10);
+      if (item.empty() || *end != '\0') throw UserError("'" + text + "': '" + item + "' is not a whole number");
+      parts.push_back(int(v));
+      item.clear();
+    } else {
+      item += text[i];
+    }
+  }
+  if (sep == ':' && parts.size() == 3) {
+    if (parts[2] <= 0 || parts[0] > parts[1]) throw UserError("'" + text + "': expected FIRST:LAST:STEP with FIRST <= LAST and STEP > 0");
+    std::vector<int> ladder;
+    for (int q = parts[0]; q <= parts[1]; q += parts[2]) ladder.push_back(q);
+    if (ladder.back() != parts[1]) ladder.push_back(parts[1]);
+    return ladder;
+  }
+  return parts;
+}
+
 }  // namespace
 
 Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
@@ -81,7 +107,55 @@ Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
       ->check(CLI::Range(1e-6, 1.0))
       ->capture_default_str();
 
-  return {sub, [options, analysis, axis, levels, single_sided, &global]() {
+  auto tiles = std::make_shared<std::string>();
+  auto ladder = std::make_shared<std::string>("10:100:5");
+  auto quality_range = std::make_shared<std::string>("40:100");
+  auto tile_files = std::make_shared<std::string>("both");
+  auto& t = options->tiles;
+  sub->add_option("--tiles", *tiles, "Texture tile grid COLUMNSxROWS, at most 16x16; default: tiles of at least 128 px (e.g. --tiles 8x8)");
+  sub->add_option("--tile-size", t.grid.tileSize, "Tile side in texels, a multiple of 16 (e.g. --tile-size 256)")->check(CLI::PositiveNumber);
+  sub->add_option("--ladder", *ladder, "JPEG qualities every tile is stored at: FIRST:LAST:STEP or a list (e.g. --ladder 20:100:10)")->capture_default_str();
+  sub->add_option("--quality", t.quality, "Default quality Q of the finest level; coarser levels get --quality-step less each (e.g. --quality 85)")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  sub->add_option("--quality-step", t.qualityStep, "How much lower each coarser level's default quality is (e.g. --quality-step 0)")
+      ->check(CLI::Range(0, 50))
+      ->capture_default_str();
+  sub->add_option("--quality-range", *quality_range, "Bounds LOW:HIGH of every tile's quality, both on the ladder (e.g. --quality-range 30:95)")
+      ->capture_default_str();
+  sub->add_option("--delta-q", t.deltaQ, "dQ of the quality rule q = Q + (eta - Gamma) dQ; default HIGH - LOW (e.g. --delta-q 40)")->check(CLI::Range(0.0, 100.0));
+  sub->add_option("--fallback-size", t.fallbackSize, "Longer side of the core glTF's texture in pixels (e.g. --fallback-size 512)")
+      ->check(CLI::Range(16, 16384))
+      ->capture_default_str();
+  sub->add_option("--fallback-quality", t.fallbackQuality, "JPEG quality of the core glTF's texture (e.g. --fallback-quality 70)")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  sub->add_flag("--previews", t.previews, "Write PNG previews of feature density and tile quality per level to previews/ (e.g. --previews)");
+  sub->add_flag("--drop-alpha", t.dropAlpha, "Drop a texture's alpha even where the UVs reach transparent texels (e.g. --drop-alpha)");
+  sub->add_option("--tile-files", *tile_files, "Tile storage: 'both' (a file per tile and a pack per quality), 'separate' or 'packed' (e.g. --tile-files separate)")
+      ->check(CLI::IsMember({"both", "separate", "packed"}))
+      ->capture_default_str();
+
+  return {sub, [options, analysis, axis, levels, single_sided, tiles, ladder, quality_range, tile_files, &global]() {
+            auto& to = options->tiles;
+            if (!tiles->empty()) {
+              const auto x = tiles->find('x');
+              try {
+                if (x == std::string::npos) throw std::invalid_argument(*tiles);
+                to.grid.columns = std::stoi(tiles->substr(0, x));
+                to.grid.rows = std::stoi(tiles->substr(x + 1));
+              } catch (const std::exception&) {
+                throw UserError("--tiles '" + *tiles + "': expected COLUMNSxROWS, e.g. --tiles 16x16");
+              }
+              if (to.grid.columns < 1 || to.grid.rows < 1) throw UserError("--tiles '" + *tiles + "': at least 1x1");
+            }
+            to.ladder = parse_ladder(*ladder);
+            const std::vector<int> range = parse_ladder(*quality_range);
+            if (range.size() != 2) throw UserError("--quality-range '" + *quality_range + "': expected LOW:HIGH, e.g. 40:100");
+            to.qualityLow = range[0];
+            to.qualityHigh = range[1];
+            to.separateFiles = *tile_files != "packed";
+            to.packs = *tile_files != "separate";
             options->doubleSided = !*single_sided;
             options->lod.analysis = *analysis == "cylindrical" ? LodOptions::Analysis::Cylindrical : LodOptions::Analysis::Surface;
             options->lod.axis = *axis == "x" ? 0 : (*axis == "y" ? 1 : 2);

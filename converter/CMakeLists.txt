@@ -4,12 +4,18 @@ add_library(texmesh_converter
   src/core_model.cpp
   src/decimation.cpp
   src/draco_core.cpp
+  src/feature_stats.cpp
+  src/jpeg_codec.cpp
+  src/jpeg_ladder.cpp
   src/level_writer.cpp
   src/lod.cpp
   src/scale_space.cpp
   src/scale_space_1d.cpp
   src/surface_distance.cpp
   src/surface_topology.cpp
+  src/texture_tiles.cpp
+  src/tile_grid.cpp
+  src/tile_previews.cpp
   src/gltf_builder.cpp
   src/image_io.cpp
   src/mesh_builder.cpp
@@ -18,7 +24,6 @@ add_library(texmesh_converter
   src/obj_reader.cpp
   src/staged_directory.cpp
   src/text_decoding.cpp
-  src/texture_export.cpp
   src/triangulate.cpp
 )
 add_library(texmesh::converter ALIAS texmesh_converter)

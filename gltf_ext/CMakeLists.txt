@@ -6,6 +6,7 @@ add_library(texmesh_gltf_ext
   src/image_header.cpp
   src/inspect.cpp
   src/level_reader.cpp
+  src/tile_tables.cpp
 )
 add_library(texmesh::gltf_ext ALIAS texmesh_gltf_ext)
 texmesh_target_defaults(texmesh_gltf_ext)

@@ -11,7 +11,9 @@
 #include "staged_directory.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/user_error.h"
-#include "texture_export.h"
+#include "texmesh/tile_tables.h"
+#include "texture_tiles.h"
+#include "gltf_builder.h"
 
 #ifndef TEXMESH_VERSION
 #define TEXMESH_VERSION "0.0.0"
@@ -38,6 +40,18 @@ std::vector<std::string> image_stems(const Scan& scan) {
     stems.push_back(unique);
   }
   return stems;
+}
+
+// Stores a tiled texture's tables as buffer views of the tables buffer and fills in their indices.
+void store_tables(GltfBuilder& builder, int buffer, const TileTables& tables, TiledTexture& rec) {
+  auto view = [&](const std::vector<std::uint8_t>& bytes) { return builder.add_view(buffer, bytes, 0); };
+  rec.sizes = view(table_bytes(tables.sizes));
+  rec.usedTiles = view(tables.used);
+  for (std::size_t s = 0; s < rec.scales.size(); ++s) {
+    rec.scales[s].featureCounts = view(table_bytes(tables.scales[s].featureCounts));
+    rec.scales[s].gamma.totalSizes = view(table_bytes(tables.scales[s].totalSizes));
+    rec.scales[s].gamma.qualities = view(tables.scales[s].qualities);
+  }
 }
 
 std::string percent(double fraction) {
@@ -75,20 +89,6 @@ ConvertResult convert(const ConvertOptions& options, Progress& progress) {
   StagedDirectory staged(options.outputDir, options.force);  // refuses a non-empty target before any work
   const Scan scan = read_obj(options.input, options.read, progress);
 
-  progress.begin("textures", scan.textures.size());
-  std::vector<ExportedImage> images;
-  const std::vector<std::string> stems = image_stems(scan);
-  for (std::size_t i = 0; i < scan.textures.size(); ++i) {
-    images.push_back(export_texture(scan.textures[i], staged.path(), stems[i]));
-    if (options.glb) {  // the image goes inside the GLB, not beside it
-      const fs::path file = staged.path() / images.back().fileName;
-      images.back().embedded = read_bytes(file);
-      fs::remove(file);
-    }
-    progress.advance(i + 1);
-  }
-  progress.end();
-
   LodSet lods = build_lods(scan.mesh, options.lod, progress);
   if (options.meshopt) match_meshopt_rotation(lods);
   std::size_t fallback = static_cast<std::size_t>(std::max(0, options.fallbackLevel));
@@ -109,6 +109,30 @@ ConvertResult convert(const ConvertOptions& options, Progress& progress) {
   std::vector<std::uint32_t> primitive_materials;
   for (const Primitive& p : scan.mesh.primitives) primitive_materials.push_back(p.material);
 
+  // Texture tiles, their tables and the core's reduced JPEG, texture by texture.
+  std::vector<ExportedImage> images;
+  std::vector<TextureTiling> tilings;
+  const std::vector<std::string> stems = image_stems(scan);
+  for (std::size_t t = 0; t < scan.textures.size(); ++t) {
+    std::vector<std::size_t> primitives;
+    bool blended = false;
+    for (std::size_t p = 0; p < scan.mesh.primitives.size(); ++p) {
+      const Material& m = scan.materials[scan.mesh.primitives[p].material];
+      if (m.baseColorTexture != int(t)) continue;
+      primitives.push_back(p);
+      blended = blended || m.baseColorFactor[3] < 1.0f;
+    }
+    tilings.push_back(
+        tile_texture(scan.textures[t], lods, primitives, blended, options.tiles, staged.path(), stems[t], "tiles/" + std::to_string(t), progress));
+    ExportedImage image{tilings.back().fallbackFile, "image/jpeg", {}};
+    if (options.glb) {  // the image goes inside the GLB, not beside it
+      const fs::path file = staged.path() / image.fileName;
+      image.embedded = read_bytes(file);
+      fs::remove(file);
+    }
+    images.push_back(std::move(image));
+  }
+
   progress.begin("writing glTF", 0);
   CoreModelOptions core;
   core.binUri = options.glb ? "" : scan.name + ".bin";
@@ -123,6 +147,16 @@ ConvertResult convert(const ConvertOptions& options, Progress& progress) {
   LevelDataOptions level_data;
   level_data.meshopt = options.meshopt;
   ext.levels = add_level_data(model, lods, primitive_materials, scan.name, level_data);
+  if (!tilings.empty()) {
+    GltfBuilder builder(model);
+    ext.tables = builder.add_buffer(scan.name + ".tables.bin");
+    for (std::size_t t = 0; t < tilings.size(); ++t) {
+      TiledTexture rec = tilings[t].record;
+      rec.texture = static_cast<int>(t);
+      store_tables(builder, ext.tables, tilings[t].tables, rec);
+      ext.textures.push_back(std::move(rec));
+    }
+  }
   write_extension(model, ext);
   const fs::path core_file = staged.path() / (scan.name + (options.glb ? ".glb" : ".gltf"));
   save_gltf(model, core_file, options.glb);

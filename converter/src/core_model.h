@@ -7,9 +7,15 @@
 #include <vector>
 
 #include "texmesh/scan.h"
-#include "texture_export.h"
 
 namespace texmesh {
+
+// An image file of the bundle, or its bytes when it goes inside a GLB.
+struct ExportedImage {
+  std::string fileName;  // inside the bundle folder
+  std::string mimeType;  // image/png or image/jpeg
+  std::vector<std::uint8_t> embedded;  // the file's bytes when it goes inside a GLB instead of beside it
+};
 
 struct CoreModelOptions {
   std::string binUri;       // the core buffer's file; empty for GLB (binary chunk)

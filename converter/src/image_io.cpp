@@ -1,6 +1,10 @@
 #include "texmesh/image_io.h"
 
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
+
+#include <algorithm>
 
 #include "texmesh/user_error.h"
 
@@ -69,6 +73,23 @@ void write_png(const std::filesystem::path& path, const Pixels& pixels) {
   const OIIO::ImageSpec spec(pixels.width, pixels.height, pixels.channels, OIIO::TypeDesc::UINT8);
   if (!out->open(path.string(), spec) || !out->write_image(OIIO::TypeDesc::UINT8, pixels.data.data()) || !out->close())
     throw UserError(path.string() + ": cannot write PNG: " + out->geterror());
+}
+
+Pixels resize_to_fit(const Pixels& pixels, int max_side) {
+  const int longer = std::max(pixels.width, pixels.height);
+  if (longer <= max_side) return pixels;
+  const double scale = double(max_side) / longer;
+  Pixels out;
+  out.width = std::max(1, static_cast<int>(pixels.width * scale + 0.5));
+  out.height = std::max(1, static_cast<int>(pixels.height * scale + 0.5));
+  out.channels = pixels.channels;
+  const OIIO::ImageSpec spec(pixels.width, pixels.height, pixels.channels, OIIO::TypeDesc::UINT8);
+  const OIIO::ImageBuf src(spec, const_cast<std::uint8_t*>(pixels.data.data()));
+  const OIIO::ImageBuf dst = OIIO::ImageBufAlgo::resize(src, "", 0, OIIO::ROI(0, out.width, 0, out.height, 0, 1, 0, out.channels));
+  if (dst.has_error()) throw std::runtime_error("resize failed: " + dst.geterror());
+  out.data.resize(std::size_t(out.width) * std::size_t(out.height) * std::size_t(out.channels));
+  dst.get_pixels(OIIO::ROI(0, out.width, 0, out.height, 0, 1, 0, out.channels), OIIO::TypeDesc::UINT8, out.data.data());
+  return out;
 }
 
 }  // namespace texmesh

@@ -144,7 +144,7 @@ TEST(Cli, InspectPrintsTextAndJson) {
   EXPECT_EQ(text.exitCode, 0);
   EXPECT_NE(text.out.find("292 triangles"), std::string::npos) << "the core shows the coarsest level\n" << text.out;
   EXPECT_NE(text.out.find("levels of detail (TEXMESH_adaptive_streaming; the core shows level 0)"), std::string::npos) << text.out;
-  EXPECT_NE(text.out.find("1024x1024 image/png"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("1024x1024 image/jpeg"), std::string::npos) << "the core shows the reduced JPEG\n" << text.out;
   const auto r = run({kCli, "inspect", (target / "spot.glb").string(), "--json"});
   ASSERT_EQ(r.exitCode, 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -153,7 +153,7 @@ TEST(Cli, InspectPrintsTextAndJson) {
   EXPECT_EQ(j["streaming"]["levels"].back()["triangles"], 5856);
   EXPECT_EQ(j["streaming"]["levels"].back()["verticesRemoved"], 0);
   EXPECT_EQ(j["textures"][0]["width"], 1024);
-  EXPECT_GT(j["buffers"][0]["bytes"].get<int>(), 78000);  // the embedded texture is in the binary chunk
+  EXPECT_GT(j["buffers"][0]["bytes"].get<int>(), 20000);  // the embedded texture is in the binary chunk
 
   const auto missing = run({kCli, "inspect", (out.path() / "nope.gltf").string()});
   EXPECT_EQ(missing.exitCode, 2);

@@ -9,6 +9,7 @@
 
 #include "texmesh/lod.h"
 #include "texmesh/obj_reader.h"
+#include "texmesh/tile_options.h"
 #include "texmesh/progress.h"
 
 namespace texmesh {
@@ -24,6 +25,7 @@ struct ConvertOptions {
   int fallbackLevel = 0;  // the level the core glTF shows, counted from the coarsest
   bool draco = false;     // core primitives with KHR_draco_mesh_compression (lossy; loaders need a Draco decoder)
   bool meshopt = false;   // level data also as EXT_meshopt_compression (order-preserving; fallback kept)
+  TileOptions tiles;
 };
 
 struct BundleFile {

@@ -34,4 +34,7 @@ Pixels load_pixels(const TextureImage& image);
 // Writes 8-bit pixels as PNG.
 void write_png(const std::filesystem::path& path, const Pixels& pixels);
 
+// A filtered reduction so the longer side is at most `max_side` (a copy when it already is).
+Pixels resize_to_fit(const Pixels& pixels, int max_side);
+
 }  // namespace texmesh

@@ -1,0 +1,82 @@
+#include "jpeg_codec.h"
+
+#include <turbojpeg.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace texmesh {
+
+JpegEncoder::JpegEncoder() : handle_(tjInitCompress()) {
+  if (!handle_) throw std::runtime_error("TurboJPEG: cannot create an encoder");
+}
+
+JpegEncoder::~JpegEncoder() { tjDestroy(static_cast<tjhandle>(handle_)); }
+
+std::vector<std::uint8_t> JpegEncoder::encode(const JpegImage& image, int quality) {
+  unsigned char* out = nullptr;
+  unsigned long size = 0;
+  const int format = image.channels == 1 ? TJPF_GRAY : TJPF_RGB;
+  const int subsampling = image.channels == 1 ? TJSAMP_GRAY : TJSAMP_420;
+  if (tjCompress2(static_cast<tjhandle>(handle_), image.pixels, image.width, image.pitch, image.height, format, &out, &size, subsampling,
+                  quality, TJFLAG_ACCURATEDCT) != 0) {
+    const std::string why = tjGetErrorStr2(static_cast<tjhandle>(handle_));
+    tjFree(out);
+    throw std::runtime_error("TurboJPEG: " + why);
+  }
+  std::vector<std::uint8_t> jpeg(out, out + size);
+  tjFree(out);
+  return jpeg;
+}
+
+JpegParts split_jpeg_tables(std::span<const std::uint8_t> j) {
+  if (j.size() < 4 || j[0] != 0xFF || j[1] != 0xD8) throw std::runtime_error("not a JPEG stream");
+  JpegParts parts;
+  parts.tables = {0xFF, 0xD8};
+  parts.tile = {0xFF, 0xD8};
+  std::size_t at = 2;
+  while (true) {
+    if (at + 4 > j.size() || j[at] != 0xFF) throw std::runtime_error("JPEG stream ends before its scan");
+    const std::uint8_t marker = j[at + 1];
+    if (marker == 0xDA) break;  // start of scan: the rest belongs to the tile
+    const std::size_t length = (std::size_t(j[at + 2]) << 8) | j[at + 3];
+    if (length < 2 || at + 2 + length > j.size()) throw std::runtime_error("JPEG segment runs past the end");
+    const bool shared = marker == 0xE0 || marker == 0xDB || marker == 0xC4;  // APP0 JFIF, DQT, DHT
+    auto& to = shared ? parts.tables : parts.tile;
+    to.insert(to.end(), j.begin() + std::ptrdiff_t(at), j.begin() + std::ptrdiff_t(at + 2 + length));
+    at += 2 + length;
+  }
+  parts.tile.insert(parts.tile.end(), j.begin() + std::ptrdiff_t(at), j.end());
+  parts.tables.insert(parts.tables.end(), {0xFF, 0xD9});
+  return parts;
+}
+
+std::vector<std::uint8_t> splice_jpeg_tables(std::span<const std::uint8_t> tables, std::span<const std::uint8_t> tile) {
+  if (tables.size() < 4 || tile.size() < 4) throw std::runtime_error("JPEG part too short to splice");
+  std::vector<std::uint8_t> out(tables.begin(), tables.end() - 2);  // without EOI
+  out.insert(out.end(), tile.begin() + 2, tile.end());              // without SOI
+  return out;
+}
+
+std::vector<std::uint8_t> decode_jpeg(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height) {
+  tjhandle h = tjInitDecompress();
+  if (!h) throw std::runtime_error("TurboJPEG: cannot create a decoder");
+  int subsamp = 0, colorspace = 0;
+  if (tjDecompressHeader3(h, jpeg.data(), static_cast<unsigned long>(jpeg.size()), &width, &height, &subsamp, &colorspace) != 0) {
+    const std::string why = tjGetErrorStr2(h);
+    tjDestroy(h);
+    throw std::runtime_error("TurboJPEG: " + why);
+  }
+  std::vector<std::uint8_t> px(std::size_t(width) * std::size_t(height) * std::size_t(channels));
+  const int format = channels == 1 ? TJPF_GRAY : TJPF_RGB;
+  if (tjDecompress2(h, jpeg.data(), static_cast<unsigned long>(jpeg.size()), px.data(), width, width * channels, height, format,
+                    TJFLAG_ACCURATEDCT | TJFLAG_STOPONWARNING) != 0) {
+    const std::string why = tjGetErrorStr2(h);
+    tjDestroy(h);
+    throw std::runtime_error("TurboJPEG: " + why);
+  }
+  tjDestroy(h);
+  return px;
+}
+
+}  // namespace texmesh

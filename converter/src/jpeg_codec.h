@@ -1,0 +1,45 @@
+// JPEG through TurboJPEG, and the split of a baseline JPEG into the tables every tile of one quality
+// shares (APP0, DQT, DHT: a "tables-only" stream, SOI ... EOI) and the tile's own abbreviated stream
+// (SOI, SOF, SOS, entropy-coded data, EOI). Splicing the tables (without their EOI) in front of a tile
+// (without its SOI) gives back a standard JPEG any decoder reads.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace texmesh {
+
+struct JpegImage {
+  const std::uint8_t* pixels = nullptr;  // top-left texel of the rectangle to encode
+  int width = 0, height = 0;
+  int pitch = 0;     // bytes per row of the source
+  int channels = 3;  // 1 (grey) or 3 (RGB)
+};
+
+class JpegEncoder {
+ public:
+  JpegEncoder();
+  ~JpegEncoder();
+  JpegEncoder(const JpegEncoder&) = delete;
+  JpegEncoder& operator=(const JpegEncoder&) = delete;
+  // Baseline JPEG, 4:2:0 for colour (grey stays grey), standard Huffman tables.
+  std::vector<std::uint8_t> encode(const JpegImage& image, int quality);
+
+ private:
+  void* handle_;
+};
+
+struct JpegParts {
+  std::vector<std::uint8_t> tables;  // SOI, APP0, DQT, DHT, EOI
+  std::vector<std::uint8_t> tile;    // SOI, SOF, SOS, data, EOI
+};
+
+// Throws std::runtime_error when `jpeg` is not a baseline stream with its tables before the scan.
+JpegParts split_jpeg_tables(std::span<const std::uint8_t> jpeg);
+std::vector<std::uint8_t> splice_jpeg_tables(std::span<const std::uint8_t> tables, std::span<const std::uint8_t> tile);
+
+// Decodes to 8-bit pixels (`channels` 1 or 3). Throws std::runtime_error on a corrupt stream.
+std::vector<std::uint8_t> decode_jpeg(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height);
+
+}  // namespace texmesh

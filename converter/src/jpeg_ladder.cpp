@@ -1,0 +1,159 @@
+#include "jpeg_ladder.h"
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "jpeg_codec.h"
+#include "parallel.h"
+#include "texmesh/user_error.h"
+
+namespace texmesh {
+namespace fs = std::filesystem;
+namespace {
+
+void write_file(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  if (!out) throw UserError(path.string() + ": cannot write tile");
+}
+
+// A tile-sized block in the tile's mean colour: what an unused tile is stored as.
+std::vector<std::uint8_t> flat_tile(const Pixels& px, const TileGrid& g, int x, int y) {
+  const int c = px.channels, w = g.w(x), h = g.h(y);
+  double sum[3] = {0, 0, 0};
+  for (int yy = 0; yy < h; ++yy)
+    for (int xx = 0; xx < w; ++xx)
+      for (int k = 0; k < c; ++k)
+        sum[k] += px.data[(std::size_t(g.y0(y) + yy) * std::size_t(px.width) + std::size_t(g.x0(x) + xx)) * std::size_t(c) + std::size_t(k)];
+  std::vector<std::uint8_t> block(std::size_t(w) * std::size_t(h) * std::size_t(c));
+  for (std::size_t i = 0; i < block.size(); ++i) block[i] = static_cast<std::uint8_t>(sum[i % std::size_t(c)] / (double(w) * h) + 0.5);
+  return block;
+}
+
+}  // namespace
+
+std::string quality_folder(int q) {
+  char b[8];
+  std::snprintf(b, sizeof b, "q%03d", q);
+  return b;
+}
+std::string tile_file(int q, int x, int y) { return quality_folder(q) + "/" + std::to_string(x) + "_" + std::to_string(y) + ".jpg"; }
+std::string tables_file(int q) { return quality_folder(q) + "/tables.jpg"; }
+std::string pack_file(int q) { return quality_folder(q) + ".pack"; }
+
+std::vector<std::uint32_t> encode_ladder(const LadderJob& job, Progress& progress) {
+  const Pixels& px = *job.pixels;
+  const TileGrid& g = job.grid;
+  const std::size_t tiles = std::size_t(g.count()), qualities = job.qualities.size();
+  std::vector<std::uint32_t> sizes(qualities * tiles, 0);
+  std::vector<std::vector<std::uint8_t>> flat(tiles);
+  for (int y = 0; y < g.rows; ++y)
+    for (int x = 0; x < g.columns; ++x)
+      if (!job.used[std::size_t(y * g.columns + x)]) flat[std::size_t(y * g.columns + x)] = flat_tile(px, g, x, y);
+  for (int q : job.qualities) fs::create_directories(job.folder / quality_folder(q));
+
+  // Work items are (quality, row): a row of tiles is enough work to amortise, and rows of one quality
+  // append to that quality's pack in order under its lock.
+  struct PackState {
+    std::mutex lock;
+    std::vector<std::vector<std::uint8_t>> rows;  // finished rows waiting for their turn
+    std::vector<bool> ready;
+    int next_row = 0;
+    std::ofstream out;
+    std::vector<std::uint8_t> tables;
+  };
+  std::vector<PackState> packs(qualities);
+  for (std::size_t qi = 0; qi < qualities; ++qi) {
+    packs[qi].rows.resize(std::size_t(g.rows));
+    packs[qi].ready.assign(std::size_t(g.rows), false);
+    if (job.packs) packs[qi].out.open(job.folder / pack_file(job.qualities[qi]), std::ios::binary);
+  }
+  const std::size_t items = qualities * std::size_t(g.rows);
+  std::atomic<std::size_t> next_item{0}, tiles_done{0};
+  std::atomic<bool> stop{false};
+  std::mutex error_lock;
+  std::string error;
+
+  auto worker = [&]() {
+    try {
+      JpegEncoder encoder;
+      for (std::size_t item = next_item++; item < items && !stop; item = next_item++) {
+        // Higher qualities take longest: hand them out first so the last items are short.
+        const std::size_t qi = qualities - 1 - item / std::size_t(g.rows);
+        const int y = int(item % std::size_t(g.rows)), q = job.qualities[qi];
+        std::vector<std::uint8_t> row_bytes;
+        for (int x = 0; x < g.columns; ++x) {
+          const std::size_t t = std::size_t(y * g.columns + x);
+          JpegImage image;
+          image.width = g.w(x);
+          image.height = g.h(y);
+          image.channels = px.channels;
+          if (job.used[t]) {
+            image.pixels = px.data.data() + (std::size_t(g.y0(y)) * std::size_t(px.width) + std::size_t(g.x0(x))) * std::size_t(px.channels);
+            image.pitch = px.width * px.channels;
+          } else {
+            image.pixels = flat[t].data();
+            image.pitch = image.width * px.channels;
+          }
+          const JpegParts parts = split_jpeg_tables(encoder.encode(image, q));
+          {
+            std::lock_guard<std::mutex> guard(packs[qi].lock);
+            if (packs[qi].tables.empty()) {
+              packs[qi].tables = parts.tables;
+              write_file(job.folder / tables_file(q), parts.tables);
+            } else if (packs[qi].tables != parts.tables) {
+              throw std::runtime_error("tiles of quality " + std::to_string(q) + " do not share their JPEG tables");
+            }
+          }
+          if (job.separateFiles) write_file(job.folder / tile_file(q, x, y), parts.tile);
+          sizes[qi * tiles + t] = static_cast<std::uint32_t>(parts.tile.size());
+          row_bytes.insert(row_bytes.end(), parts.tile.begin(), parts.tile.end());
+          ++tiles_done;
+        }
+        if (job.packs) {
+          PackState& p = packs[qi];
+          std::lock_guard<std::mutex> guard(p.lock);
+          p.rows[std::size_t(y)] = std::move(row_bytes);
+          p.ready[std::size_t(y)] = true;
+          while (p.next_row < g.rows && p.ready[std::size_t(p.next_row)]) {
+            auto& r = p.rows[std::size_t(p.next_row)];
+            p.out.write(reinterpret_cast<const char*>(r.data()), std::streamsize(r.size()));
+            r.clear();
+            r.shrink_to_fit();
+            ++p.next_row;
+          }
+        }
+      }
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> guard(error_lock);
+      if (error.empty()) error = e.what();
+      stop = true;
+    }
+  };
+
+  progress.begin("encoding tiles", qualities * tiles);
+  std::vector<std::thread> pool;
+  for (int i = 0; i < hardware_threads(job.threads); ++i) pool.emplace_back(worker);
+  try {
+    while (tiles_done < qualities * tiles && !stop) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      progress.advance(tiles_done);
+    }
+  } catch (...) {  // cancelled: let the workers finish their tile and stop
+    stop = true;
+    for (auto& t : pool) t.join();
+    throw;
+  }
+  for (auto& t : pool) t.join();
+  if (!error.empty()) throw UserError("encoding tiles: " + error);
+  for (auto& p : packs)
+    if (job.packs && !p.out) throw UserError("cannot write a tile pack");
+  progress.end();
+  return sizes;
+}
+
+}  // namespace texmesh

@@ -1,0 +1,182 @@
+#include "texture_tiles.h"
+
+#include <algorithm>
+#include <fstream>
+
+#include "feature_stats.h"
+#include "jpeg_codec.h"
+#include "jpeg_ladder.h"
+#include "tile_previews.h"
+#include "texmesh/image_io.h"
+#include "texmesh/user_error.h"
+
+namespace texmesh {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr std::uint8_t kOpaqueAlpha = 250;  // bakers write 254 for "opaque" as often as 255
+
+// Grey stays grey, everything else becomes RGB; alpha is dropped here (its check comes first).
+Pixels opaque_pixels(const Pixels& in) {
+  Pixels out;
+  out.width = in.width;
+  out.height = in.height;
+  out.channels = in.channels <= 2 ? 1 : 3;
+  out.data.resize(std::size_t(in.width) * std::size_t(in.height) * std::size_t(out.channels));
+  const std::size_t n = std::size_t(in.width) * std::size_t(in.height);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < out.channels; ++k) out.data[i * std::size_t(out.channels) + std::size_t(k)] = in.data[i * std::size_t(in.channels) + std::size_t(k)];
+  return out;
+}
+
+// JPEG has no alpha. Dropping it changes nothing a glTF viewer shows when every material using the
+// texture is opaque (alphaMode OPAQUE ignores alpha), or when every texel the UVs reach is opaque anyway;
+// a blended material whose UVs reach transparent texels needs the user's word (--drop-alpha).
+void check_alpha(const Pixels& px, const TextureImage& image, const std::vector<float>& texcoords, const std::vector<std::uint32_t>& triangles,
+                 bool blended, bool drop_alpha, Progress& progress) {
+  if (px.channels != 2 && px.channels != 4) return;
+  const std::vector<std::uint8_t> reached = texels_reached(px.width, px.height, texcoords, triangles);
+  std::size_t transparent = 0, reached_count = 0;
+  for (std::size_t i = 0; i < reached.size(); ++i) {
+    if (!reached[i]) continue;
+    ++reached_count;
+    transparent += px.data[i * std::size_t(px.channels) + std::size_t(px.channels - 1)] < kOpaqueAlpha;
+  }
+  const std::string name = image.path.string();
+  if (transparent == 0) {
+    progress.notice(name + ": alpha channel dropped (JPEG has none); every one of the " + std::to_string(reached_count) + " texels the UVs reach is opaque");
+  } else if (!blended) {
+    progress.notice(name + ": alpha channel dropped (JPEG has none); the materials using it are opaque, so viewers ignore it (" +
+                    std::to_string(transparent) + " of " + std::to_string(reached_count) + " reached texels are transparent)");
+  } else if (!drop_alpha) {
+    throw InputError(name, 0,
+                     std::to_string(transparent) + " of the texels the UVs reach are transparent, a blended material uses them, and JPEG has no alpha "
+                     "(pass --drop-alpha to drop it anyway)");
+  } else {
+    progress.notice(name + ": alpha channel dropped although " + std::to_string(transparent) + " reached texels are transparent (--drop-alpha)");
+  }
+}
+
+void write_bytes(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  if (!out) throw UserError(path.string() + ": cannot write");
+}
+
+}  // namespace
+
+std::vector<int> quality_ladder(const TileOptions& o) {
+  std::vector<int> ladder = o.ladder;
+  if (ladder.empty())
+    for (int q = 10; q <= 100; q += 5) ladder.push_back(q);
+  for (std::size_t i = 0; i < ladder.size(); ++i) {
+    if (ladder[i] < 1 || ladder[i] > 100) throw UserError("--ladder: quality " + std::to_string(ladder[i]) + " is outside 1..100");
+    if (i && ladder[i] <= ladder[i - 1]) throw UserError("--ladder: qualities must be strictly ascending");
+  }
+  if (ladder.size() > 100) throw UserError("--ladder: at most 100 qualities");
+  if (o.qualityLow > o.qualityHigh) throw UserError("--quality-range: the low bound is above the high one");
+  for (int q : {o.qualityLow, o.qualityHigh})
+    if (std::find(ladder.begin(), ladder.end(), q) == ladder.end())
+      throw UserError("--quality-range: bound " + std::to_string(q) + " is not on the ladder");
+  if (o.quality < o.qualityLow || o.quality > o.qualityHigh) throw UserError("--quality " + std::to_string(o.quality) + " is outside --quality-range");
+  return ladder;
+}
+
+TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const std::vector<std::size_t>& primitives, bool blended,
+                           const TileOptions& o, const fs::path& bundle, const std::string& stem, const std::string& tiles_folder,
+                           Progress& progress) {
+  const std::vector<int> ladder = quality_ladder(o);
+  progress.begin("decoding " + image.path.filename().string(), 0);
+  const Pixels source = load_pixels(image);
+  progress.end();
+
+  // The finest level's triangles of this texture tell which tiles and texels are in use.
+  const LodLevelInfo& finest = lods.levels.back();
+  std::vector<std::uint32_t> triangles;
+  for (std::size_t p : primitives) triangles.insert(triangles.end(), finest.indices[p].begin(), finest.indices[p].end());
+  check_alpha(source, image, lods.mesh.texcoords, triangles, blended, o.dropAlpha, progress);
+  const Pixels px = opaque_pixels(source);
+
+  TextureTiling out;
+  TiledTexture& rec = out.record;
+  const TileGrid grid = plan_tile_grid(px.width, px.height, o.grid);
+  rec.width = std::uint32_t(px.width);
+  rec.height = std::uint32_t(px.height);
+  rec.tileWidth = std::uint32_t(grid.tileWidth);
+  rec.tileHeight = std::uint32_t(grid.tileHeight);
+  rec.columns = std::uint32_t(grid.columns);
+  rec.rows = std::uint32_t(grid.rows);
+  rec.qualities = ladder;
+  rec.tileUri = tiles_folder + "/q{q}/{x}_{y}.jpg";
+  rec.jpegTablesUri = tiles_folder + "/q{q}/tables.jpg";
+  if (o.packs) rec.packUri = tiles_folder + "/q{q}.pack";
+  out.tables.used = tiles_reached(grid, lods.mesh.texcoords, triangles);
+
+  LadderJob job;
+  job.pixels = &px;
+  job.grid = grid;
+  job.qualities = ladder;
+  job.used = out.tables.used;
+  job.folder = bundle / tiles_folder;
+  job.separateFiles = o.separateFiles;
+  job.packs = o.packs;
+  job.threads = o.threads;
+  out.tables.sizes = encode_ladder(job, progress);
+
+  // Per level: which vertices of this texture it has, their statistics, and the Gamma table.
+  const QualityRule base{o.quality, o.qualityLow, o.qualityHigh, o.deltaQ < 0 ? double(o.qualityHigh - o.qualityLow) : o.deltaQ};
+  const std::size_t levels = lods.levels.size();
+  const Pixels preview_base = o.previews ? resize_to_fit(px, 1024) : Pixels{};
+  for (std::size_t k = 0; k < levels; ++k) {
+    const LodLevelInfo& level = lods.levels[k];
+    std::vector<std::uint8_t> mine(level.vertexCount, 0);
+    for (std::size_t p : primitives)
+      for (std::uint32_t v : level.indices[p]) mine[v] = 1;
+    std::vector<std::uint32_t> vertices;
+    for (std::uint32_t v = 0; v < level.vertexCount; ++v)
+      if (mine[v]) vertices.push_back(v);
+    const FeatureStats stats = feature_statistics(grid, lods.mesh.texcoords, vertices, out.tables.used);
+    QualityRule rule = base;
+    // Q_i rises toward finer scales: the finest level gets --quality, each coarser one a step less.
+    const double q = std::max<double>(o.qualityLow, o.quality - double(o.qualityStep) * double(levels - 1 - k));
+    rule.defaultQuality = ladder[quality_index(0.5, 0.5, {int(q), o.qualityLow, o.qualityHigh, 0}, ladder)];
+    const GammaLookup gamma = gamma_table(stats, rule, ladder, out.tables.sizes, out.tables.used, o.gammaFirst, o.gammaStep, o.gammaCount);
+
+    TileScale scale;
+    scale.defaultQuality = rule.defaultQuality;
+    scale.qualityRange = {o.qualityLow, o.qualityHigh};
+    scale.deltaQ = rule.deltaQ;
+    scale.meanEta = stats.meanEta;
+    scale.featurePoints = stats.points;
+    scale.gamma.first = o.gammaFirst;
+    scale.gamma.step = o.gammaStep;
+    scale.gamma.count = o.gammaCount;
+    rec.scales.push_back(scale);
+    out.tables.scales.push_back({stats.counts, gamma.totalSizes, gamma.qualities});
+
+    if (o.previews) {
+      std::vector<double> quality_value(std::size_t(grid.count()));
+      for (std::size_t t = 0; t < quality_value.size(); ++t)
+        quality_value[t] = double(ladder[quality_index(stats.eta[t], stats.meanEta, rule, ladder)] - o.qualityLow) /
+                           std::max(1, o.qualityHigh - o.qualityLow);
+      const std::string level_tag = "_L" + std::to_string(k);
+      write_tile_preview(bundle / "previews" / (stem + "_density" + level_tag + ".png"), preview_base, grid, stats.eta, out.tables.used);
+      write_tile_preview(bundle / "previews" / (stem + "_quality" + level_tag + ".png"), preview_base, grid, quality_value, out.tables.used);
+    }
+  }
+
+  // The core's texture: the whole image, reduced, as one ordinary JPEG.
+  progress.begin("fallback texture", 0);
+  const Pixels reduced = resize_to_fit(px, o.fallbackSize);
+  JpegEncoder encoder;
+  const std::vector<std::uint8_t> jpeg =
+      encoder.encode({reduced.data.data(), reduced.width, reduced.height, reduced.width * reduced.channels, reduced.channels}, o.fallbackQuality);
+  out.fallbackFile = stem + ".jpg";
+  out.fallbackWidth = reduced.width;
+  out.fallbackHeight = reduced.height;
+  write_bytes(bundle / out.fallbackFile, jpeg);
+  progress.end();
+  return out;
+}
+
+}  // namespace texmesh

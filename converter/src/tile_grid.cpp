@@ -1,0 +1,142 @@
+#include "tile_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "texmesh/user_error.h"
+
+namespace texmesh {
+namespace {
+
+int round_up16(int v) { return (v + 15) / 16 * 16; }
+
+float wrap(float t) {
+  const float f = t - std::floor(t);
+  return f >= 1.0f ? 0.0f : f;
+}
+
+// A triangle's UV corners, translated by whole tiles of the texture so the first corner lies in
+// [0, 1): a triangle that crosses a wrap boundary is then tested as the texture repeating.
+struct UvTriangle {
+  double u[3], v[3];
+};
+
+UvTriangle uv_triangle(std::span<const float> tc, const std::uint32_t* tri) {
+  UvTriangle t;
+  const double du = std::floor(tc[2 * std::size_t(tri[0])]), dv = std::floor(tc[2 * std::size_t(tri[0]) + 1]);
+  for (int k = 0; k < 3; ++k) {
+    t.u[k] = tc[2 * std::size_t(tri[k])] - du;
+    t.v[k] = tc[2 * std::size_t(tri[k]) + 1] - dv;
+  }
+  return t;
+}
+
+// Separating-axis test of a triangle against the box [x0, x1] x [y0, y1].
+bool overlaps(const UvTriangle& t, double x0, double y0, double x1, double y1) {
+  const double minu = std::min({t.u[0], t.u[1], t.u[2]}), maxu = std::max({t.u[0], t.u[1], t.u[2]});
+  const double minv = std::min({t.v[0], t.v[1], t.v[2]}), maxv = std::max({t.v[0], t.v[1], t.v[2]});
+  if (maxu < x0 || minu > x1 || maxv < y0 || minv > y1) return false;
+  for (int e = 0; e < 3; ++e) {
+    const int a = e, b = (e + 1) % 3, c = (e + 2) % 3;
+    const double nx = t.v[b] - t.v[a], ny = t.u[a] - t.u[b];  // edge normal
+    const double side = nx * (t.u[c] - t.u[a]) + ny * (t.v[c] - t.v[a]);
+    double best = -INFINITY;
+    for (double x : {x0, x1})
+      for (double y : {y0, y1}) best = std::max(best, (side >= 0 ? 1 : -1) * (nx * (x - t.u[a]) + ny * (y - t.v[a])));
+    if (best < 0) return false;  // the whole box is outside this edge
+  }
+  return true;
+}
+
+}  // namespace
+
+int TileGrid::tile_of(float u, float v) const {
+  const int x = std::min(columns - 1, static_cast<int>(wrap(u) * float(width)) / tileWidth);
+  const int y = std::min(rows - 1, static_cast<int>(wrap(v) * float(height)) / tileHeight);
+  return y * columns + x;
+}
+
+TileGrid plan_tile_grid(int width, int height, const TileGridRequest& r) {
+  TileGrid g;
+  g.width = width;
+  g.height = height;
+  if (r.tileSize > 0) {
+    if (r.tileSize % 16) throw UserError("--tile-size " + std::to_string(r.tileSize) + ": tile sides must be multiples of 16");
+    g.tileWidth = g.tileHeight = r.tileSize;
+  } else if (r.columns > 0 && r.rows > 0) {
+    if (r.columns > 16 || r.rows > 16) throw UserError("--tiles " + std::to_string(r.columns) + "x" + std::to_string(r.rows) + ": at most 16x16 tiles");
+    g.tileWidth = round_up16((width + r.columns - 1) / r.columns);
+    g.tileHeight = round_up16((height + r.rows - 1) / r.rows);
+  } else {
+    const int side = std::max(128, round_up16((std::max(width, height) + 15) / 16));
+    g.tileWidth = g.tileHeight = side;
+  }
+  // A texture smaller than a tile is one tile, its nominal size the texture's rounded up to 16.
+  g.tileWidth = std::min(g.tileWidth, round_up16(width));
+  g.tileHeight = std::min(g.tileHeight, round_up16(height));
+  g.columns = (width + g.tileWidth - 1) / g.tileWidth;
+  g.rows = (height + g.tileHeight - 1) / g.tileHeight;
+  if (g.columns > 16 || g.rows > 16)
+    throw UserError("tile size " + std::to_string(g.tileWidth) + " cuts the " + std::to_string(width) + "x" + std::to_string(height) +
+                    " texture into " + std::to_string(g.columns) + "x" + std::to_string(g.rows) + " tiles; at most 16x16 are allowed");
+  return g;
+}
+
+std::vector<std::uint8_t> tiles_reached(const TileGrid& g, std::span<const float> tc, std::span<const std::uint32_t> tris) {
+  std::vector<std::uint8_t> used(std::size_t(g.count()), 0);
+  for (std::size_t i = 0; i + 2 < tris.size(); i += 3) {
+    const UvTriangle t = uv_triangle(tc, &tris[i]);
+    const double minu = std::min({t.u[0], t.u[1], t.u[2]}), maxu = std::max({t.u[0], t.u[1], t.u[2]});
+    const double minv = std::min({t.v[0], t.v[1], t.v[2]}), maxv = std::max({t.v[0], t.v[1], t.v[2]});
+    // Tiles in texel units, the triangle possibly spanning the texture's repetition.
+    const int x_lo = static_cast<int>(std::floor(minu * g.width / g.tileWidth)), x_hi = static_cast<int>(std::floor(maxu * g.width / g.tileWidth));
+    const int y_lo = static_cast<int>(std::floor(minv * g.height / g.tileHeight)), y_hi = static_cast<int>(std::floor(maxv * g.height / g.tileHeight));
+    for (int y = y_lo; y <= std::min(y_hi, y_lo + 2 * g.rows); ++y)
+      for (int x = x_lo; x <= std::min(x_hi, x_lo + 2 * g.columns); ++x) {
+        const int wx = ((x % g.columns) + g.columns) % g.columns, wy = ((y % g.rows) + g.rows) % g.rows;
+        if (used[std::size_t(wy * g.columns + wx)]) continue;
+        // the tile's box in UV units of this repetition
+        const double bx0 = double(x / g.columns * g.width + g.x0(wx)) / g.width, bx1 = bx0 + double(g.w(wx)) / g.width;
+        const double by0 = double(y / g.rows * g.height + g.y0(wy)) / g.height, by1 = by0 + double(g.h(wy)) / g.height;
+        if (overlaps(t, bx0, by0, bx1, by1)) used[std::size_t(wy * g.columns + wx)] = 1;
+      }
+  }
+  return used;
+}
+
+std::vector<std::uint8_t> texels_reached(int width, int height, std::span<const float> tc, std::span<const std::uint32_t> tris) {
+  std::vector<std::uint8_t> reached(std::size_t(width) * std::size_t(height), 0);
+  auto mark = [&](long x, long y) {
+    x = ((x % width) + width) % width;
+    y = ((y % height) + height) % height;
+    reached[std::size_t(y) * std::size_t(width) + std::size_t(x)] = 1;
+  };
+  for (std::size_t i = 0; i + 2 < tris.size(); i += 3) {
+    const UvTriangle t = uv_triangle(tc, &tris[i]);
+    double px[3], py[3];
+    for (int k = 0; k < 3; ++k) {
+      px[k] = t.u[k] * width;
+      py[k] = t.v[k] * height;
+      mark(static_cast<long>(std::floor(px[k])), static_cast<long>(std::floor(py[k])));
+    }
+    const double area = (px[1] - px[0]) * (py[2] - py[0]) - (py[1] - py[0]) * (px[2] - px[0]);
+    if (area == 0) continue;
+    const long y0 = static_cast<long>(std::floor(std::min({py[0], py[1], py[2]}))), y1 = static_cast<long>(std::ceil(std::max({py[0], py[1], py[2]})));
+    const long x0 = static_cast<long>(std::floor(std::min({px[0], px[1], px[2]}))), x1 = static_cast<long>(std::ceil(std::max({px[0], px[1], px[2]})));
+    if ((x1 - x0) * (y1 - y0) > 4l * width * height) continue;  // a triangle spanning many repetitions: corners only
+    for (long y = y0; y <= y1; ++y)
+      for (long x = x0; x <= x1; ++x) {
+        const double cx = x + 0.5, cy = y + 0.5;
+        double w[3];
+        for (int k = 0; k < 3; ++k) {
+          const int a = (k + 1) % 3, b = (k + 2) % 3;
+          w[k] = ((px[b] - px[a]) * (cy - py[a]) - (py[b] - py[a]) * (cx - px[a])) / area;
+        }
+        if (w[0] >= 0 && w[1] >= 0 && w[2] >= 0) mark(x, y);
+      }
+  }
+  return reached;
+}
+
+}  // namespace texmesh

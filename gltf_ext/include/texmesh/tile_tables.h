@@ -1,0 +1,40 @@
+// The binary tables of a tiled texture (spec/README.md, "Binary tables"): little-endian, tiles in
+// row-major order (index = y * columns + x, y = 0 the top row of the image).
+//   sizes         uint32[qualities][tiles]  bytes of each tile at each ladder quality, as transferred
+//   usedTiles     uint8[tiles]              1 when some triangle's texture coordinates reach the tile
+//   featureCounts uint32[tiles]             per scale: f_i(x, y)
+//   totalSizes    uint64[count]             per scale: D_i(Gamma) over the used tiles
+//   qualities     uint8[count][tiles]       per scale: ladder index of each tile's quality at each Gamma
+#pragma once
+
+#include <tiny_gltf.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "texmesh/extension.h"
+
+namespace texmesh {
+
+struct ScaleTables {
+  std::vector<std::uint32_t> featureCounts;  // [tiles]
+  std::vector<std::uint64_t> totalSizes;     // [gamma]
+  std::vector<std::uint8_t> qualities;       // [gamma][tiles]
+};
+
+struct TileTables {
+  std::vector<std::uint32_t> sizes;  // [quality][tiles]
+  std::vector<std::uint8_t> used;    // [tiles]
+  std::vector<ScaleTables> scales;   // one per level
+
+  std::uint32_t size(std::size_t quality_index, std::size_t tile, std::size_t tiles) const { return sizes[quality_index * tiles + tile]; }
+};
+
+// Little-endian bytes of each table, for writing into a buffer view.
+std::vector<std::uint8_t> table_bytes(const std::vector<std::uint32_t>& values);
+std::vector<std::uint8_t> table_bytes(const std::vector<std::uint64_t>& values);
+
+// Reads and size-checks every table of `texture` (throws UserError "<json pointer>: reason").
+TileTables read_tile_tables(const tinygltf::Model& model, const TiledTexture& texture, std::size_t texture_index);
+
+}  // namespace texmesh

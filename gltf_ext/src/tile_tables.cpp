@@ -1,0 +1,62 @@
+#include "texmesh/tile_tables.h"
+
+#include <string>
+
+#include "texmesh/accessor_data.h"
+#include "texmesh/user_error.h"
+
+namespace texmesh {
+namespace {
+
+template <typename T>
+std::vector<T> read_table(const tinygltf::Model& model, int view, std::size_t count, const std::string& pointer) {
+  std::span<const std::uint8_t> bytes;
+  try {
+    bytes = buffer_view_bytes(model, view);
+  } catch (const UserError& e) {
+    throw UserError(pointer + ": " + e.what());
+  }
+  if (bytes.size() != count * sizeof(T))
+    throw UserError(pointer + ": buffer view " + std::to_string(view) + " holds " + std::to_string(bytes.size()) + " bytes, the table needs " +
+                    std::to_string(count * sizeof(T)));
+  std::vector<T> out(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    T v = 0;
+    for (std::size_t b = 0; b < sizeof(T); ++b) v |= T(bytes[i * sizeof(T) + b]) << (8 * b);
+    out[i] = v;
+  }
+  return out;
+}
+
+template <typename T>
+std::vector<std::uint8_t> little_endian(const std::vector<T>& values) {
+  std::vector<std::uint8_t> out(values.size() * sizeof(T));
+  for (std::size_t i = 0; i < values.size(); ++i)
+    for (std::size_t b = 0; b < sizeof(T); ++b) out[i * sizeof(T) + b] = static_cast<std::uint8_t>(values[i] >> (8 * b));
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> table_bytes(const std::vector<std::uint32_t>& values) { return little_endian(values); }
+std::vector<std::uint8_t> table_bytes(const std::vector<std::uint64_t>& values) { return little_endian(values); }
+
+TileTables read_tile_tables(const tinygltf::Model& model, const TiledTexture& t, std::size_t index) {
+  const std::string at = std::string("/extensions/") + kExtensionName + "/textures/" + std::to_string(index);
+  const std::size_t tiles = t.tileCount();
+  TileTables out;
+  out.sizes = read_table<std::uint32_t>(model, t.sizes, t.qualities.size() * tiles, at + "/sizes");
+  out.used = read_table<std::uint8_t>(model, t.usedTiles, tiles, at + "/usedTiles");
+  for (std::size_t s = 0; s < t.scales.size(); ++s) {
+    const TileScale& scale = t.scales[s];
+    const std::string sp = at + "/scales/" + std::to_string(s);
+    ScaleTables st;
+    st.featureCounts = read_table<std::uint32_t>(model, scale.featureCounts, tiles, sp + "/featureCounts");
+    st.totalSizes = read_table<std::uint64_t>(model, scale.gamma.totalSizes, scale.gamma.count, sp + "/gamma/totalSizes");
+    st.qualities = read_table<std::uint8_t>(model, scale.gamma.qualities, std::size_t(scale.gamma.count) * tiles, sp + "/gamma/qualities");
+    out.scales.push_back(std::move(st));
+  }
+  return out;
+}
+
+}  // namespace texmesh
