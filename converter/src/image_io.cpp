@@ -4,12 +4,51 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
 
 #include "texmesh/user_error.h"
 
 namespace texmesh {
 namespace {
+
+// libpng reports a broken file on stderr by itself, before OpenImageIO returns its error; that would
+// break the promise of one error line. Its words are captured instead and become part of our message.
+class CapturedStderr {
+ public:
+  CapturedStderr() : file_(std::tmpfile()) {
+    std::fflush(stderr);
+    saved_ = dup(2);
+    if (file_ && saved_ >= 0) dup2(fileno(file_), 2);
+  }
+  ~CapturedStderr() { restore(); }
+  std::string text() {
+    restore();
+    std::string out;
+    if (!file_) return out;
+    std::rewind(file_);
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, file_)) out += buf;
+    std::fclose(file_);
+    file_ = nullptr;
+    while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+    const auto nl = out.rfind('\n');
+    return nl == std::string::npos ? out : out.substr(nl + 1);  // the last message says most
+  }
+
+ private:
+  void restore() {
+    if (saved_ < 0) return;
+    std::fflush(stderr);
+    dup2(saved_, 2);
+    close(saved_);
+    saved_ = -1;
+  }
+  std::FILE* file_;
+  int saved_ = -1;
+};
 
 std::string oiio_error(const std::string& fallback) {
   std::string e = OIIO::geterror();
@@ -26,8 +65,13 @@ TextureImage probe_image(const std::filesystem::path& path, const std::string& r
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError(referrer, line, "texture '" + path.string() + "' not found");
+  CapturedStderr library_messages;
   auto in = OIIO::ImageInput::open(path.string());
-  if (!in) throw InputError(path.string(), 0, "cannot read image: " + oiio_error("unknown format"));
+  if (!in) {
+    const std::string said = library_messages.text();
+    throw InputError(path.string(), 0, "cannot read image: " + oiio_error(said.empty() ? "unknown format" : said));
+  }
+  library_messages.text();
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
     throw InputError(path.string(), 0, "image has no pixels");
@@ -51,6 +95,7 @@ TextureImage probe_image(const std::filesystem::path& path, const std::string& r
 }
 
 Pixels load_pixels(const TextureImage& image) {
+  CapturedStderr library_messages;
   auto in = OIIO::ImageInput::open(image.path.string());
   if (!in) throw InputError(image.path.string(), 0, "cannot read image: " + oiio_error("unknown format"));
   const OIIO::ImageSpec& spec = in->spec();
@@ -61,8 +106,11 @@ Pixels load_pixels(const TextureImage& image) {
   px.height = spec.height;
   px.channels = spec.nchannels;
   px.data.resize(std::size_t(px.width) * std::size_t(px.height) * std::size_t(px.channels));
-  if (!in->read_image(0, 0, 0, px.channels, OIIO::TypeDesc::UINT8, px.data.data()))
-    throw InputError(image.path.string(), 0, "corrupt or truncated image: " + oiio_error(in->geterror()));
+  if (!in->read_image(0, 0, 0, px.channels, OIIO::TypeDesc::UINT8, px.data.data())) {
+    const std::string said = library_messages.text();
+    const std::string oiio = in->geterror();
+    throw InputError(image.path.string(), 0, "corrupt or truncated image: " + (said.empty() ? oiio_error(oiio) : said));
+  }
   in->close();
   return px;
 }

@@ -1,0 +1,164 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "feature_stats.h"
+#include "jpeg_codec.h"
+#include "texmesh/tile_tables.h"
+#include "texmesh/user_error.h"
+#include "texture_tiles.h"
+#include "tile_grid.h"
+
+namespace texmesh {
+namespace {
+
+TEST(TileGrid, DefaultsFollowThePapersFinding) {
+  struct Case {
+    int w, h, tile, columns, rows;
+  };
+  for (const Case& c : {Case{2048, 2048, 128, 16, 16}, Case{4096, 4096, 256, 16, 16}, Case{1024, 1024, 128, 8, 8}, Case{8192, 4096, 512, 16, 8},
+                        Case{5926, 2963, 384, 16, 8}, Case{249, 250, 128, 2, 2}, Case{1, 1, 16, 1, 1}, Case{17, 4099, 272, 1, 16}}) {
+    const TileGrid g = plan_tile_grid(c.w, c.h, {});
+    EXPECT_EQ(std::max(g.tileWidth, g.tileHeight), c.tile) << c.w << "x" << c.h;  // a narrow texture gets narrower tiles
+    EXPECT_EQ(g.tileWidth % 16, 0);
+    EXPECT_EQ(g.columns, c.columns) << c.w << "x" << c.h;
+    EXPECT_EQ(g.rows, c.rows) << c.w << "x" << c.h;
+    EXPECT_LE(g.count(), 256);
+    // the tiles cover the texture exactly: the last column and row are narrower, never empty
+    int covered_w = 0, covered_h = 0;
+    for (int x = 0; x < g.columns; ++x) {
+      covered_w += g.w(x);
+      EXPECT_GT(g.w(x), 0);
+    }
+    for (int y = 0; y < g.rows; ++y) {
+      covered_h += g.h(y);
+      EXPECT_GT(g.h(y), 0);
+    }
+    EXPECT_EQ(covered_w, c.w);
+    EXPECT_EQ(covered_h, c.h);
+  }
+}
+
+TEST(TileGrid, RequestsAreCheckedAndHonoured) {
+  TileGridRequest r;
+  r.columns = 4;
+  r.rows = 2;
+  const TileGrid g = plan_tile_grid(2048, 1024, r);
+  EXPECT_EQ(g.columns, 4);
+  EXPECT_EQ(g.rows, 2);
+  EXPECT_EQ(g.tileWidth, 512);
+  r = {};
+  r.tileSize = 100;
+  EXPECT_THROW(plan_tile_grid(2048, 2048, r), UserError);  // not a multiple of 16
+  r.tileSize = 64;
+  EXPECT_THROW(plan_tile_grid(2048, 2048, r), UserError);  // 32x32 tiles
+  r = {};
+  r.columns = 17;
+  r.rows = 1;
+  EXPECT_THROW(plan_tile_grid(2048, 2048, r), UserError);
+}
+
+TEST(TileGrid, TilesAndTexelsTheUvsReach) {
+  const TileGrid g = plan_tile_grid(512, 512, {});  // 4 x 4 tiles of 128
+  // One small triangle inside tile (1, 2), one crossing the u = 1 seam into tiles (3, 0) and (0, 0).
+  const std::vector<float> uv = {0.30f, 0.55f, 0.40f, 0.55f, 0.30f, 0.70f, 0.95f, 0.10f, 1.05f, 0.10f, 0.95f, 0.20f};
+  const std::vector<std::uint32_t> tris = {0, 1, 2, 3, 4, 5};
+  const auto used = tiles_reached(g, uv, tris);
+  std::vector<int> on;
+  for (int t = 0; t < g.count(); ++t)
+    if (used[std::size_t(t)]) on.push_back(t);
+  EXPECT_EQ(on, (std::vector<int>{0, 3, 2 * 4 + 1}));
+  EXPECT_EQ(g.tile_of(0.35f, 0.6f), 2 * 4 + 1);
+  EXPECT_EQ(g.tile_of(1.25f, -0.75f), 1 * 4 + 1);  // wrapped into [0, 1)
+
+  const auto texels = texels_reached(512, 512, uv, tris);
+  const std::size_t inside = std::size_t(0.35 * 512) + std::size_t(0.6 * 512) * 512, outside = 10 + 400 * 512;
+  EXPECT_EQ(texels[inside], 1);
+  EXPECT_EQ(texels[outside], 0);
+}
+
+TEST(FeatureStats, EtaFollowsEquation4OverUsedTiles) {
+  const TileGrid g = plan_tile_grid(256, 256, {});  // 2 x 2 of 128
+  // 3 vertices in tile 0, 1 in tile 1, none in tile 2; tile 3 unused.
+  const std::vector<float> uv = {0.1f, 0.1f, 0.2f, 0.2f, 0.3f, 0.3f, 0.7f, 0.2f};
+  const std::vector<std::uint32_t> vertices = {0, 1, 2, 3};
+  const FeatureStats s = feature_statistics(g, uv, vertices, {1, 1, 1, 0});
+  EXPECT_EQ(s.counts, (std::vector<std::uint32_t>{3, 1, 0, 0}));
+  EXPECT_EQ(s.fMin, 0u);
+  EXPECT_EQ(s.fMax, 3u);
+  EXPECT_DOUBLE_EQ(s.eta[0], 1.0);
+  EXPECT_DOUBLE_EQ(s.eta[1], 1.0 / 3);
+  EXPECT_DOUBLE_EQ(s.eta[2], 0.0);
+  EXPECT_DOUBLE_EQ(s.meanEta, (1.0 + 1.0 / 3) / 3);
+}
+
+TEST(FeatureStats, QualityFollowsEquation5ClampedAndSnapped) {
+  const std::vector<int> ladder = {10, 20, 30, 40, 50, 60, 70, 80, 90, 100};
+  const QualityRule rule{80, 40, 90, 60};
+  EXPECT_EQ(ladder[quality_index(0.5, 0.5, rule, ladder)], 80);   // eta = Gamma: Q_i
+  EXPECT_EQ(ladder[quality_index(0.6, 0.5, rule, ladder)], 90);   // 86 -> nearest 90
+  EXPECT_EQ(ladder[quality_index(1.0, 0.0, rule, ladder)], 90);   // 140 clamped to the upper bound
+  EXPECT_EQ(ladder[quality_index(0.0, 1.0, rule, ladder)], 40);   // 20 clamped to the lower bound
+  EXPECT_EQ(ladder[quality_index(0.25, 0.5, rule, ladder)], 60);  // 65: a tie goes to the lower entry
+}
+
+TEST(FeatureStats, TotalSizeNeverGrowsWithGamma) {
+  const std::vector<int> ladder = {10, 40, 70, 100};
+  const std::size_t tiles = 3;
+  std::vector<std::uint32_t> sizes;  // grows with quality, tile by tile
+  for (std::uint32_t q = 0; q < ladder.size(); ++q)
+    for (std::uint32_t t = 0; t < tiles; ++t) sizes.push_back(100 * (q + 1) + t);
+  FeatureStats s;
+  s.counts = {5, 2, 0};
+  s.eta = {1.0, 0.4, 0.0};
+  const GammaLookup g = gamma_table(s, {70, 10, 100, 60}, ladder, sizes, {1, 1, 1}, -1, 0.02, 151);
+  for (std::size_t k = 1; k < g.totalSizes.size(); ++k) EXPECT_LE(g.totalSizes[k], g.totalSizes[k - 1]);
+  EXPECT_EQ(g.totalSizes.front(), 400u + 401 + 402);  // Gamma -1: every tile at the top
+  EXPECT_EQ(g.totalSizes.back(), 100u + 101 + 102);   // Gamma 2: every tile at the bottom
+}
+
+TEST(JpegTables, SplicedTileDecodesLikeTheFullStream) {
+  std::vector<std::uint8_t> px(48 * 32 * 3);
+  for (std::size_t i = 0; i < px.size(); ++i) px[i] = static_cast<std::uint8_t>((i * 37) % 251);
+  JpegEncoder encoder;
+  const auto full = encoder.encode({px.data(), 48, 32, 48 * 3, 3}, 75);
+  const JpegParts parts = split_jpeg_tables(full);
+  EXPECT_LT(parts.tile.size() + 500, full.size()) << "the tables are most of a small tile";
+  int w1 = 0, h1 = 0, w2 = 0, h2 = 0;
+  const auto a = decode_jpeg(full, 3, w1, h1);
+  const auto b = decode_jpeg(splice_jpeg_tables(parts.tables, parts.tile), 3, w2, h2);
+  EXPECT_EQ(w2, 48);
+  EXPECT_EQ(h2, 32);
+  EXPECT_EQ(a, b);
+  // Tables depend on the quality only: another image of the same quality shares them.
+  std::vector<std::uint8_t> other(16 * 16 * 3, 90);
+  EXPECT_EQ(split_jpeg_tables(encoder.encode({other.data(), 16, 16, 48, 3}, 75)).tables, parts.tables);
+  EXPECT_THROW(split_jpeg_tables(std::vector<std::uint8_t>{1, 2, 3, 4}), std::runtime_error);
+}
+
+TEST(TileTables, LittleEndianRoundTrip) {
+  const std::vector<std::uint32_t> a = {1, 0x01020304u, 0xFFFFFFFFu};
+  const auto bytes = table_bytes(a);
+  ASSERT_EQ(bytes.size(), 12u);
+  EXPECT_EQ(bytes[4], 0x04);
+  EXPECT_EQ(bytes[7], 0x01);
+  const std::vector<std::uint64_t> b = {0x0102030405060708ull};
+  EXPECT_EQ(table_bytes(b)[0], 0x08);
+}
+
+TEST(QualityLadder, DefaultsAndChecks) {
+  TileOptions o;
+  const auto ladder = quality_ladder(o);
+  EXPECT_EQ(ladder.size(), 19u);
+  EXPECT_EQ(ladder.front(), 10);
+  EXPECT_EQ(ladder.back(), 100);
+  o.ladder = {10, 30, 20};
+  EXPECT_THROW(quality_ladder(o), UserError);
+  o.ladder = {10, 50, 100};
+  o.qualityLow = 40;
+  EXPECT_THROW(quality_ladder(o), UserError);  // bound not on the ladder
+}
+
+}  // namespace
+}  // namespace texmesh
