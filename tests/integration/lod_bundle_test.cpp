@@ -270,6 +270,7 @@ TEST_F(CompressedLevels, DracoCoreIsTheFallbackLevelWithinItsQuantisation) {
       best = std::min(best, d);
     }
     ASSERT_LE(best, step) << "decoded point " << p.value();
+    if (p.value() >= fallback.vertexCount()) continue;  // a point Draco added
     float d0 = 0;
     for (int k = 0; k < 3; ++k) d0 = std::max(d0, std::fabs(q[k] - fallback.positions[3 * std::size_t(p.value()) + std::size_t(k)]));
     same_order += d0 <= step;
