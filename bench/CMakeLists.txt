@@ -11,7 +11,13 @@ texmesh_target_defaults(bench_lod)
 texmesh_tinygltf_first(bench_lod)
 target_link_libraries(bench_lod PRIVATE texmesh::converter)
 
+add_executable(bench_tiles tiles_bench.cpp)
+texmesh_target_defaults(bench_tiles)
+texmesh_tinygltf_first(bench_tiles)
+target_link_libraries(bench_tiles PRIVATE texmesh::converter)
+target_include_directories(bench_tiles PRIVATE ${PROJECT_SOURCE_DIR}/converter/src)
+
 add_custom_target(bench
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_all.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/../shared/data
-  DEPENDS bench_ingest bench_lod make_test_scan texmesh-gltf
+  DEPENDS bench_ingest bench_lod bench_tiles make_test_scan texmesh-gltf
   USES_TERMINAL)

@@ -11,22 +11,26 @@ JpegEncoder::JpegEncoder() : handle_(tjInitCompress()) {
   if (!handle_) throw std::runtime_error("TurboJPEG: cannot create an encoder");
 }
 
-JpegEncoder::~JpegEncoder() { tjDestroy(static_cast<tjhandle>(handle_)); }
+JpegEncoder::~JpegEncoder() {
+  tjFree(buffer_);
+  tjDestroy(static_cast<tjhandle>(handle_));
+}
 
 std::vector<std::uint8_t> JpegEncoder::encode(const JpegImage& image, int quality) {
-  unsigned char* out = nullptr;
-  unsigned long size = 0;
   const int format = image.channels == 1 ? TJPF_GRAY : TJPF_RGB;
   const int subsampling = image.channels == 1 ? TJSAMP_GRAY : TJSAMP_420;
-  if (tjCompress2(static_cast<tjhandle>(handle_), image.pixels, image.width, image.pitch, image.height, format, &out, &size, subsampling,
-                  quality, TJFLAG_ACCURATEDCT) != 0) {
-    const std::string why = tjGetErrorStr2(static_cast<tjhandle>(handle_));
-    tjFree(out);
-    throw std::runtime_error("TurboJPEG: " + why);
+  const unsigned long bound = tjBufSize(image.width, image.height, subsampling);
+  if (bound > capacity_) {
+    tjFree(buffer_);
+    buffer_ = tjAlloc(static_cast<int>(bound));
+    if (!buffer_) throw std::runtime_error("TurboJPEG: out of memory");
+    capacity_ = bound;
   }
-  std::vector<std::uint8_t> jpeg(out, out + size);
-  tjFree(out);
-  return jpeg;
+  unsigned long size = capacity_;
+  if (tjCompress2(static_cast<tjhandle>(handle_), image.pixels, image.width, image.pitch, image.height, format, &buffer_, &size, subsampling,
+                  quality, TJFLAG_ACCURATEDCT | TJFLAG_NOREALLOC) != 0)
+    throw std::runtime_error(std::string("TurboJPEG: ") + tjGetErrorStr2(static_cast<tjhandle>(handle_)));
+  return {buffer_, buffer_ + size};
 }
 
 JpegParts split_jpeg_tables(std::span<const std::uint8_t> j) {

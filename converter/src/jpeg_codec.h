@@ -28,6 +28,8 @@ class JpegEncoder {
 
  private:
   void* handle_;
+  unsigned char* buffer_ = nullptr;  // reused across calls: one allocation per encoder, not per tile
+  unsigned long capacity_ = 0;
 };
 
 struct JpegParts {

@@ -1,5 +1,8 @@
 #include "jpeg_ladder.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -15,10 +18,17 @@ namespace texmesh {
 namespace fs = std::filesystem;
 namespace {
 
+// Thousands of small files: plain POSIX calls, without a stream object per file.
 void write_file(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-  if (!out) throw UserError(path.string() + ": cannot write tile");
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  bool ok = fd >= 0;
+  for (std::size_t done = 0; ok && done < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n <= 0) ok = false;
+    else done += std::size_t(n);
+  }
+  if (fd >= 0 && ::close(fd) != 0) ok = false;
+  if (!ok) throw UserError(path.string() + ": cannot write tile");
 }
 
 // A tile-sized block in the tile's mean colour: what an unused tile is stored as.
@@ -56,8 +66,8 @@ std::vector<std::uint32_t> encode_ladder(const LadderJob& job, Progress& progres
       if (!job.used[std::size_t(y * g.columns + x)]) flat[std::size_t(y * g.columns + x)] = flat_tile(px, g, x, y);
   for (int q : job.qualities) fs::create_directories(job.folder / quality_folder(q));
 
-  // Work items are (quality, row): a row of tiles is enough work to amortise, and rows of one quality
-  // append to that quality's pack in order under its lock.
+  // A work item is one row of tiles at every quality: a tile's texels stay in cache while all its
+  // qualities are encoded. Rows finish out of order; each quality's pack takes them in row order.
   struct PackState {
     std::mutex lock;
     std::vector<std::vector<std::uint8_t>> rows;  // finished rows waiting for their turn
@@ -72,8 +82,8 @@ std::vector<std::uint32_t> encode_ladder(const LadderJob& job, Progress& progres
     packs[qi].ready.assign(std::size_t(g.rows), false);
     if (job.packs) packs[qi].out.open(job.folder / pack_file(job.qualities[qi]), std::ios::binary);
   }
-  const std::size_t items = qualities * std::size_t(g.rows);
-  std::atomic<std::size_t> next_item{0}, tiles_done{0};
+  std::atomic<int> next_row{0};
+  std::atomic<std::size_t> tiles_done{0};
   std::atomic<bool> stop{false};
   std::mutex error_lock;
   std::string error;
@@ -81,12 +91,10 @@ std::vector<std::uint32_t> encode_ladder(const LadderJob& job, Progress& progres
   auto worker = [&]() {
     try {
       JpegEncoder encoder;
-      for (std::size_t item = next_item++; item < items && !stop; item = next_item++) {
-        // Higher qualities take longest: hand them out first so the last items are short.
-        const std::size_t qi = qualities - 1 - item / std::size_t(g.rows);
-        const int y = int(item % std::size_t(g.rows)), q = job.qualities[qi];
-        std::vector<std::uint8_t> row_bytes;
-        for (int x = 0; x < g.columns; ++x) {
+      std::vector<std::vector<std::uint8_t>> row_bytes(qualities);
+      for (int y = next_row++; y < g.rows && !stop; y = next_row++) {
+        for (auto& r : row_bytes) r.clear();
+        for (int x = 0; x < g.columns && !stop; ++x) {
           const std::size_t t = std::size_t(y * g.columns + x);
           JpegImage image;
           image.width = g.w(x);
@@ -99,25 +107,30 @@ std::vector<std::uint32_t> encode_ladder(const LadderJob& job, Progress& progres
             image.pixels = flat[t].data();
             image.pitch = image.width * px.channels;
           }
-          const JpegParts parts = split_jpeg_tables(encoder.encode(image, q));
-          {
-            std::lock_guard<std::mutex> guard(packs[qi].lock);
-            if (packs[qi].tables.empty()) {
-              packs[qi].tables = parts.tables;
-              write_file(job.folder / tables_file(q), parts.tables);
-            } else if (packs[qi].tables != parts.tables) {
-              throw std::runtime_error("tiles of quality " + std::to_string(q) + " do not share their JPEG tables");
+          for (std::size_t qi = 0; qi < qualities; ++qi) {
+            const int q = job.qualities[qi];
+            const JpegParts parts = split_jpeg_tables(encoder.encode(image, q));
+            {
+              std::lock_guard<std::mutex> guard(packs[qi].lock);
+              if (packs[qi].tables.empty()) {
+                packs[qi].tables = parts.tables;
+                write_file(job.folder / tables_file(q), parts.tables);
+              } else if (packs[qi].tables != parts.tables) {
+                throw std::runtime_error("tiles of quality " + std::to_string(q) + " do not share their JPEG tables");
+              }
             }
+            if (job.separateFiles) write_file(job.folder / tile_file(q, x, y), parts.tile);
+            sizes[qi * tiles + t] = static_cast<std::uint32_t>(parts.tile.size());
+            if (job.packs) row_bytes[qi].insert(row_bytes[qi].end(), parts.tile.begin(), parts.tile.end());
+            ++tiles_done;
           }
-          if (job.separateFiles) write_file(job.folder / tile_file(q, x, y), parts.tile);
-          sizes[qi * tiles + t] = static_cast<std::uint32_t>(parts.tile.size());
-          row_bytes.insert(row_bytes.end(), parts.tile.begin(), parts.tile.end());
-          ++tiles_done;
         }
-        if (job.packs) {
+        if (!job.packs) continue;
+        for (std::size_t qi = 0; qi < qualities; ++qi) {
           PackState& p = packs[qi];
           std::lock_guard<std::mutex> guard(p.lock);
-          p.rows[std::size_t(y)] = std::move(row_bytes);
+          p.rows[std::size_t(y)] = std::move(row_bytes[qi]);
+          row_bytes[qi] = {};
           p.ready[std::size_t(y)] = true;
           while (p.next_row < g.rows && p.ready[std::size_t(p.next_row)]) {
             auto& r = p.rows[std::size_t(p.next_row)];

@@ -1,5 +1,6 @@
 #include "texmesh/inspect.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -9,6 +10,7 @@
 #include "texmesh/extension.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/image_header.h"
+#include "texmesh/tile_tables.h"
 
 namespace texmesh {
 namespace fs = std::filesystem;
@@ -116,6 +118,30 @@ BundleSummary summarize_bundle(const fs::path& path) {
       for (const auto& p : l.primitives) row.bytes += view_bytes(p.indices);
       s.levels.push_back(row);
     }
+    for (std::size_t i = 0; i < ext.textures.size(); ++i) {
+      const TiledTexture& t = ext.textures[i];
+      const TileTables tables = read_tile_tables(m, t, i);
+      BundleSummary::TiledTextureRow row;
+      row.texture = t.texture;
+      row.width = t.width, row.height = t.height, row.tileWidth = t.tileWidth, row.tileHeight = t.tileHeight;
+      row.columns = t.columns, row.rows = t.rows, row.qualities = t.qualities;
+      const std::size_t tiles = t.tileCount();
+      for (std::size_t k = 0; k < tiles; ++k) row.usedTiles += tables.used[k];
+      for (std::size_t q = 0; q < t.qualities.size(); ++q) {
+        std::uint64_t bytes = 0;
+        for (std::size_t k = 0; k < tiles; ++k)
+          if (tables.used[k]) bytes += tables.size(q, k, tiles);
+        row.bytesPerQuality.push_back(bytes);
+      }
+      for (std::size_t sc = 0; sc < t.scales.size(); ++sc) {
+        const TileScale& x = t.scales[sc];
+        BundleSummary::TiledTextureRow::Scale out{x.defaultQuality, x.qualityRange[0], x.qualityRange[1], x.deltaQ, x.meanEta, x.featurePoints, 0};
+        const double g = std::round((x.meanEta - x.gamma.first) / x.gamma.step);
+        if (g >= 0 && g < x.gamma.count) out.bytesAtMeanEta = tables.scales[sc].totalSizes[std::size_t(g)];
+        row.scales.push_back(out);
+      }
+      s.tiledTextures.push_back(row);
+    }
   }
   return s;
 }
@@ -148,7 +174,17 @@ nlohmann::json to_json(const BundleSummary& s) {
       levels.push_back({{"scale", l.scale}, {"sigma", l.sigma}, {"vertices", l.vertices}, {"verticesRemoved", l.removed},
                         {"triangles", l.triangles}, {"featurePoints", l.featurePoints}, {"errorMax", l.errorMax},
                         {"errorRms", l.errorRms}, {"bytes", l.bytes}});
-    j["streaming"] = {{"fallbackLevel", s.fallbackLevel}, {"levels", levels}};
+    json textures = json::array();
+    for (const auto& t : s.tiledTextures) {
+      json scales = json::array();
+      for (const auto& x : t.scales)
+        scales.push_back({{"defaultQuality", x.defaultQuality}, {"qualityRange", {x.low, x.high}}, {"deltaQ", x.deltaQ}, {"meanEta", x.meanEta},
+                          {"featurePoints", x.featurePoints}, {"bytesAtMeanEta", x.bytesAtMeanEta}});
+      textures.push_back({{"texture", t.texture}, {"width", t.width}, {"height", t.height}, {"tileWidth", t.tileWidth}, {"tileHeight", t.tileHeight},
+                          {"columns", t.columns}, {"rows", t.rows}, {"usedTiles", t.usedTiles}, {"qualities", t.qualities},
+                          {"bytesPerQuality", t.bytesPerQuality}, {"scales", scales}});
+    }
+    j["streaming"] = {{"fallbackLevel", s.fallbackLevel}, {"levels", levels}, {"textures", textures}};
   }
   return j;
 }
@@ -193,6 +229,22 @@ std::string to_text(const BundleSummary& s) {
       const auto& l = s.levels[i];
       std::snprintf(line, sizeof line, "  %5zu %5d %12.6g %9u %9u %9u %8u %12.6g %12.6g %10llu\n", i, l.scale, l.sigma, l.vertices, l.removed,
                     l.triangles, l.featurePoints, l.errorMax, l.errorRms, static_cast<unsigned long long>(l.bytes));
+      o << line;
+    }
+  }
+  for (const auto& t : s.tiledTextures) {
+    char line[256];
+    std::snprintf(line, sizeof line, "tiles of texture %d: %ux%u texels in %ux%u tiles of %ux%u (%u used), %zu qualities %d..%d\n", t.texture, t.width,
+                  t.height, t.columns, t.rows, t.tileWidth, t.tileHeight, t.usedTiles, t.qualities.size(), t.qualities.front(), t.qualities.back());
+    o << line << "  bytes of the used tiles per quality:";
+    for (std::size_t q = 0; q < t.qualities.size(); ++q) o << " q" << t.qualities[q] << "=" << human_bytes(t.bytesPerQuality[q]);
+    o << "\n";
+    std::snprintf(line, sizeof line, "  %5s %8s %10s %7s %9s %9s %14s\n", "level", "quality", "range", "deltaQ", "features", "mean eta", "bytes at mean");
+    o << line;
+    for (std::size_t k = 0; k < t.scales.size(); ++k) {
+      const auto& x = t.scales[k];
+      std::snprintf(line, sizeof line, "  %5zu %8d %6d..%-3d %7.1f %9u %9.3f %14s\n", k, x.defaultQuality, x.low, x.high, x.deltaQ, x.featurePoints,
+                    x.meanEta, human_bytes(x.bytesAtMeanEta).c_str());
       o << line;
     }
   }

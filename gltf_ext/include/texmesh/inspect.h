@@ -54,6 +54,21 @@ struct BundleSummary {
   bool hasExtension = false;
   int fallbackLevel = 0;
   std::vector<LevelRow> levels;
+
+  struct TiledTextureRow {
+    int texture = -1;
+    std::uint32_t width = 0, height = 0, tileWidth = 0, tileHeight = 0, columns = 0, rows = 0, usedTiles = 0;
+    std::vector<int> qualities;
+    std::vector<std::uint64_t> bytesPerQuality;  // all used tiles at that quality
+    struct Scale {
+      int defaultQuality = 0, low = 0, high = 0;
+      double deltaQ = 0, meanEta = 0;
+      std::uint32_t featurePoints = 0;
+      std::uint64_t bytesAtMeanEta = 0;  // D_i at Gamma = mean eta, the paper's default
+    };
+    std::vector<Scale> scales;
+  };
+  std::vector<TiledTextureRow> tiledTextures;
 };
 
 // Throws UserError when the file cannot be read as glTF.

@@ -1,0 +1,158 @@
+// Texture tile benchmarks.
+//   bench_tiles fragments IMAGE...  The paper's fragmentation experiment (section V-A, Fig. 5.3 to 5.6):
+//       for square images of 256^2 to 4096^2 (a centre crop of each input, resized), n = 2^2 to 16^2
+//       fragments and qualities 10 to 100, the bytes of all fragments over the bytes of one JPEG of the
+//       whole image at the same quality, as standard JPEG files and with shared tables.
+//   bench_tiles ladder IMAGE SIDE...  The quality ladder (19 qualities x 256 tiles) of the image resized
+//       to SIDE^2, with all cores, against one TurboJPEG encode of the whole image at quality 75 in the
+//       same run: megapixels per second per core, and the ladder's peak RSS.
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include "../converter/src/jpeg_codec.h"
+#include "../converter/src/jpeg_ladder.h"
+#include "../converter/src/parallel.h"
+#include "../converter/src/tile_grid.h"
+#include "harness.h"
+#include "texmesh/image_io.h"
+
+namespace {
+
+using namespace texmesh;
+using Clock = std::chrono::steady_clock;
+
+Pixels rgb(const Pixels& in) {
+  if (in.channels == 3) return in;
+  Pixels out{in.width, in.height, 3, std::vector<std::uint8_t>(std::size_t(in.width) * std::size_t(in.height) * 3)};
+  for (std::size_t i = 0; i < std::size_t(in.width) * std::size_t(in.height); ++i)
+    for (int k = 0; k < 3; ++k) out.data[i * 3 + std::size_t(k)] = in.data[i * std::size_t(in.channels) + std::size_t(std::min(k, in.channels - 1))];
+  return out;
+}
+
+// The centre square of the image, resized to side x side (up or down).
+Pixels square(const Pixels& in, int side) {
+  const int s = std::min(in.width, in.height);
+  Pixels crop{s, s, in.channels, std::vector<std::uint8_t>(std::size_t(s) * std::size_t(s) * std::size_t(in.channels))};
+  const int x0 = (in.width - s) / 2, y0 = (in.height - s) / 2;
+  for (int y = 0; y < s; ++y)
+    std::copy_n(&in.data[(std::size_t(y0 + y) * std::size_t(in.width) + std::size_t(x0)) * std::size_t(in.channels)], std::size_t(s) * std::size_t(in.channels),
+                &crop.data[std::size_t(y) * std::size_t(s) * std::size_t(in.channels)]);
+  if (s == side) return crop;
+  if (s > side) return resize_to_fit(crop, side);
+  // Upscale by repeating texels (a bench input, not a picture)
+  Pixels up{side, side, crop.channels, std::vector<std::uint8_t>(std::size_t(side) * std::size_t(side) * std::size_t(crop.channels))};
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x)
+      for (int k = 0; k < crop.channels; ++k)
+        up.data[(std::size_t(y) * std::size_t(side) + std::size_t(x)) * std::size_t(crop.channels) + std::size_t(k)] =
+            crop.data[(std::size_t(y * s / side) * std::size_t(s) + std::size_t(x * s / side)) * std::size_t(crop.channels) + std::size_t(k)];
+  return up;
+}
+
+Pixels load(const std::string& file) {
+  TextureImage image = probe_image(file, file, 0);
+  return rgb(load_pixels(image));
+}
+
+int fragments(const std::vector<std::string>& files) {
+  JpegEncoder encoder;
+  std::printf("| image | size | quality | one JPEG bytes | n=4 files | n=16 files | n=64 files | n=256 files | n=4 shared | n=16 shared | n=64 shared | n=256 shared |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const std::string& file : files) {
+    const Pixels source = load(file);
+    for (int side : {256, 512, 1024, 2048, 4096}) {
+      const Pixels px = square(source, side);
+      for (int q = 10; q <= 100; q += 10) {
+        const std::size_t whole = encoder.encode({px.data.data(), side, side, side * 3, 3}, q).size();
+        double files_ratio[4], shared_ratio[4];
+        int col = 0;
+        for (int n : {2, 4, 8, 16}) {
+          const int t = side / n;
+          std::size_t plain = 0, shared = 0, tables = 0;
+          for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+              const auto jpeg = encoder.encode({&px.data[(std::size_t(y * t) * std::size_t(side) + std::size_t(x * t)) * 3], t, t, side * 3, 3}, q);
+              const JpegParts parts = split_jpeg_tables(jpeg);
+              plain += jpeg.size();
+              shared += parts.tile.size();
+              tables = parts.tables.size();
+            }
+          files_ratio[col] = double(plain) / double(whole);
+          shared_ratio[col] = double(shared + tables) / double(whole);  // the tables are sent once
+          ++col;
+        }
+        std::printf("| %s | %d | %d | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n", std::filesystem::path(file).filename().c_str(), side, q,
+                    whole, files_ratio[0], files_ratio[1], files_ratio[2], files_ratio[3], shared_ratio[0], shared_ratio[1], shared_ratio[2], shared_ratio[3]);
+      }
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
+
+int ladder(const std::string& file, const std::vector<int>& sides) {
+  const Pixels source = load(file);
+  const int threads = hardware_threads(0);
+  std::printf("| size | one JPEG q75, MP/s (1 core) | ladder: 19 qualities x tiles, s | ladder MP/s per core (%d cores) | ratio | ladder peak RSS MB |\n", threads);
+  std::printf("|---|---|---|---|---|---|\n");
+  for (int side : sides) {
+    const Pixels px = square(source, side);
+    const double mp = double(side) * side / 1e6;
+    JpegEncoder encoder;
+    // The reference is short: the median of 7 runs, interleaved with nothing else.
+    std::vector<double> singles;
+    for (int r = 0; r < 7; ++r) {
+      const auto t0 = Clock::now();
+      encoder.encode({px.data.data(), side, side, side * 3, 3}, 75);
+      singles.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+    std::sort(singles.begin(), singles.end());
+    const double single = singles[singles.size() / 2];
+    const auto dir = std::filesystem::temp_directory_path() / ("texmesh-bench-ladder-" + std::to_string(getpid()));
+    LadderJob job;
+    job.pixels = &px;
+    job.grid = plan_tile_grid(side, side, {});
+    for (int q = 10; q <= 100; q += 5) job.qualities.push_back(q);
+    job.used.assign(std::size_t(job.grid.count()), 1);
+    job.folder = dir;
+    job.separateFiles = std::getenv("TEXMESH_BENCH_PACKS_ONLY") == nullptr;
+    SilentProgress quiet;
+    std::vector<double> ladders;
+    for (int r = 0; r < 3; ++r) {
+      const auto t1 = Clock::now();
+      encode_ladder(job, quiet);
+      ladders.push_back(std::chrono::duration<double>(Clock::now() - t1).count());
+      std::filesystem::remove_all(dir);
+    }
+    std::sort(ladders.begin(), ladders.end());
+    const double ladder_s = ladders[1];
+    const double rss = bench::child_peak_rss_mb([&] {
+      SilentProgress q;
+      encode_ladder(job, q);
+      std::filesystem::remove_all(dir);
+    });
+    const double per_core = 19 * mp / ladder_s / threads, reference = mp / single;
+    std::printf("| %d^2 | %.1f | %.2f | %.1f | %.2fx | %.0f |\n", side, reference, ladder_s, per_core, per_core / reference, rss);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string mode = argc > 1 ? argv[1] : "";
+  if (mode == "fragments" && argc > 2) return fragments({argv + 2, argv + argc});
+  if (mode == "ladder" && argc > 3) {
+    std::vector<int> sides;
+    for (int i = 3; i < argc; ++i) sides.push_back(std::stoi(argv[i]));
+    return ladder(argv[2], sides);
+  }
+  std::fprintf(stderr, "usage: bench_tiles fragments IMAGE... | bench_tiles ladder IMAGE SIDE...\n");
+  return 2;
+}
