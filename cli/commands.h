@@ -20,5 +20,6 @@ struct GlobalOptions {
 Command add_convert_command(CLI::App& app, const GlobalOptions& global);
 Command add_inspect_command(CLI::App& app, const GlobalOptions& global);
 Command add_extract_command(CLI::App& app, const GlobalOptions& global);
+Command add_simulate_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace texmesh::cli

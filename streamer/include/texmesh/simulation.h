@@ -1,0 +1,50 @@
+// Replays a texture transfer over a bandwidth trace: a scheduler asks for tiles, the trace says when
+// each would arrive (a request waits `latency` seconds, then its bytes cross the piecewise-constant
+// link), fully deterministic. The paper's protocol and the realistic one are built on it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "texmesh/bandwidth_trace.h"
+#include "texmesh/tile_plan.h"
+#include "texmesh/tile_scheduler.h"
+
+namespace texmesh {
+
+struct TileEvent {
+  std::size_t order = 0;  // position in the transmission
+  int texture = 0;
+  std::uint32_t tile = 0;
+  int quality = 0;        // JPEG quality
+  std::uint64_t bytes = 0;
+  double start = 0, est = 0, act = 0;  // seconds; est and act per the paper's notation
+  double deltaT = 0;                  // est - act (eq. 10)
+  bool upgrade = false;
+  bool cancelled = false;
+  std::string fault;                  // empty, or what went wrong (HTTP sessions)
+};
+
+struct TransferOutcome {
+  double T0 = 0;
+  double finish = 0;          // when the last tile arrived or was cancelled
+  double Pi = 0;              // surplus (+) or deficit (-): T0 - finish
+  double Lambda = 0;          // mean Delta T over all tiles but the last (Theorem 1)
+  double overrun = 0;         // max(0, finish - T0) / T0
+  double unused = 0;          // (T0 - finish) / T0 when finishing early with a tile below its upper bound, else 0
+  std::uint64_t bytes = 0;    // delivered (cancelled transfers excluded)
+  std::uint64_t wasted = 0;   // bytes of cancelled or superseded transfers
+  double meanQuality = 0;     // of the tiles delivered, their final quality
+  int minQuality = 0;
+  std::size_t delivered = 0, dropped = 0, upgrades = 0, cancelled = 0;
+  std::vector<TileEvent> events;
+};
+
+// Summarises a finished transfer from its events and final tile qualities (shared by every transport).
+TransferOutcome summarize_transfer(const TilePlan& plan, std::vector<TileEvent> events, const std::vector<int>& final_quality, double T0);
+
+// `offset`: where in the trace the texture phase begins (seconds); `latency`: per-request wait.
+TransferOutcome simulate_transfer(const TilePlan& plan, SchedulePolicy policy, const BandwidthTrace& trace, double offset, double latency);
+
+}  // namespace texmesh
