@@ -14,7 +14,7 @@
 #include <string>
 #include <thread>
 
-#include "../converter/src/jpeg_codec.h"
+#include "texmesh/jpeg_codec.h"
 #include "../converter/src/jpeg_ladder.h"
 #include "../converter/src/parallel.h"
 #include "../converter/src/tile_grid.h"

@@ -5,7 +5,6 @@ add_library(texmesh_converter
   src/decimation.cpp
   src/draco_core.cpp
   src/feature_stats.cpp
-  src/jpeg_codec.cpp
   src/jpeg_ladder.cpp
   src/level_writer.cpp
   src/lod.cpp

@@ -10,7 +10,7 @@
 #include <mutex>
 #include <thread>
 
-#include "jpeg_codec.h"
+#include "texmesh/jpeg_codec.h"
 #include "parallel.h"
 #include "texmesh/user_error.h"
 

@@ -4,7 +4,7 @@
 #include <fstream>
 
 #include "feature_stats.h"
-#include "jpeg_codec.h"
+#include "texmesh/jpeg_codec.h"
 #include "jpeg_ladder.h"
 #include "tile_previews.h"
 #include "texmesh/image_io.h"

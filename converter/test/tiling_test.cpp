@@ -4,7 +4,7 @@
 #include <numeric>
 
 #include "feature_stats.h"
-#include "jpeg_codec.h"
+#include "texmesh/jpeg_codec.h"
 #include "texmesh/tile_tables.h"
 #include "texmesh/user_error.h"
 #include "texture_tiles.h"

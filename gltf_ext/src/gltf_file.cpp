@@ -71,6 +71,38 @@ std::vector<std::uint8_t> glb_with_json(const std::vector<std::uint8_t>& glb, co
 
 }  // namespace
 
+tinygltf::Model load_gltf_bytes(std::vector<std::uint8_t> bytes, const std::string& base_dir, const tinygltf::FsCallbacks* fs,
+                                const std::string& name) {
+  if (bytes.size() > 0xFFFFFFF0u) throw UserError(name + ": too large for a glTF file (" + std::to_string(bytes.size()) + " bytes)");
+  const bool glb = bytes.size() >= 20 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  std::vector<DracoIndices> hidden;
+  std::string text;
+  if (glb) {
+    std::uint32_t json_length = 0;
+    std::memcpy(&json_length, bytes.data() + 12, 4);
+    if (20 + std::uint64_t(json_length) <= bytes.size()) {
+      const std::string json(reinterpret_cast<const char*>(bytes.data()) + 20, json_length);
+      const std::string shown = hide_draco_indices(json, hidden, name);
+      if (!hidden.empty()) bytes = glb_with_json(bytes, shown);
+    }
+  } else {
+    text.assign(bytes.begin(), bytes.end());
+    text = hide_draco_indices(text, hidden, name);
+  }
+  tinygltf::TinyGLTF loader;
+  if (fs) loader.SetFsCallbacks(*fs);
+  loader.SetImageLoader(skip_image_decoding, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  const bool ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), base_dir)
+                      : loader.LoadASCIIFromString(&model, &err, &warn, text.data(), static_cast<unsigned>(text.size()), base_dir);
+  if (!ok) throw UserError(name + ": cannot read glTF: " + first_line(err.empty() ? warn : err));
+  for (const DracoIndices& h : hidden)
+    if (h.mesh < model.meshes.size() && h.primitive < model.meshes[h.mesh].primitives.size())
+      model.meshes[h.mesh].primitives[h.primitive].indices = h.accessor;
+  return model;
+}
+
 tinygltf::Model load_gltf(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw UserError(path.string() + ": file not found");
@@ -79,36 +111,7 @@ tinygltf::Model load_gltf(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
   if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size))) throw UserError(path.string() + ": read failed");
-  const bool glb = size >= 20 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-
-  std::vector<DracoIndices> hidden;
-  if (glb) {
-    std::uint32_t json_length = 0;
-    std::memcpy(&json_length, bytes.data() + 12, 4);
-    if (20 + std::uint64_t(json_length) <= size) {
-      const std::string json(reinterpret_cast<const char*>(bytes.data()) + 20, json_length);
-      const std::string shown = hide_draco_indices(json, hidden, path.string());
-      if (!hidden.empty()) bytes = glb_with_json(bytes, shown);
-    }
-  }
-  std::string text;
-  if (!glb) {
-    text.assign(bytes.begin(), bytes.end());
-    text = hide_draco_indices(text, hidden, path.string());
-  }
-
-  tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(skip_image_decoding, nullptr);
-  tinygltf::Model model;
-  std::string err, warn;
-  const std::string base = std::filesystem::absolute(path).parent_path().string();
-  const bool ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), base)
-                      : loader.LoadASCIIFromString(&model, &err, &warn, text.data(), static_cast<unsigned>(text.size()), base);
-  if (!ok) throw UserError(path.string() + ": cannot read glTF: " + first_line(err.empty() ? warn : err));
-  for (const DracoIndices& h : hidden)
-    if (h.mesh < model.meshes.size() && h.primitive < model.meshes[h.mesh].primitives.size())
-      model.meshes[h.mesh].primitives[h.primitive].indices = h.accessor;
-  return model;
+  return load_gltf_bytes(std::move(bytes), std::filesystem::absolute(path).parent_path().string(), nullptr, path.string());
 }
 
 namespace {

@@ -4,12 +4,20 @@
 
 #include <tiny_gltf.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace texmesh {
 
 // Loads a .gltf (with its external buffers) or .glb, chosen by content. Throws UserError.
 tinygltf::Model load_gltf(const std::filesystem::path& path);
+
+// The same from bytes already in memory: external resources resolve against `base_dir` through `fs`
+// (tinygltf's file system callbacks; nullptr = the real file system).
+tinygltf::Model load_gltf_bytes(std::vector<std::uint8_t> bytes, const std::string& base_dir, const tinygltf::FsCallbacks* fs,
+                                const std::string& name);
 
 // Writes `model`; buffers with a uri are written beside it, images are referenced, not written.
 void save_gltf(const tinygltf::Model& model, const std::filesystem::path& path, bool glb);

@@ -1,4 +1,4 @@
-#include "jpeg_codec.h"
+#include "texmesh/jpeg_codec.h"
 
 #include <turbojpeg.h>
 
