@@ -120,6 +120,9 @@ int ladder(const std::string& file, const std::vector<int>& sides) {
     for (int q = 10; q <= 100; q += 5) job.qualities.push_back(q);
     job.used.assign(std::size_t(job.grid.count()), 1);
     job.folder = dir;
+    job.tileUri = "q{q}/{x}_{y}.jpg";
+    job.tablesUri = "q{q}/tables.jpg";
+    job.packUri = "q{q}.pack";
     job.separateFiles = std::getenv("TEXMESH_BENCH_PACKS_ONLY") == nullptr;
     SilentProgress quiet;
     std::vector<double> ladders;

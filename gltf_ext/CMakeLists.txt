@@ -7,6 +7,7 @@ add_library(texmesh_gltf_ext
   src/jpeg_codec.cpp
   src/inspect.cpp
   src/level_reader.cpp
+  src/tile_addressing.cpp
   src/tile_tables.cpp
 )
 add_library(texmesh::gltf_ext ALIAS texmesh_gltf_ext)
@@ -15,5 +16,5 @@ target_include_directories(texmesh_gltf_ext PUBLIC include PRIVATE src)
 target_link_libraries(texmesh_gltf_ext PUBLIC TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PRIVATE libjpeg-turbo::turbojpeg)
 
 if(TEXMESH_BUILD_TESTS)
-  texmesh_unit_test(gltf_ext_tests SOURCES test/image_header_test.cpp LIBS texmesh::gltf_ext)
+  texmesh_unit_test(gltf_ext_tests SOURCES test/image_header_test.cpp test/tile_addressing_test.cpp LIBS texmesh::gltf_ext)
 endif()

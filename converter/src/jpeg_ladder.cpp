@@ -10,8 +10,9 @@
 #include <mutex>
 #include <thread>
 
-#include "texmesh/jpeg_codec.h"
 #include "parallel.h"
+#include "texmesh/jpeg_codec.h"
+#include "texmesh/tile_addressing.h"
 #include "texmesh/user_error.h"
 
 namespace texmesh {
@@ -46,15 +47,6 @@ std::vector<std::uint8_t> flat_tile(const Pixels& px, const TileGrid& g, int x, 
 
 }  // namespace
 
-std::string quality_folder(int q) {
-  char b[8];
-  std::snprintf(b, sizeof b, "q%03d", q);
-  return b;
-}
-std::string tile_file(int q, int x, int y) { return quality_folder(q) + "/" + std::to_string(x) + "_" + std::to_string(y) + ".jpg"; }
-std::string tables_file(int q) { return quality_folder(q) + "/tables.jpg"; }
-std::string pack_file(int q) { return quality_folder(q) + ".pack"; }
-
 std::vector<std::uint32_t> encode_ladder(const LadderJob& job, Progress& progress) {
   const Pixels& px = *job.pixels;
   const TileGrid& g = job.grid;
@@ -64,7 +56,15 @@ std::vector<std::uint32_t> encode_ladder(const LadderJob& job, Progress& progres
   for (int y = 0; y < g.rows; ++y)
     for (int x = 0; x < g.columns; ++x)
       if (!job.used[std::size_t(y * g.columns + x)]) flat[std::size_t(y * g.columns + x)] = flat_tile(px, g, x, y);
-  for (int q : job.qualities) fs::create_directories(job.folder / quality_folder(q));
+  // Every file goes where the bundle's URI templates say a client will look for it.
+  auto place = [&](const std::string& uri_template, int q, int x, int y) {
+    return job.folder / expand_uri_template(uri_template, q, std::uint32_t(x), std::uint32_t(y));
+  };
+  for (int q : job.qualities) {
+    fs::create_directories(place(job.tablesUri, q, 0, 0).parent_path());
+    if (job.separateFiles) fs::create_directories(place(job.tileUri, q, 0, 0).parent_path());
+    if (job.packs) fs::create_directories(place(job.packUri, q, 0, 0).parent_path());
+  }
 
   // A work item is one row of tiles at every quality: a tile's texels stay in cache while all its
   // qualities are encoded. Rows finish out of order; each quality's pack takes them in row order.
@@ -80,7 +80,7 @@ std::vector<std::uint32_t> encode_ladder(const LadderJob& job, Progress& progres
   for (std::size_t qi = 0; qi < qualities; ++qi) {
     packs[qi].rows.resize(std::size_t(g.rows));
     packs[qi].ready.assign(std::size_t(g.rows), false);
-    if (job.packs) packs[qi].out.open(job.folder / pack_file(job.qualities[qi]), std::ios::binary);
+    if (job.packs) packs[qi].out.open(place(job.packUri, job.qualities[qi], 0, 0), std::ios::binary);
   }
   std::atomic<int> next_row{0};
   std::atomic<std::size_t> tiles_done{0};
@@ -114,12 +114,12 @@ std::vector<std::uint32_t> encode_ladder(const LadderJob& job, Progress& progres
               std::lock_guard<std::mutex> guard(packs[qi].lock);
               if (packs[qi].tables.empty()) {
                 packs[qi].tables = parts.tables;
-                write_file(job.folder / tables_file(q), parts.tables);
+                write_file(place(job.tablesUri, q, 0, 0), parts.tables);
               } else if (packs[qi].tables != parts.tables) {
                 throw std::runtime_error("tiles of quality " + std::to_string(q) + " do not share their JPEG tables");
               }
             }
-            if (job.separateFiles) write_file(job.folder / tile_file(q, x, y), parts.tile);
+            if (job.separateFiles) write_file(place(job.tileUri, q, x, y), parts.tile);
             sizes[qi * tiles + t] = static_cast<std::uint32_t>(parts.tile.size());
             if (job.packs) row_bytes[qi].insert(row_bytes[qi].end(), parts.tile.begin(), parts.tile.end());
             ++tiles_done;

@@ -19,17 +19,12 @@ struct LadderJob {
   TileGrid grid;
   std::vector<int> qualities;      // ascending
   std::vector<std::uint8_t> used;  // per tile; unused tiles are encoded flat, in their mean colour
-  std::filesystem::path folder;    // receives q<QQQ>/tables.jpg, q<QQQ>/<x>_<y>.jpg, q<QQQ>.pack
+  std::filesystem::path folder;    // the bundle: the templates below are relative to it
+  std::string tileUri, tablesUri, packUri;  // the TiledTexture's URI templates ({q}, {x}, {y})
   bool separateFiles = true;
   bool packs = true;
   int threads = 0;
 };
-
-// Relative names inside the folder, as the spec's URI templates expand them.
-std::string quality_folder(int quality);                 // "q080"
-std::string tile_file(int quality, int x, int y);        // "q080/3_7.jpg"
-std::string tables_file(int quality);                    // "q080/tables.jpg"
-std::string pack_file(int quality);                      // "q080.pack"
 
 // Returns sizes[quality index * tiles + tile]: bytes of each abbreviated tile stream.
 std::vector<std::uint32_t> encode_ladder(const LadderJob& job, Progress& progress);

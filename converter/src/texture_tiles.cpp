@@ -117,7 +117,10 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
   job.grid = grid;
   job.qualities = ladder;
   job.used = out.tables.used;
-  job.folder = bundle / tiles_folder;
+  job.folder = bundle;
+  job.tileUri = rec.tileUri;
+  job.tablesUri = rec.jpegTablesUri;
+  job.packUri = rec.packUri;
   job.separateFiles = o.separateFiles;
   job.packs = o.packs;
   job.threads = o.threads;

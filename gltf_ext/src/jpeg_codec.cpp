@@ -62,7 +62,7 @@ std::vector<std::uint8_t> splice_jpeg_tables(std::span<const std::uint8_t> table
   return out;
 }
 
-std::vector<std::uint8_t> decode_jpeg(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height) {
+std::vector<std::uint8_t> decode_jpeg(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height, std::uint64_t max_pixels) {
   tjhandle h = tjInitDecompress();
   if (!h) throw std::runtime_error("TurboJPEG: cannot create a decoder");
   int subsamp = 0, colorspace = 0;
@@ -70,6 +70,10 @@ std::vector<std::uint8_t> decode_jpeg(std::span<const std::uint8_t> jpeg, int ch
     const std::string why = tjGetErrorStr2(h);
     tjDestroy(h);
     throw std::runtime_error("TurboJPEG: " + why);
+  }
+  if (std::uint64_t(width) * std::uint64_t(height) > max_pixels) {
+    tjDestroy(h);
+    throw std::runtime_error("JPEG claims " + std::to_string(width) + "x" + std::to_string(height) + " texels, more than expected");
   }
   std::vector<std::uint8_t> px(std::size_t(width) * std::size_t(height) * std::size_t(channels));
   const int format = channels == 1 ? TJPF_GRAY : TJPF_RGB;

@@ -41,7 +41,9 @@ struct JpegParts {
 JpegParts split_jpeg_tables(std::span<const std::uint8_t> jpeg);
 std::vector<std::uint8_t> splice_jpeg_tables(std::span<const std::uint8_t> tables, std::span<const std::uint8_t> tile);
 
-// Decodes to 8-bit pixels (`channels` 1 or 3). Throws std::runtime_error on a corrupt stream.
-std::vector<std::uint8_t> decode_jpeg(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height);
+// Decodes to 8-bit pixels (`channels` 1 or 3). Throws std::runtime_error on a corrupt stream, and before
+// allocating anything when the header claims more than `max_pixels` texels.
+std::vector<std::uint8_t> decode_jpeg(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height,
+                                      std::uint64_t max_pixels = std::uint64_t(1) << 28);
 
 }  // namespace texmesh
