@@ -44,6 +44,42 @@ double ThroughputEstimate::value() const {
   return double(samples_.size()) / inv;
 }
 
+void LinkModel::add(std::uint64_t bytes, double seconds) {
+  if (!(seconds > 0) || !std::isfinite(seconds)) return;
+  throughput_.add(double(bytes) / seconds);
+  samples_.emplace_back(double(bytes), seconds);
+  if (samples_.size() > window_) samples_.erase(samples_.begin());
+  fit();
+}
+
+void LinkModel::fit() {
+  overhead_ = 0;
+  rate_ = 0;
+  const double n = double(samples_.size());
+  if (samples_.size() < 3) return;
+  double mb = 0, mt = 0;
+  for (const auto& [b, t] : samples_) {
+    mb += b / n;
+    mt += t / n;
+  }
+  double sbb = 0, sbt = 0, min_t = samples_.front().second;
+  for (const auto& [b, t] : samples_) {
+    sbb += (b - mb) * (b - mb);
+    sbt += (b - mb) * (t - mt);
+    min_t = std::min(min_t, t);
+  }
+  // Sizes within 20% of each other cannot tell overhead from rate.
+  if (sbb < 0.04 * mb * mb * n || !(sbt > 0)) return;
+  const double per_byte = sbt / sbb;
+  const double overhead = std::clamp(mt - per_byte * mb, 0.0, min_t);
+  // Refit the rate with the overhead fixed, so the model passes through the samples' mean.
+  const double rate = mb / std::max(mt - overhead, 1e-9);
+  if (overhead > 0 && rate > 0 && std::isfinite(rate)) {
+    overhead_ = overhead;
+    rate_ = rate;
+  }
+}
+
 namespace {
 
 // Algorithm 1 and its two variants, which differ only in how they read the bandwidth and share Delta T.
@@ -51,7 +87,7 @@ class HarmonicScheduler final : public TileScheduler {
  public:
   enum class Share { Harmonic, Equal };
   HarmonicScheduler(const TilePlan& plan, Share share, std::size_t window)
-      : plan_(plan), share_(share), bandwidth_(plan.beta0, window), slot_compensation_(plan.items.size(), 0.0) {
+      : plan_(plan), share_(share), bandwidth_(plan.beta0, window), attempts_(plan.items.size(), 0), slot_compensation_(plan.items.size(), 0.0) {
     for (std::size_t i = 0; i < plan.items.size(); ++i) remaining_.push_back(i);
     // F-bar: the tile of quality Q_i, eta closest to Gamma (the middle of F_list).
     std::size_t best = 0;
@@ -74,7 +110,10 @@ class HarmonicScheduler final : public TileScheduler {
     // rightmost (sparsest, raised quality).
     const bool slower = bandwidth_.value() <= plan_.beta0;
     r.item = slower ? remaining_.front() : remaining_.back();
-    const double planned = plan_.T0 * double(plan_.size(r.item, plan_.items[r.item].atGamma[plan_.gamma])) / plan_.D1;  // eq. 8
+    // Eq. 8 over the chosen list's own total D_i(Gamma) rather than D_1: the estimates then add up to T_0
+    // exactly, where D_1's gap to the nearest grid point (1.7% on the paper-like bundle) would remain
+    // as a systematic surplus no compensation sees.
+    const double planned = plan_.T0 * double(plan_.size(r.item, plan_.items[r.item].atGamma[plan_.gamma])) / double(plan_.plannedBytes);
     r.compensation = slot_compensation_[std::min(slot_, slot_compensation_.size() - 1)];
     r.estimate = planned + r.compensation;                        // eq. 12
     const double affordable = bandwidth_.value() * r.estimate;     // eq. 13, 14
@@ -92,8 +131,14 @@ class HarmonicScheduler final : public TileScheduler {
 
   void failed(const TileRequest& r, double spent) override {
     spread(r.estimate - spent);  // the time is gone all the same; the tile is asked for again
-    retry_ = true;
+    retry_ = ++attempts_[r.item] < kMaxTileAttempts;
+    if (!retry_) {  // it keeps the fallback texture
+      remaining_.erase(std::find(remaining_.begin(), remaining_.end(), r.item));
+      dropped_.push_back(r.item);
+    }
   }
+
+  std::vector<std::size_t> dropped() const override { return dropped_; }
 
  private:
   void spread(double delta) {
@@ -114,6 +159,8 @@ class HarmonicScheduler final : public TileScheduler {
   Share share_;
   ThroughputEstimate bandwidth_;
   std::deque<std::size_t> remaining_;
+  std::vector<std::size_t> dropped_;
+  std::vector<int> attempts_;
   std::vector<double> slot_compensation_;  // Delta t per transmission slot
   std::size_t slot_ = 0, first_ = 0;
   bool retry_ = false;
@@ -131,31 +178,40 @@ class StaticScheduler final : public TileScheduler {
     r.estimate = double(r.bytes) / plan_.beta0;
     return r;
   }
-  void completed(const TileRequest&, double) override { ++next_; }
-  void failed(const TileRequest&, double) override {}
+  void completed(const TileRequest&, double) override {
+    ++next_;
+    attempts_ = 0;
+  }
+  void failed(const TileRequest&, double) override {
+    if (++attempts_ < kMaxTileAttempts) return;
+    dropped_.push_back(next_++);
+    attempts_ = 0;
+  }
+  std::vector<std::size_t> dropped() const override { return dropped_; }
 
  private:
   const TilePlan& plan_;
   std::size_t next_ = 0;
+  int attempts_ = 0;
+  std::vector<std::size_t> dropped_;
 };
 
 class DeadlineScheduler final : public TileScheduler {
  public:
-  explicit DeadlineScheduler(const TilePlan& plan) : plan_(plan), bandwidth_(plan.beta0, 5), delivered_(plan.items.size(), -1), attempts_(plan.items.size(), 0) {
+  explicit DeadlineScheduler(const TilePlan& plan) : plan_(plan), link_(plan.beta0, 8), delivered_(plan.items.size(), -1), attempts_(plan.items.size(), 0) {
     for (std::size_t i = 0; i < plan.items.size(); ++i) remaining_.push_back(i);
   }
 
   std::optional<TileRequest> next(double elapsed) override {
     const double left = plan_.T0 * (1 - kReserve) - elapsed;
     if (left <= 0) return give_up();
-    const double rate = bandwidth_.value();
+    auto fits = [&](double bytes, std::size_t requests) { return link_.seconds(bytes, requests) <= left; };
     while (!remaining_.empty()) {
-      const double budget = rate * left;
-      // The highest qualities (lowest Gamma index) whose remaining total fits the budget.
+      // The highest qualities (lowest Gamma index) at which every remaining tile still arrives in time.
       std::size_t lo = 0, hi = plan_.gammaCount;
       while (lo < hi) {
         const std::size_t mid = (lo + hi) / 2;
-        if (double(remaining_bytes(mid)) <= budget) hi = mid;
+        if (fits(double(remaining_bytes(mid)), remaining_.size())) hi = mid;
         else lo = mid + 1;
       }
       std::size_t quality;
@@ -166,38 +222,32 @@ class DeadlineScheduler final : public TileScheduler {
         // Not even the lowest qualities fit: drop the sparsest tiles until the rest can make it.
         std::uint64_t lowest = 0;
         for (std::size_t i : remaining_) lowest += plan_.size(i, plan_.items[i].low);
-        while (remaining_.size() > 1 && double(lowest) > budget) {
+        while (remaining_.size() > 1 && !fits(double(lowest), remaining_.size())) {
           lowest -= plan_.size(remaining_.back(), plan_.items[remaining_.back()].low);
           drop(remaining_.back());
         }
         quality = plan_.items[item].low;
       }
       // The next tile itself must fit in the time left, else a lower quality, else it is dropped.
-      while (quality > plan_.items[item].low && double(plan_.size(item, quality)) > budget) --quality;
-      if (double(plan_.size(item, quality)) > budget || attempts_[item] >= kMaxAttempts) {
+      while (quality > plan_.items[item].low && !fits(double(plan_.size(item, quality)), 1)) --quality;
+      if (!fits(double(plan_.size(item, quality)), 1) || attempts_[item] >= kMaxTileAttempts) {
         drop(item);
         continue;
       }
-      TileRequest r;
-      r.item = item;
-      r.quality = quality;
-      r.bytes = plan_.size(item, quality);
-      r.estimate = double(r.bytes) / rate;
-      r.cancelAt = plan_.T0;
-      return r;
+      return request(item, quality, false);
     }
-    return upgrade(left, rate);
+    return upgrade(left);
   }
 
   void completed(const TileRequest& r, double actual) override {
-    bandwidth_.add(double(r.bytes) / std::max(actual, 1e-9));
+    link_.add(r.bytes, actual);
     delivered_[r.item] = int(r.quality);
     if (!r.upgrade) remaining_.erase(std::find(remaining_.begin(), remaining_.end(), r.item));
   }
 
-  void failed(const TileRequest& r, double spent) override {
-    // A failure or cancellation says the link delivered less than hoped: count it as a slow sample.
-    if (spent > 0) bandwidth_.add(double(r.bytes) / spent * 0.5);
+  // A failed request says nothing reliable about the link (a 404 is quick, a stall slow); its time is
+  // gone all the same and the next plan sees that through `elapsed`.
+  void failed(const TileRequest& r, double) override {
     ++attempts_[r.item];
     if (r.upgrade) upgraded_out_.push_back(r.item);
   }
@@ -206,7 +256,17 @@ class DeadlineScheduler final : public TileScheduler {
 
  private:
   static constexpr double kReserve = 0.003;  // of T0: slack for the last tile's estimate
-  static constexpr int kMaxAttempts = 3;
+
+  TileRequest request(std::size_t item, std::size_t quality, bool upgrade) const {
+    TileRequest r;
+    r.item = item;
+    r.quality = quality;
+    r.bytes = plan_.size(item, quality);
+    r.estimate = link_.seconds(double(r.bytes), 1);
+    r.upgrade = upgrade;
+    r.cancelAt = plan_.T0;
+    return r;
+  }
 
   std::uint64_t remaining_bytes(std::size_t g) const {
     std::uint64_t total = 0;
@@ -227,14 +287,14 @@ class DeadlineScheduler final : public TileScheduler {
   // Every tile is in or dropped: spend what time is left first on dropped tiles (densest first, as many as
   // their lowest qualities allow, if the link turned out faster than feared), then on re-fetching the
   // densest tiles at a higher quality.
-  std::optional<TileRequest> upgrade(double left, double rate) {
-    double budget = rate * left;
+  std::optional<TileRequest> upgrade(double left) {
+    double time = 0;
     std::vector<std::size_t> revived;
     for (std::size_t item : dropped_) {
-      const double low = double(plan_.size(item, plan_.items[item].low));
-      if (attempts_[item] >= kMaxAttempts || low > budget) continue;
+      const double cost = link_.seconds(double(plan_.size(item, plan_.items[item].low)), 1);
+      if (attempts_[item] >= kMaxTileAttempts || time + cost > left) continue;
       revived.push_back(item);
-      budget -= low;
+      time += cost;
     }
     if (!revived.empty() && !reviving_) {
       for (std::size_t item : revived) dropped_.erase(std::find(dropped_.begin(), dropped_.end(), item));
@@ -245,24 +305,18 @@ class DeadlineScheduler final : public TileScheduler {
       reviving_ = false;
       return r;
     }
+    const double affordable = link_.affordable(left);
     for (std::size_t item = 0; item < plan_.items.size(); ++item) {
       if (delivered_[item] < 0 || std::find(upgraded_out_.begin(), upgraded_out_.end(), item) != upgraded_out_.end()) continue;
-      const std::size_t best = plan_.fit(item, rate * left);
-      if (best <= std::size_t(delivered_[item]) || double(plan_.size(item, best)) > rate * left) continue;
-      TileRequest r;
-      r.item = item;
-      r.quality = best;
-      r.bytes = plan_.size(item, best);
-      r.estimate = double(r.bytes) / rate;
-      r.upgrade = true;
-      r.cancelAt = plan_.T0;
-      return r;
+      const std::size_t best = plan_.fit(item, affordable);
+      if (best <= std::size_t(delivered_[item]) || double(plan_.size(item, best)) > affordable) continue;
+      return request(item, best, true);
     }
     return std::nullopt;
   }
 
   const TilePlan& plan_;
-  ThroughputEstimate bandwidth_;
+  LinkModel link_;
   std::vector<std::size_t> remaining_, dropped_, upgraded_out_;
   std::vector<int> delivered_;
   std::vector<int> attempts_;

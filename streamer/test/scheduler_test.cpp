@@ -86,8 +86,8 @@ TEST(PaperScheduler, FollowsEquations7To14) {
   const auto second = s->next(act);
   ASSERT_TRUE(second);
   EXPECT_EQ(second->item, 0u) << "the link was slower: the leftmost (densest) remaining tile goes next";
-  // Eq. 11 and 12: est_2 = est_g + Delta T_1 / (2 sigma_1), est_g = T0 d_g / D1 (eq. 8).
-  const double est_g = plan.T0 * double(plan.size(0, plan.items[0].atGamma[plan.gamma])) / plan.D1;
+  // Eq. 11 and 12: est_2 = est_g + Delta T_1 / (2 sigma_1), est_g = T0 d_g / D(Gamma) (eq. 8 over the chosen list).
+  const double est_g = plan.T0 * double(plan.size(0, plan.items[0].atGamma[plan.gamma])) / double(plan.plannedBytes);
   const double w = harmonic_weights(15)[0];
   EXPECT_NEAR(second->compensation, delta * w, 1e-12);
   EXPECT_NEAR(second->estimate, est_g + delta * w, 1e-12);

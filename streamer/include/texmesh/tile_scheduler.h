@@ -18,6 +18,7 @@
 //              higher quality.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -28,6 +29,9 @@
 #include "texmesh/tile_plan.h"
 
 namespace texmesh {
+
+// A tile that fails this many times is given up (it keeps the fallback texture), under every policy.
+inline constexpr int kMaxTileAttempts = 3;
 
 enum class SchedulePolicy { Paper, Smoothed, Equal, Static, Deadline };
 
@@ -75,6 +79,29 @@ class ThroughputEstimate {
   double initial_;
   std::size_t window_;
   std::vector<double> samples_;
+};
+
+// What a request costs on this link: a fixed overhead per request (latency, server time) plus bytes at a
+// rate, fitted by least squares over the last `window` tiles (act = overhead + bytes / rate). Until the
+// tiles differ enough in size to separate the two, the overhead is taken as zero and the rate is the
+// harmonic mean throughput.
+class LinkModel {
+ public:
+  LinkModel(double initial_rate, std::size_t window) : throughput_(initial_rate, window), window_(window) {}
+  void add(std::uint64_t bytes, double seconds);
+  double overhead() const { return overhead_; }
+  double rate() const { return rate_ > 0 ? rate_ : throughput_.value(); }
+  // Seconds for `requests` requests carrying `bytes` in total.
+  double seconds(double bytes, std::size_t requests) const { return double(requests) * overhead() + bytes / rate(); }
+  // Bytes one request can carry in `seconds`.
+  double affordable(double seconds) const { return std::max(0.0, seconds - overhead()) * rate(); }
+
+ private:
+  void fit();
+  ThroughputEstimate throughput_;
+  std::size_t window_;
+  std::vector<std::pair<double, double>> samples_;  // (bytes, seconds)
+  double overhead_ = 0, rate_ = 0;
 };
 
 }  // namespace texmesh
