@@ -1,6 +1,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "atomic_output.h"
 #include "commands.h"
 #include "texmesh/extension.h"
 #include "texmesh/gltf_file.h"
@@ -28,10 +29,8 @@ Command add_extract_command(CLI::App& app, const GlobalOptions& global) {
             if (level >= ext.levels.size())
               throw UserError("--level " + std::to_string(level) + ": the bundle has levels 0 to " + std::to_string(ext.levels.size() - 1));
             const tinygltf::Model out = standalone_level(model, bundle.parent_path(), level);
-            // Written beside the target and renamed, so a failure leaves no half file.
-            const std::filesystem::path target(options->output), partial = target.string() + ".partial";
-            save_gltf(out, partial, true);
-            std::filesystem::rename(partial, target);
+            const std::filesystem::path target(options->output);
+            save_glb_atomically(out, target);
             if (!global.quiet)
               std::fprintf(stderr, "texmesh-gltf: wrote %s: level %zu, %u vertices, %u triangles\n", target.string().c_str(), level,
                            ext.levels[level].vertexCount, ext.levels[level].triangleCount);

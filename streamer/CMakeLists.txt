@@ -1,17 +1,25 @@
 # The runtime: level choice, the harmonic time-compensation scheduler, transports, client assembly.
 add_library(texmesh_streamer
   src/bandwidth_trace.cpp
+  src/bundle_fetch.cpp
   src/experiments.cpp
+  src/file_transports.cpp
+  src/http_transport.cpp
+  src/level_choice.cpp
   src/level_export.cpp
   src/simulation.cpp
+  src/stream_report.cpp
+  src/stream_session.cpp
   src/streaming_bundle_file.cpp
+  src/texture_canvas.cpp
+  src/tile_fetcher.cpp
   src/tile_plan.cpp
   src/tile_scheduler.cpp
 )
 add_library(texmesh::streamer ALIAS texmesh_streamer)
 texmesh_target_defaults(texmesh_streamer)
 target_include_directories(texmesh_streamer PUBLIC include PRIVATE src)
-target_link_libraries(texmesh_streamer PUBLIC texmesh::gltf_ext)
+target_link_libraries(texmesh_streamer PUBLIC texmesh::gltf_ext PRIVATE CURL::libcurl)
 
 if(TEXMESH_BUILD_TESTS)
   texmesh_unit_test(streamer_tests SOURCES test/scheduler_test.cpp test/bandwidth_trace_test.cpp LIBS texmesh::streamer)

@@ -1,6 +1,7 @@
 #include "texmesh/level_export.h"
 
 #include <fstream>
+#include <stdexcept>
 #include <iterator>
 #include <limits>
 
@@ -45,7 +46,32 @@ int append_floats(tinygltf::Model& m, const std::vector<float>& v, int type, int
 
 }  // namespace
 
+std::string image_mime_type(const std::vector<std::uint8_t>& b) {
+  if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return "image/jpeg";
+  if (b.size() >= 8 && b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G') return "image/png";
+  return "";
+}
+
 tinygltf::Model standalone_level(const tinygltf::Model& bundle, const std::filesystem::path& bundle_dir, std::size_t level) {
+  std::vector<ImageBytes> images;
+  for (const tinygltf::Image& src : bundle.images) {
+    ImageBytes img;
+    if (src.bufferView >= 0) {
+      const auto view = buffer_view_bytes(bundle, src.bufferView);
+      img.bytes.assign(view.begin(), view.end());
+    } else {
+      std::ifstream in(bundle_dir / src.uri, std::ios::binary);
+      if (!in) throw UserError((bundle_dir / src.uri).string() + ": cannot read image");
+      img.bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    img.mimeType = image_mime_type(img.bytes);
+    if (img.mimeType.empty()) throw UserError((bundle_dir / src.uri).string() + ": image is neither JPEG nor PNG");
+    images.push_back(std::move(img));
+  }
+  return standalone_level(bundle, images, level);
+}
+
+tinygltf::Model standalone_level(const tinygltf::Model& bundle, const std::vector<ImageBytes>& images, std::size_t level) {
   const StreamingExtension ext = read_extension(bundle);
   const LevelGeometry g = read_level_geometry(bundle, ext, level);
   tinygltf::Model m;
@@ -54,21 +80,12 @@ tinygltf::Model standalone_level(const tinygltf::Model& bundle, const std::files
   m.materials = bundle.materials;
   m.samplers = bundle.samplers;
   m.textures = bundle.textures;
-  for (const tinygltf::Image& src : bundle.images) {
+  if (images.size() != bundle.images.size()) throw std::logic_error("standalone_level: one ImageBytes per image");
+  for (std::size_t i = 0; i < images.size(); ++i) {
     tinygltf::Image img;
-    img.name = src.name;
-    std::vector<std::uint8_t> bytes;
-    if (src.bufferView >= 0) {
-      const auto view = buffer_view_bytes(bundle, src.bufferView);
-      bytes.assign(view.begin(), view.end());
-      img.mimeType = src.mimeType;
-    } else {
-      std::ifstream in(bundle_dir / src.uri, std::ios::binary);
-      if (!in) throw UserError((bundle_dir / src.uri).string() + ": cannot read image");
-      bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-      img.mimeType = src.uri.size() > 4 && src.uri.substr(src.uri.size() - 4) == ".png" ? "image/png" : "image/jpeg";
-    }
-    img.bufferView = append_view(m, bytes.data(), bytes.size(), 0);
+    img.name = bundle.images[i].name;
+    img.mimeType = images[i].mimeType;
+    img.bufferView = append_view(m, images[i].bytes.data(), images[i].bytes.size(), 0);
     m.images.push_back(img);
   }
   tinygltf::Primitive shape;

@@ -4,13 +4,27 @@
 
 #include <tiny_gltf.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "texmesh/extension.h"
 
 namespace texmesh {
 
-// `bundle` was loaded from `bundle_dir` (image URIs resolve there). Images are embedded.
+struct ImageBytes {
+  std::vector<std::uint8_t> bytes;
+  std::string mimeType;  // image/jpeg or image/png
+};
+
+// `images[i]` stands for bundle.images[i]; they are embedded in the result.
+tinygltf::Model standalone_level(const tinygltf::Model& bundle, const std::vector<ImageBytes>& images, std::size_t level);
+
+// The same for a bundle loaded from `bundle_dir`, its images read from there.
 tinygltf::Model standalone_level(const tinygltf::Model& bundle, const std::filesystem::path& bundle_dir, std::size_t level);
+
+// The MIME type glTF requires for an image file, from its first bytes; empty when neither JPEG nor PNG.
+std::string image_mime_type(const std::vector<std::uint8_t>& bytes);
 
 }  // namespace texmesh

@@ -1,0 +1,100 @@
+#include <cstdio>
+#include <memory>
+
+#include "atomic_output.h"
+#include "commands.h"
+#include "terminal_progress.h"
+#include "texmesh/bandwidth_trace.h"
+#include "texmesh/stream_session.h"
+#include "texmesh/user_error.h"
+#include "units.h"
+
+namespace texmesh::cli {
+namespace {
+
+bool is_url(const std::string& s) { return s.rfind("http://", 0) == 0 || s.rfind("https://", 0) == 0; }
+
+// "http://host/dir/name.gltf" -> ("http://host/dir/", "name.gltf"); a local path the same way.
+std::pair<std::string, std::string> split_source(const std::string& source) {
+  const auto slash = source.find_last_of('/');
+  if (is_url(source)) {
+    const std::size_t host_end = source.find('/', source.find("://") + 3);
+    if (host_end == std::string::npos || slash < host_end || slash + 1 == source.size())
+      throw UserError("'" + source + "': the URL must name the bundle's .gltf or .glb");
+    return {source.substr(0, slash + 1), source.substr(slash + 1)};
+  }
+  const std::filesystem::path p(source);
+  if (!std::filesystem::is_regular_file(p)) throw UserError(source + ": no such bundle file");
+  return {p.parent_path().empty() ? std::string(".") : p.parent_path().string(), p.filename().string()};
+}
+
+}  // namespace
+
+Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
+  struct Options {
+    std::string source, output, report, timeLimit = "10s", bandwidth, trace, policy = "deadline";
+    std::optional<double> distance;
+    int level = -1;
+    double traceOffset = 0, latency = 0, fov = 45, viewport = 1080, threshold = 1, stall = 5;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("stream", "Stream a bundle within a time limit: its mesh, then the texture tiles the time allows");
+  sub->footer("Examples:\n  texmesh-gltf stream https://example.org/statue/statue.gltf --time-limit 10s --bandwidth 40KB/s -o received.glb --report r.json\n"
+              "  texmesh-gltf stream bundles/statue/statue.gltf --trace traces/fcc/trace_7289 --time-limit 10s -o received.glb\n\n"
+              "Units: KB = 1000 bytes. Without --bandwidth, beta0 is the throughput measured while the mesh arrived.");
+  sub->add_option("source", o->source, "The bundle's .gltf or .glb: an http(s):// URL or a local path (e.g. bundles/statue/statue.gltf)")->required();
+  sub->add_option("-o,--output", o->output, "The .glb to write with what arrived (e.g. -o received.glb)")->required();
+  sub->add_option("--report", o->report, "Write the JSON report here (e.g. --report r.json)");
+  sub->add_option("--time-limit", o->timeLimit, "Time for mesh and texture together (e.g. --time-limit 10s)")->capture_default_str();
+  sub->add_option("--bandwidth", o->bandwidth, "Estimated bandwidth beta0 (e.g. --bandwidth 40KB/s); default: measured during the mesh phase");
+  sub->add_option("--distance", o->distance, "Viewing distance in model units; default: the model fills the view (e.g. --distance 2.5)");
+  sub->add_option("--level", o->level, "Use this level instead of choosing one by distance, 0 = the coarsest (e.g. --level 2)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--fov", o->fov, "Vertical field of view in degrees (e.g. --fov 60)")->check(CLI::Range(1.0, 179.0))->capture_default_str();
+  sub->add_option("--viewport", o->viewport, "Viewport height in pixels (e.g. --viewport 720)")->check(CLI::Range(1.0, 100000.0))->capture_default_str();
+  sub->add_option("--pixel-threshold", o->threshold, "Largest tolerated geometric error on screen, pixels (e.g. --pixel-threshold 2)")
+      ->check(CLI::Range(0.01, 1000.0))
+      ->capture_default_str();
+  sub->add_option("--policy", o->policy, "Tile scheduling: deadline, paper, smoothed, equal or static (e.g. --policy paper)")->capture_default_str();
+  sub->add_option("--trace", o->trace, "Replay a local bundle over this bandwidth trace on a virtual clock (e.g. --trace traces/fcc/trace_7289)");
+  sub->add_option("--trace-offset", o->traceOffset, "Start this many seconds into the trace (e.g. --trace-offset 120)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--latency", o->latency, "With --trace: seconds each request waits before its bytes flow (e.g. --latency 0.05)")->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--stall-timeout", o->stall, "HTTP: abandon a transfer that moves no bytes for this many seconds (e.g. --stall-timeout 2)")
+      ->check(CLI::Range(1.0, 600.0))
+      ->capture_default_str();
+  return {sub, [o, &global]() {
+            StreamOptions so;
+            so.timeLimit = parse_seconds(o->timeLimit, "--time-limit");
+            if (!o->bandwidth.empty()) so.bandwidth = parse_bytes_per_second(o->bandwidth, "--bandwidth");
+            so.distance = o->distance;
+            so.view = {o->fov, o->viewport, o->threshold};
+            if (o->level >= 0) so.level = std::size_t(o->level);
+            const auto policy = parse_policy(o->policy);
+            if (!policy) throw UserError("--policy: unknown policy '" + o->policy + "' (deadline, paper, smoothed, equal, static)");
+            so.policy = *policy;
+            const auto [base, core] = split_source(o->source);
+            std::unique_ptr<Transport> transport;
+            if (is_url(o->source)) {
+              if (!o->trace.empty()) throw UserError("--trace replays a local bundle; it cannot pace a URL");
+              HttpOptions ho;
+              ho.stallTimeout = o->stall;
+              transport = make_http_transport(base, ho);
+            } else if (!o->trace.empty()) {
+              transport = make_trace_transport(base, BandwidthTrace::load(o->trace), o->traceOffset, o->latency);
+            } else {
+              transport = make_local_transport(base);
+            }
+            TerminalProgress progress(global.quiet);
+            const StreamResult r = stream_bundle(*transport, core, so, progress);
+            save_glb_atomically(r.received, o->output);
+            if (!o->report.empty()) write_text_atomically(o->report, r.report.dump(2) + "\n");
+            if (!global.quiet) {
+              const TransferOutcome& t = r.texture;
+              std::fprintf(stderr, "texmesh-gltf: wrote %s: level %zu (mesh %.2f s); %zu of %zu tiles, mean quality %.1f, min %d; Pi %+.3f s (%+.2f%% of T0 %.2f s); %zu faults\n",
+                           o->output.c_str(), r.level, r.meshSeconds, t.delivered, t.delivered + t.dropped, t.meanQuality, t.minQuality, t.Pi,
+                           t.T0 > 0 ? t.Pi / t.T0 * 100 : 0.0, t.T0, r.report["texture"].value("faults", nlohmann::json::array()).size());
+            }
+            return 0;
+          }};
+}
+
+}  // namespace texmesh::cli

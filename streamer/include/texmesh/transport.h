@@ -1,0 +1,54 @@
+// How a streaming client gets a bundle's bytes: local files, HTTP/HTTPS from any static host (libcurl,
+// keep-alive, Range requests when the server honours them), or local files paced by a bandwidth trace
+// on a virtual clock (deterministic replay). The session above never knows which.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "texmesh/bandwidth_trace.h"
+
+namespace texmesh {
+
+struct ByteRange {
+  std::uint64_t offset = 0, length = 0;
+};
+
+struct FetchResult {
+  bool ok = false;
+  std::vector<std::uint8_t> bytes;
+  double seconds = 0;          // how long the request took, on the transport's clock
+  bool rangeHonoured = true;   // false when a Range request was answered with the whole file (and abandoned)
+  std::string error;           // when !ok: "HTTP 404", "timed out", "connection reset", ...
+};
+
+class Transport {
+ public:
+  virtual ~Transport() = default;
+  // Fetches `uri` (relative to the bundle's folder), or a range of it; gives up at `deadline` seconds on
+  // this transport's clock.
+  virtual FetchResult fetch(const std::string& uri, std::optional<ByteRange> range,
+                            double deadline = std::numeric_limits<double>::infinity()) = 0;
+  // Seconds since the transport was made.
+  virtual double now() const = 0;
+  virtual std::string describe() const = 0;
+};
+
+std::unique_ptr<Transport> make_local_transport(const std::filesystem::path& folder);
+
+struct HttpOptions {
+  double connectTimeout = 10;  // seconds
+  double stallTimeout = 5;     // a transfer moving no bytes for this long is abandoned
+};
+// `base_url` is the bundle folder's URL (ending in '/'). Throws UserError for an unusable URL.
+std::unique_ptr<Transport> make_http_transport(const std::string& base_url, const HttpOptions& options = {});
+
+// Bytes from `folder`; time from `trace` starting at `offset`, each request waiting `latency` first.
+std::unique_ptr<Transport> make_trace_transport(const std::filesystem::path& folder, const BandwidthTrace& trace, double offset, double latency);
+
+}  // namespace texmesh

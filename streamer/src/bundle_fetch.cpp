@@ -1,0 +1,127 @@
+#include "bundle_fetch.h"
+
+#include <cstring>
+#include <set>
+
+#include "texmesh/gltf_file.h"
+#include "texmesh/user_error.h"
+
+namespace texmesh {
+namespace {
+
+tinygltf::Value to_value(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::boolean: return tinygltf::Value(j.get<bool>());
+    case nlohmann::json::value_t::number_integer:
+    case nlohmann::json::value_t::number_unsigned: {
+      const double d = j.get<double>();
+      if (d >= -2147483648.0 && d <= 2147483647.0) return tinygltf::Value(j.get<int>());
+      return tinygltf::Value(d);
+    }
+    case nlohmann::json::value_t::number_float: return tinygltf::Value(j.get<double>());
+    case nlohmann::json::value_t::string: return tinygltf::Value(j.get<std::string>());
+    case nlohmann::json::value_t::array: {
+      tinygltf::Value::Array a;
+      for (const auto& e : j) a.push_back(to_value(e));
+      return tinygltf::Value(std::move(a));
+    }
+    case nlohmann::json::value_t::object: {
+      tinygltf::Value::Object o;
+      for (const auto& [k, v] : j.items()) o[k] = to_value(v);
+      return tinygltf::Value(std::move(o));
+    }
+    default: return tinygltf::Value();
+  }
+}
+
+int buffer_of_accessor(const nlohmann::json& doc, int accessor) {
+  const auto& a = doc.at("accessors").at(std::size_t(accessor));
+  return doc.at("bufferViews").at(a.at("bufferView").get<std::size_t>()).at("buffer").get<int>();
+}
+
+struct Served {
+  const CoreDocument* core;
+  const std::map<std::string, std::vector<std::uint8_t>>* fetched;
+};
+
+bool exists(const std::string&, void*) { return true; }
+std::string expand(const std::string& path, void*) { return path; }
+bool write_nothing(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
+
+bool read_served(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  const auto* s = static_cast<const Served*>(user);
+  const auto it = s->fetched->find(path);
+  if (it != s->fetched->end()) {
+    *out = it->second;
+    return true;
+  }
+  for (std::size_t b = 0; b < s->core->bufferUris.size(); ++b)
+    if (s->core->bufferUris[b] == path) {
+      out->assign(std::size_t(s->core->bufferLengths[b]), 0);  // not needed by this level: never read
+      return true;
+    }
+  if (err) *err += "not fetched: " + path;
+  return false;
+}
+
+}  // namespace
+
+CoreDocument fetch_core(Transport& transport, const std::string& core) {
+  FetchResult r = transport.fetch(core, std::nullopt);
+  if (!r.ok) throw UserError(transport.describe() + core + ": cannot fetch the bundle (" + r.error + ")");
+  CoreDocument d;
+  d.file = std::move(r.bytes);
+  d.glb = d.file.size() >= 20 && std::memcmp(d.file.data(), "glTF", 4) == 0;
+  std::string text;
+  if (d.glb) {
+    std::uint32_t length = 0;
+    std::memcpy(&length, d.file.data() + 12, 4);
+    if (20 + std::uint64_t(length) > d.file.size()) throw UserError(core + ": truncated GLB");
+    text.assign(reinterpret_cast<const char*>(d.file.data()) + 20, length);
+  } else {
+    text.assign(d.file.begin(), d.file.end());
+  }
+  d.doc = nlohmann::json::parse(text, nullptr, false);
+  if (d.doc.is_discarded() || !d.doc.is_object()) throw UserError(core + ": not a glTF file (its JSON does not parse)");
+  try {
+    if (!d.doc.contains("extensions") || !d.doc["extensions"].contains(kExtensionName))
+      throw UserError(core + ": the bundle has no " + std::string(kExtensionName) + " extension: nothing to stream");
+    d.ext = extension_from_value(to_value(d.doc["extensions"][kExtensionName]));
+    for (const auto& b : d.doc.at("buffers")) {
+      d.bufferUris.push_back(b.value("uri", std::string()));
+      d.bufferLengths.push_back(b.at("byteLength").get<std::uint64_t>());
+    }
+    const auto& prim = d.doc.at("meshes").at(std::size_t(d.ext.mesh)).at("primitives").at(0);
+    const auto& pos = d.doc.at("accessors").at(prim.at("attributes").at("POSITION").get<std::size_t>());
+    d.positionMin = pos.at("min").get<std::vector<double>>();
+    d.positionMax = pos.at("max").get<std::vector<double>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw UserError(core + ": malformed glTF: " + e.what());
+  }
+  return d;
+}
+
+std::vector<int> buffers_for_level(const CoreDocument& core, std::size_t level) {
+  std::set<int> wanted;
+  try {
+    for (std::size_t k = 0; k <= level; ++k)
+      for (const auto& [name, accessor] : core.ext.levels[k].vertices) wanted.insert(buffer_of_accessor(core.doc, accessor));
+    for (const auto& p : core.ext.levels[level].primitives) wanted.insert(buffer_of_accessor(core.doc, p.indices));
+    if (core.ext.tables >= 0) wanted.insert(core.ext.tables);
+    wanted.insert(0);
+  } catch (const nlohmann::json::exception& e) {
+    throw UserError(std::string("malformed glTF: ") + e.what());
+  }
+  std::vector<int> out;
+  for (int b : wanted)
+    if (b >= 0 && std::size_t(b) < core.bufferUris.size() && !core.bufferUris[std::size_t(b)].empty()) out.push_back(b);
+  return out;
+}
+
+tinygltf::Model parse_core(const CoreDocument& core, const std::map<std::string, std::vector<std::uint8_t>>& fetched) {
+  Served served{&core, &fetched};
+  const tinygltf::FsCallbacks fs{exists, expand, read_served, write_nothing, &served};
+  return load_gltf_bytes(core.file, "", &fs, "the bundle");
+}
+
+}  // namespace texmesh

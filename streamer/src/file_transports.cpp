@@ -1,0 +1,99 @@
+// The two transports over local files: as fast as the disk, or paced by a bandwidth trace.
+#include <chrono>
+#include <fstream>
+
+#include "texmesh/transport.h"
+#include "texmesh/user_error.h"
+
+namespace texmesh {
+namespace fs = std::filesystem;
+namespace {
+
+// The file's bytes, or an error; URIs are confined to the bundle folder.
+FetchResult read_local(const fs::path& folder, const std::string& uri, std::optional<ByteRange> range) {
+  FetchResult r;
+  const fs::path relative(uri);
+  if (relative.is_absolute() || uri.find("..") != std::string::npos || uri.find("://") != std::string::npos) {
+    r.error = "refused: URI leaves the bundle";
+    return r;
+  }
+  std::ifstream in(folder / relative, std::ios::binary);
+  if (!in) {
+    r.error = "not found";
+    return r;
+  }
+  in.seekg(0, std::ios::end);
+  const auto size = std::uint64_t(in.tellg());
+  std::uint64_t offset = 0, length = size;
+  if (range) {
+    if (range->offset > size || range->length > size - range->offset) {
+      r.error = "range outside the file";
+      return r;
+    }
+    offset = range->offset;
+    length = range->length;
+  }
+  r.bytes.resize(std::size_t(length));
+  in.seekg(std::streamoff(offset));
+  if (!in.read(reinterpret_cast<char*>(r.bytes.data()), std::streamsize(length))) {
+    r.error = "read failed";
+    return r;
+  }
+  r.ok = true;
+  return r;
+}
+
+class LocalTransport final : public Transport {
+ public:
+  explicit LocalTransport(fs::path folder) : folder_(std::move(folder)), start_(std::chrono::steady_clock::now()) {}
+  FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double) override {
+    const double t0 = now();
+    FetchResult r = read_local(folder_, uri, range);
+    r.seconds = now() - t0;
+    return r;
+  }
+  double now() const override { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  std::string describe() const override { return "local files in " + folder_.string(); }
+
+ private:
+  fs::path folder_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+class TraceTransport final : public Transport {
+ public:
+  TraceTransport(fs::path folder, BandwidthTrace trace, double offset, double latency)
+      : folder_(std::move(folder)), trace_(std::move(trace)), offset_(offset), latency_(latency) {}
+  FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double deadline) override {
+    FetchResult r = read_local(folder_, uri, range);
+    const double start = clock_;
+    // A missing file costs a round trip; a present one its bytes across the link.
+    const double end = r.ok ? trace_.transfer_end(offset_ + clock_ + latency_, double(r.bytes.size())) - offset_ : clock_ + latency_;
+    if (end > deadline) {
+      clock_ = std::max(clock_, deadline);
+      r = {};
+      r.error = "timed out";
+    } else {
+      clock_ = end;
+    }
+    r.seconds = clock_ - start;
+    return r;
+  }
+  double now() const override { return clock_; }
+  std::string describe() const override { return "local files paced by trace " + trace_.name(); }
+
+ private:
+  fs::path folder_;
+  BandwidthTrace trace_;
+  double offset_, latency_, clock_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Transport> make_local_transport(const fs::path& folder) { return std::make_unique<LocalTransport>(folder); }
+
+std::unique_ptr<Transport> make_trace_transport(const fs::path& folder, const BandwidthTrace& trace, double offset, double latency) {
+  return std::make_unique<TraceTransport>(folder, trace, offset, latency);
+}
+
+}  // namespace texmesh

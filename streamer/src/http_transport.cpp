@@ -1,0 +1,119 @@
+// HTTP/HTTPS through libcurl: one easy handle for the whole session (keep-alive), a per-request time
+// limit from the caller's deadline, a stall limit, and Range requests whose refusal (a 200 with the whole
+// file) is noticed on the first bytes and abandoned rather than downloaded.
+#include <curl/curl.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "texmesh/transport.h"
+#include "texmesh/user_error.h"
+
+namespace texmesh {
+namespace {
+
+struct Receiver {
+  std::vector<std::uint8_t>* bytes;
+  CURL* curl;
+  bool range_requested;
+  std::uint64_t range_length;
+  bool range_refused = false;
+};
+
+std::size_t on_data(char* data, std::size_t size, std::size_t n, void* user) {
+  auto* r = static_cast<Receiver*>(user);
+  if (r->range_requested && !r->range_refused) {
+    long status = 0;
+    curl_easy_getinfo(r->curl, CURLINFO_RESPONSE_CODE, &status);
+    if (status == 200) {  // the server ignored Range: stop before the whole pack comes
+      r->range_refused = true;
+      return 0;
+    }
+  }
+  r->bytes->insert(r->bytes->end(), data, data + size * n);
+  return size * n;
+}
+
+class HttpTransport final : public Transport {
+ public:
+  HttpTransport(std::string base, const HttpOptions& o) : base_(std::move(base)), options_(o), start_(std::chrono::steady_clock::now()) {
+    static const bool initialised = curl_global_init(CURL_GLOBAL_DEFAULT) == CURLE_OK;
+    if (!initialised) throw UserError("libcurl cannot be initialised");
+    curl_ = curl_easy_init();
+    if (!curl_) throw UserError("libcurl: no handle");
+    if (!base_.empty() && base_.back() != '/') base_ += '/';
+  }
+  ~HttpTransport() override { curl_easy_cleanup(curl_); }
+
+  FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double deadline) override {
+    FetchResult r;
+    const double t0 = now();
+    const double budget = deadline - t0;
+    if (budget <= 0) {
+      r.error = "timed out";
+      return r;
+    }
+    Receiver rx{&r.bytes, curl_, range.has_value(), range ? range->length : 0};
+    const std::string url = base_ + uri;
+    curl_easy_reset(curl_);  // keeps the connection cache: keep-alive survives
+    curl_easy_setopt(curl_, CURLOPT_URL, url.c_str());
+    curl_easy_setopt(curl_, CURLOPT_WRITEFUNCTION, on_data);
+    curl_easy_setopt(curl_, CURLOPT_WRITEDATA, &rx);
+    curl_easy_setopt(curl_, CURLOPT_NOSIGNAL, 1L);
+    curl_easy_setopt(curl_, CURLOPT_FOLLOWLOCATION, 1L);
+    curl_easy_setopt(curl_, CURLOPT_MAXREDIRS, 5L);
+    curl_easy_setopt(curl_, CURLOPT_CONNECTTIMEOUT_MS, long(options_.connectTimeout * 1000));
+    curl_easy_setopt(curl_, CURLOPT_LOW_SPEED_LIMIT, 1L);
+    curl_easy_setopt(curl_, CURLOPT_LOW_SPEED_TIME, std::max(1L, long(std::ceil(options_.stallTimeout))));
+    if (std::isfinite(budget)) curl_easy_setopt(curl_, CURLOPT_TIMEOUT_MS, std::max(1L, long(budget * 1000)));
+    const std::string range_text = range ? std::to_string(range->offset) + "-" + std::to_string(range->offset + range->length - 1) : "";
+    if (range) curl_easy_setopt(curl_, CURLOPT_RANGE, range_text.c_str());
+    const CURLcode rc = curl_easy_perform(curl_);
+    long status = 0;
+    curl_easy_getinfo(curl_, CURLINFO_RESPONSE_CODE, &status);
+    r.seconds = now() - t0;
+    if (rx.range_refused) {
+      r.rangeHonoured = false;
+      r.error = "range not honoured";
+      r.bytes.clear();
+      return r;
+    }
+    if (rc != CURLE_OK) {
+      r.error = rc == CURLE_OPERATION_TIMEDOUT ? "timed out" : std::string(curl_easy_strerror(rc));
+      r.bytes.clear();
+      return r;
+    }
+    if (status < 200 || status >= 300) {
+      r.error = "HTTP " + std::to_string(status);
+      r.bytes.clear();
+      return r;
+    }
+    if (range && (status != 206 || r.bytes.size() != range->length)) {
+      r.error = status == 206 ? "short range" : "range not honoured";
+      r.rangeHonoured = status == 206;
+      r.bytes.clear();
+      return r;
+    }
+    r.ok = true;
+    return r;
+  }
+
+  double now() const override { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  std::string describe() const override { return base_; }
+
+ private:
+  std::string base_;
+  HttpOptions options_;
+  CURL* curl_ = nullptr;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+std::unique_ptr<Transport> make_http_transport(const std::string& base_url, const HttpOptions& options) {
+  if (base_url.rfind("http://", 0) != 0 && base_url.rfind("https://", 0) != 0)
+    throw UserError("'" + base_url + "' is not an http:// or https:// URL");
+  return std::make_unique<HttpTransport>(base_url, options);
+}
+
+}  // namespace texmesh
