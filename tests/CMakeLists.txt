@@ -29,3 +29,16 @@ add_test(NAME browser_render
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/render_bundles.sh ${TEXMESH_TEST_BUNDLES} ${CMAKE_BINARY_DIR}/test-screenshots)
 set_tests_properties(browser_render PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js;browser"
   TIMEOUT 900 RUN_SERIAL TRUE)
+
+# The streaming client end to end: local files, trace replay, nginx and python3 -m http.server on
+# 127.0.0.1, injected faults, bad arguments; then over a network namespace shaped by tc to follow a trace.
+set(TEXMESH_TRACES ${PROJECT_SOURCE_DIR}/../shared/data/traces)
+add_test(NAME stream_client
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/stream_client_test.py $<TARGET_FILE:texmesh-gltf> ${TEXMESH_TEST_BUNDLES} ${TEXMESH_TRACES}
+          ${CMAKE_BINARY_DIR}/test-stream)
+set_tests_properties(stream_client PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;network" TIMEOUT 600)
+add_test(NAME real_network
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/real_network_test.py $<TARGET_FILE:texmesh-gltf> ${TEXMESH_TEST_BUNDLES} ${TEXMESH_TRACES}
+          ${CMAKE_BINARY_DIR}/test-real-network)
+set_tests_properties(real_network PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js;network"
+  TIMEOUT 600 RUN_SERIAL TRUE)

@@ -68,7 +68,7 @@ bool read_served(std::vector<unsigned char>* out, std::string* err, const std::s
 
 CoreDocument fetch_core(Transport& transport, const std::string& core) {
   FetchResult r = transport.fetch(core, std::nullopt);
-  if (!r.ok) throw UserError(transport.describe() + core + ": cannot fetch the bundle (" + r.error + ")");
+  if (!r.ok) throw UserError(transport.location(core) + ": cannot fetch the bundle (" + r.error + ")");
   CoreDocument d;
   d.file = std::move(r.bytes);
   d.glb = d.file.size() >= 20 && std::memcmp(d.file.data(), "glTF", 4) == 0;

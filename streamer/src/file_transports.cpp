@@ -53,7 +53,7 @@ class LocalTransport final : public Transport {
     return r;
   }
   double now() const override { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
-  std::string describe() const override { return "local files in " + folder_.string(); }
+  std::string location(const std::string& uri) const override { return (folder_ / uri).string(); }
 
  private:
   fs::path folder_;
@@ -80,7 +80,7 @@ class TraceTransport final : public Transport {
     return r;
   }
   double now() const override { return clock_; }
-  std::string describe() const override { return "local files paced by trace " + trace_.name(); }
+  std::string location(const std::string& uri) const override { return (folder_ / uri).string() + " (paced by trace " + trace_.name() + ")"; }
 
  private:
   fs::path folder_;

@@ -17,8 +17,26 @@ struct Receiver {
   CURL* curl;
   bool range_requested;
   std::uint64_t range_length;
+  double stall_timeout;
   bool range_refused = false;
+  bool stalled = false;
+  curl_off_t last_bytes = -1;
+  std::chrono::steady_clock::time_point last_progress = std::chrono::steady_clock::now();
 };
+
+// libcurl's own low-speed limit averages over a window of several seconds, so a server that sends half a
+// tile and falls silent would hold the client far longer than the stall timeout: watch the bytes here.
+int on_progress(void* user, curl_off_t, curl_off_t received, curl_off_t, curl_off_t) {
+  auto* r = static_cast<Receiver*>(user);
+  const auto now = std::chrono::steady_clock::now();
+  if (received != r->last_bytes) {
+    r->last_bytes = received;
+    r->last_progress = now;
+    return 0;
+  }
+  r->stalled = std::chrono::duration<double>(now - r->last_progress).count() > r->stall_timeout;
+  return r->stalled ? 1 : 0;
+}
 
 std::size_t on_data(char* data, std::size_t size, std::size_t n, void* user) {
   auto* r = static_cast<Receiver*>(user);
@@ -53,7 +71,7 @@ class HttpTransport final : public Transport {
       r.error = "timed out";
       return r;
     }
-    Receiver rx{&r.bytes, curl_, range.has_value(), range ? range->length : 0};
+    Receiver rx{&r.bytes, curl_, range.has_value(), range ? range->length : 0, options_.stallTimeout};
     const std::string url = base_ + uri;
     curl_easy_reset(curl_);  // keeps the connection cache: keep-alive survives
     curl_easy_setopt(curl_, CURLOPT_URL, url.c_str());
@@ -63,8 +81,9 @@ class HttpTransport final : public Transport {
     curl_easy_setopt(curl_, CURLOPT_FOLLOWLOCATION, 1L);
     curl_easy_setopt(curl_, CURLOPT_MAXREDIRS, 5L);
     curl_easy_setopt(curl_, CURLOPT_CONNECTTIMEOUT_MS, long(options_.connectTimeout * 1000));
-    curl_easy_setopt(curl_, CURLOPT_LOW_SPEED_LIMIT, 1L);
-    curl_easy_setopt(curl_, CURLOPT_LOW_SPEED_TIME, std::max(1L, long(std::ceil(options_.stallTimeout))));
+    curl_easy_setopt(curl_, CURLOPT_NOPROGRESS, 0L);
+    curl_easy_setopt(curl_, CURLOPT_XFERINFOFUNCTION, on_progress);
+    curl_easy_setopt(curl_, CURLOPT_XFERINFODATA, &rx);
     if (std::isfinite(budget)) curl_easy_setopt(curl_, CURLOPT_TIMEOUT_MS, std::max(1L, long(budget * 1000)));
     const std::string range_text = range ? std::to_string(range->offset) + "-" + std::to_string(range->offset + range->length - 1) : "";
     if (range) curl_easy_setopt(curl_, CURLOPT_RANGE, range_text.c_str());
@@ -79,7 +98,8 @@ class HttpTransport final : public Transport {
       return r;
     }
     if (rc != CURLE_OK) {
-      r.error = rc == CURLE_OPERATION_TIMEDOUT ? "timed out" : std::string(curl_easy_strerror(rc));
+      r.error = rx.stalled ? std::string("stalled: no bytes within the stall timeout")
+                : rc == CURLE_OPERATION_TIMEDOUT ? "timed out" : std::string(curl_easy_strerror(rc));
       r.bytes.clear();
       return r;
     }
@@ -99,7 +119,7 @@ class HttpTransport final : public Transport {
   }
 
   double now() const override { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
-  std::string describe() const override { return base_; }
+  std::string location(const std::string& uri) const override { return base_ + uri; }
 
  private:
   std::string base_;

@@ -39,7 +39,7 @@ void fetch_required(Transport& transport, const std::string& uri, MeshPhase& pha
     phase.requests.push_back(req);
     last = r.error;
   }
-  throw UserError(transport.describe() + uri + ": cannot fetch (" + last + ")");
+  throw UserError(transport.location(uri) + ": cannot fetch (" + last + ")");
 }
 
 std::vector<std::string> image_uris(const CoreDocument& core) {
@@ -69,11 +69,10 @@ struct TexturePhase {
 };
 
 TexturePhase stream_texture(Transport& transport, const StreamingExtension& ext, const std::vector<TileTables>& tables, std::size_t level,
-                            double T0, double beta0, SchedulePolicy policy, const std::vector<ImageBytes>& fallbacks, Progress& progress) {
+                            double T0, double beta0, SchedulePolicy policy, std::vector<TextureCanvas> canvases, Progress& progress) {
   TexturePhase phase;
   phase.plan = plan_tiles(ext, tables, level, T0, beta0);
-  for (std::size_t t = 0; t < ext.textures.size(); ++t)
-    phase.canvases.emplace_back(int(ext.textures[t].width), int(ext.textures[t].height), fallbacks[t].bytes);
+  phase.canvases = std::move(canvases);
   const TilePlan& plan = phase.plan;
   auto scheduler = make_scheduler(policy, plan);
   TileFetcher fetcher(transport, ext, tables);
@@ -150,6 +149,7 @@ StreamResult stream_bundle(Transport& transport, const std::string& core_uri, co
 
   for (int b : buffers_for_level(core, level)) fetch_required(transport, core.bufferUris[std::size_t(b)], mesh);
   for (const std::string& uri : image_uris(core)) fetch_required(transport, uri, mesh);
+  const double fetch_seconds = transport.now() - t_start;  // the bytes' time alone: what beta0 is measured over
   progress.end();
   const tinygltf::Model model = parse_core(core, mesh.fetched);
   const StreamingExtension ext = read_extension(model);
@@ -170,15 +170,23 @@ StreamResult stream_bundle(Transport& transport, const std::string& core_uri, co
     images.push_back(std::move(ib));
   }
 
+  // The canvases start as the fallback images, so a tile that never arrives shows the coarse texture.
+  // Decoding them is part of getting ready, like parsing: it counts before T0 starts.
+  std::vector<TextureCanvas> canvases;
+  for (const TiledTexture& t : ext.textures) {
+    const int image = image_of_texture(model, t.texture);
+    canvases.emplace_back(int(t.width), int(t.height), image >= 0 ? images[std::size_t(image)].bytes : std::vector<std::uint8_t>{});
+  }
+
   StreamResult result;
   result.level = level;
   result.meshSeconds = transport.now() - t_start;
   const double T0 = o.timeLimit - result.meshSeconds;
-  const double beta0 = o.bandwidth > 0 ? o.bandwidth : double(mesh.bytes) / std::max(result.meshSeconds, 1e-6);
+  const double beta0 = o.bandwidth > 0 ? o.bandwidth : double(mesh.bytes) / std::max(fetch_seconds, 1e-6);
   const Level& chosen = ext.levels[level];
   nlohmann::json& report = result.report;
   report["units"] = {{"time", "seconds"}, {"bytes", "bytes"}, {"bandwidth", "bytes per second (1 KB = 1000 bytes)"}};
-  report["source"] = transport.describe() + core_uri;
+  report["source"] = transport.location(core_uri);
   report["policy"] = policy_name(o.policy);
   report["timeLimit"] = o.timeLimit;
   report["level"] = {{"index", level},
@@ -191,14 +199,11 @@ StreamResult stream_bundle(Transport& transport, const std::string& core_uri, co
   report["beta0Source"] = o.bandwidth > 0 ? "given" : "measured in the mesh phase";
 
   std::uint64_t texture_wire = 0;
+  double transfer_end = transport.now();
   if (T0 > 0 && !ext.textures.empty()) {
-    std::vector<ImageBytes> fallbacks;
-    for (const TiledTexture& t : ext.textures) {
-      const int image = image_of_texture(model, t.texture);
-      fallbacks.push_back(image >= 0 ? images[std::size_t(image)] : ImageBytes{});
-    }
-    TexturePhase phase = stream_texture(transport, ext, tables, level, T0, beta0, o.policy, fallbacks, progress);
+    TexturePhase phase = stream_texture(transport, ext, tables, level, T0, beta0, o.policy, std::move(canvases), progress);
     texture_wire = phase.wireBytes;
+    transfer_end = transport.now();
     report["texture"] = texture_outcome_json(phase.outcome, phase.plan, ext);
     report["texture"]["wireBytes"] = phase.wireBytes;
     report["texture"]["packs"] = ext.textures.front().packUri.empty() ? "absent" : phase.packsRefused ? "range refused: tile files used" : "range requests";
@@ -212,9 +217,10 @@ StreamResult stream_bundle(Transport& transport, const std::string& core_uri, co
     report["texture"] = {{"T0", T0}, {"skipped", ext.textures.empty() ? "the bundle has no tiled texture" : "the mesh took the whole time limit"}};
     result.texture.T0 = T0;
   }
-  const double total = transport.now() - t_start;
+  // The time limit is for the transfer; decoding and re-encoding the texture come after it, reported apart.
+  const double total = transfer_end - t_start;
   report["total"] = {{"seconds", total}, {"bytes", mesh.bytes + texture_wire}, {"surplusSeconds", o.timeLimit - total},
-                     {"surplusPercent", (o.timeLimit - total) / o.timeLimit * 100}};
+                     {"surplusPercent", (o.timeLimit - total) / o.timeLimit * 100}, {"assemblySeconds", transport.now() - transfer_end}};
   result.received = standalone_level(model, images, level);
   return result;
 }

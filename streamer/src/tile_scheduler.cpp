@@ -203,7 +203,7 @@ class DeadlineScheduler final : public TileScheduler {
   }
 
   std::optional<TileRequest> next(double elapsed) override {
-    const double left = plan_.T0 * (1 - kReserve) - elapsed;
+    const double left = plan_.T0 * (1 - kDeadlineReserve) - elapsed;
     if (left <= 0) return give_up();
     auto fits = [&](double bytes, std::size_t requests) { return link_.seconds(bytes, requests) <= left; };
     while (!remaining_.empty()) {
@@ -219,13 +219,9 @@ class DeadlineScheduler final : public TileScheduler {
       if (lo < plan_.gammaCount) {
         quality = plan_.items[item].atGamma[lo];
       } else {
-        // Not even the lowest qualities fit: drop the sparsest tiles until the rest can make it.
-        std::uint64_t lowest = 0;
-        for (std::size_t i : remaining_) lowest += plan_.size(i, plan_.items[i].low);
-        while (remaining_.size() > 1 && !fits(double(lowest), remaining_.size())) {
-          lowest -= plan_.size(remaining_.back(), plan_.items[remaining_.back()].low);
-          drop(remaining_.back());
-        }
+        // Not even the lowest qualities fit: the densest tiles go first at their lowest quality. The sparsest
+        // are not dropped yet: they are dropped only when the time runs out, so a link that recovers (or a
+        // first estimate that was too gloomy) still gets them.
         quality = plan_.items[item].low;
       }
       // The next tile itself must fit in the time left, else a lower quality, else it is dropped.
@@ -255,8 +251,6 @@ class DeadlineScheduler final : public TileScheduler {
   std::vector<std::size_t> dropped() const override { return dropped_; }
 
  private:
-  static constexpr double kReserve = 0.003;  // of T0: slack for the last tile's estimate
-
   TileRequest request(std::size_t item, std::size_t quality, bool upgrade) const {
     TileRequest r;
     r.item = item;
@@ -301,7 +295,7 @@ class DeadlineScheduler final : public TileScheduler {
       remaining_ = revived;
       std::sort(remaining_.begin(), remaining_.end());  // F_list order is item order
       reviving_ = true;  // one revival per call: the re-plan cannot bounce back here
-      auto r = next(plan_.T0 * (1 - kReserve) - left);  // planned like any other remaining tiles
+      auto r = next(plan_.T0 * (1 - kDeadlineReserve) - left);  // planned like any other remaining tiles
       reviving_ = false;
       return r;
     }

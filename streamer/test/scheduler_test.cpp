@@ -165,10 +165,12 @@ TEST(DeadlineScheduler, NeverOverrunsAndUsesTheTime) {
     const TilePlan plan = synthetic_plan(64, 8, 5000 + 100 * trial, rng);
     // The real link is 0.3x to 3x the estimate, constant.
     const BandwidthTrace link = BandwidthTrace::constant(plan.beta0 * (0.3 + 0.027 * trial));
-    const TransferOutcome o = simulate_transfer(plan, SchedulePolicy::Deadline, link, 0, 0.01);
+    const double latency = 0.01;  // per request
+    const TransferOutcome o = simulate_transfer(plan, SchedulePolicy::Deadline, link, 0, latency);
     ASSERT_LE(o.finish, plan.T0 + 1e-9) << "trial " << trial;
     // Finishing early is only allowed when not even the smallest missing piece (a dropped tile at its
-    // lowest quality, or a step up for a delivered one) could have crossed the link in the time left.
+    // lowest quality, or a step up for a delivered one) could have crossed the link in the time left,
+    // its request's latency and the policy's reserve included.
     std::vector<int> final_q(plan.items.size(), -1);
     for (const TileEvent& e : o.events)
       if (!e.cancelled) final_q[e.tile] = e.quality;
@@ -181,7 +183,7 @@ TEST(DeadlineScheduler, NeverOverrunsAndUsesTheTime) {
           break;
         }
     }
-    const double could_fit = (plan.T0 - o.finish) * link.rate_at(0);
+    const double could_fit = (plan.T0 * (1 - kDeadlineReserve) - o.finish - latency) * link.rate_at(0);
     EXPECT_TRUE(o.unused < 0.02 || could_fit < smallest * 1.05) << "trial " << trial << ": finished " << 100 * o.unused << "% early with room to improve";
   }
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Converts every real scan and every edge-case file that converts into bundles for the validator and
-# browser tests: <out>/<scan>-gltf/, <out>/<scan>-glb/, and every level of every scan as a plain GLB in
-# <out>/levels/. Exit 77 (skip) without ../shared.
+# browser tests: <out>/<scan>-gltf/, <out>/<scan>-glb/, every level of every scan as a plain GLB in
+# <out>/levels/, and what a client streaming each bundle over a real mobile trace received, in
+# <out>/received/. Exit 77 (skip) without ../shared.
 set -euo pipefail
 cli=$1 data=$2 out=$3
 if [ ! -d "$data/meshes" ]; then
@@ -20,7 +21,10 @@ for obj in "$data"/meshes/*/*.obj; do
   for ((k = 0; k < levels; k++)); do
     "$cli" -q extract "$out/$name-gltf/$name.gltf" --level $k -o "$out/levels/$name-level$k.glb"
   done
-  echo "converted $obj ($levels levels)"
+  mkdir -p "$out/received"
+  "$cli" -q stream "$out/$name-gltf/$name.gltf" --time-limit 8s --trace "$data/traces/hsdpa_norway/norway_bus_11" --trace-offset 60 \
+    -o "$out/received/$name.glb" --report "$out/received/$name.json"
+  echo "converted $obj ($levels levels), streamed it"
 done
 # The peer corpus: every file that converts must give a valid bundle too.
 mkdir -p "$out/edge-cases"

@@ -32,6 +32,8 @@ namespace texmesh {
 
 // A tile that fails this many times is given up (it keeps the fallback texture), under every policy.
 inline constexpr int kMaxTileAttempts = 3;
+// The deadline policy plans to finish this fraction of T0 early: slack for the last tile's estimate.
+inline constexpr double kDeadlineReserve = 0.003;
 
 enum class SchedulePolicy { Paper, Smoothed, Equal, Static, Deadline };
 

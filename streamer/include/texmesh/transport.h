@@ -36,7 +36,8 @@ class Transport {
                             double deadline = std::numeric_limits<double>::infinity()) = 0;
   // Seconds since the transport was made.
   virtual double now() const = 0;
-  virtual std::string describe() const = 0;
+  // Where `uri` is fetched from, for messages and reports: a path, a URL, or a path and its trace.
+  virtual std::string location(const std::string& uri) const = 0;
 };
 
 std::unique_ptr<Transport> make_local_transport(const std::filesystem::path& folder);

@@ -1,0 +1,143 @@
+#!/usr/bin/env python3
+"""The stream command end to end on the bundles the convert_scans fixture made: local files, trace replay,
+real HTTP servers on 127.0.0.1 (nginx with Range, python3 -m http.server without), injected faults, and
+bad arguments. Every report's totals are recomputed from its own per-tile records.
+
+Usage: stream_client_test.py CLI BUNDLES TRACES OUT   (exit 77 = skipped: no bundles)
+"""
+import filecmp
+import glob
+import json
+import os
+import shutil
+import sys
+
+from streaming import Checks, check_report, fault_server, free_port, nginx_server, python_http_server, run, stream
+
+cli, bundles, traces, out = sys.argv[1:5]
+if not glob.glob(os.path.join(bundles, "*-gltf")):
+    print(f"SKIP: no bundles at {bundles} (the shared test data is absent)")
+    sys.exit(77)
+shutil.rmtree(out, ignore_errors=True)
+os.makedirs(out)
+c = Checks()
+LIMIT = 10.0
+
+
+def path(name):
+    return os.path.join(out, name)
+
+
+def all_tiles_at_top(r):
+    t = r["texture"]
+    return t["delivered"] == t["tilesInPlan"] and t["dropped"] == 0
+
+
+# Local files: every scan, both forms; a fast link delivers every tile and leaves time unused.
+for bundle in sorted(glob.glob(os.path.join(bundles, "*-gltf", "*.gltf")) + glob.glob(os.path.join(bundles, "*-glb", "*.glb"))):
+    name = os.path.basename(os.path.dirname(bundle))
+    code, err, r = stream(cli, bundle, path(f"{name}.local.glb"), path(f"{name}.local.json"), ["--time-limit", f"{LIMIT}s"])
+    if not c.expect(code == 0 and r is not None, f"local {name}: exit 0 ({err})"):
+        continue
+    if "tiles" in r["texture"]:
+        check_report(c, r, f"local {name}", LIMIT)
+        c.expect(all_tiles_at_top(r), f"local {name}: every tile delivered")
+
+maria = os.path.join(bundles, "Maria-gltf", "Maria.gltf")
+
+# Trace replay: deterministic, deadline kept, figures recomputable.
+trace = os.path.join(traces, "hsdpa_norway", "norway_bus_11")
+reports = []
+for run_index in range(2):
+    code, err, r = stream(cli, maria, path(f"trace{run_index}.glb"), path(f"trace{run_index}.json"),
+                          ["--time-limit", "12s", "--trace", trace, "--trace-offset", "40", "--latency", "0.02"])
+    c.expect(code == 0 and r is not None, f"trace replay run {run_index}: exit 0 ({err})")
+    reports.append(r)
+if all(reports):
+    r = reports[0]
+    check_report(c, r, "trace replay", 12.0)
+    c.expect(r["texture"]["overrunPercent"] == 0, "trace replay: no overrun (deadline policy)")
+    c.expect(r["texture"]["delivered"] < r["texture"]["tilesInPlan"] or r["texture"]["minQuality"] < 100, "trace replay: the link is the limit (not every tile at top)")
+    c.expect(reports[0] == reports[1] and filecmp.cmp(path("trace0.glb"), path("trace1.glb"), shallow=False), "trace replay: two runs give identical reports and GLBs")
+    for policy in ("paper", "static"):
+        code, err, rp = stream(cli, maria, path(f"trace-{policy}.glb"), path(f"trace-{policy}.json"),
+                               ["--time-limit", "12s", "--trace", trace, "--trace-offset", "40", "--policy", policy])
+        c.expect(code == 0 and rp is not None and rp["policy"] == policy, f"trace replay, policy {policy}: exit 0 ({err})")
+        if rp:
+            check_report(c, rp, f"trace replay, policy {policy}", 12.0)
+
+# Real HTTP servers on loopback: Range where nginx has it, whole-file answers from python3 -m http.server.
+local = path("Maria-gltf.local.glb")
+for label, server, packs in (("nginx", nginx_server, "range requests"), ("python http.server", python_http_server, "range refused: tile files used")):
+    port = free_port()
+    with server(bundles, port):
+        code, err, r = stream(cli, f"http://127.0.0.1:{port}/Maria-gltf/Maria.gltf", path(f"http-{port}.glb"), path(f"http-{port}.json"), ["--time-limit", f"{LIMIT}s"])
+    if not c.expect(code == 0 and r is not None, f"{label}: exit 0 ({err})"):
+        continue
+    check_report(c, r, label, LIMIT)
+    c.expect(r["texture"]["packs"] == packs, f"{label}: tiles fetched by {packs} (report: {r['texture']['packs']})")
+    c.expect(all_tiles_at_top(r), f"{label}: every tile delivered")
+    if all_tiles_at_top(r) and os.path.exists(local):
+        c.expect(filecmp.cmp(local, path(f"http-{port}.glb"), shallow=False), f"{label}: received GLB identical to the local stream's")
+
+# Faults: retried while time allows, else the tile keeps the fallback; the deadline holds; all are listed.
+FAULTS = [
+    ("404", ["--every", "5"], "HTTP 404", False),
+    ("500", ["--every", "3", "--once"], "HTTP 500", True),
+    ("reset", ["--every", "4", "--once"], "", True),
+    ("stall", ["--every", "60", "--once"], "", True),
+    ("truncate", ["--every", "4", "--once"], "", True),
+    ("corrupt", ["--every", "5"], "", False),
+]
+for fault, args, message, recovers in FAULTS:
+    with fault_server(bundles, fault, args) as port:
+        code, err, r = stream(cli, f"http://127.0.0.1:{port}/Maria-gltf/Maria.gltf", path(f"fault-{fault}.glb"), path(f"fault-{fault}.json"),
+                              ["--time-limit", f"{LIMIT}s", "--stall-timeout", "1"], timeout=60)
+    if not c.expect(code == 0 and r is not None, f"fault {fault}: exit 0, no crash or hang ({err})"):
+        continue
+    check_report(c, r, f"fault {fault}", LIMIT)
+    t = r["texture"]
+    faults = t["faults"]
+    c.expect(len(faults) > 0 and all(message in f["fault"] for f in faults), f"fault {fault}: listed in the report ({len(faults)}: {faults[0]['fault'] if faults else '-'})")
+    c.expect(r["total"]["seconds"] <= LIMIT * 1.02, f"fault {fault}: the transfer kept the time limit ({r['total']['seconds']:.2f} s)")
+    if recovers:
+        c.expect(t["dropped"] == 0, f"fault {fault}: every faulty tile delivered on retry")
+    else:
+        c.expect(0 < t["dropped"] < t["tilesInPlan"] and len(faults) >= 3 * t["dropped"],
+                 f"fault {fault}: permanent faults fall back after 3 attempts each ({t['dropped']} dropped, {len(faults)} faults)")
+
+with fault_server(bundles, "500", ["--fault-path", "/Maria-gltf/Maria.bin", "--once"]) as port:
+    code, err, r = stream(cli, f"http://127.0.0.1:{port}/Maria-gltf/Maria.gltf", path("mesh-500.glb"), path("mesh-500.json"), ["--time-limit", f"{LIMIT}s"])
+c.expect(code == 0 and r is not None and any(q.get("fault") == "HTTP 500" for q in r["mesh"]["requests"]), f"a mesh buffer's 500 is retried and reported ({err})")
+
+# Errors: exit 2, one line, and no output written.
+garbage = path("garbage.trace")
+with open(garbage, "w") as f:
+    f.write("this is not\na bandwidth trace\n")
+cases = [
+    ("the core file answers 404", None, "HTTP 404"),
+    ("zero bandwidth", [maria, "--bandwidth", "0KB/s"], "bandwidth"),
+    ("negative bandwidth", [maria, "--bandwidth", "-5KB/s"], "bandwidth"),
+    ("zero time limit", [maria, "--time-limit", "0s"], "time"),
+    ("negative time limit", [maria, "--time-limit", "-3s"], "time"),
+    ("missing trace", [maria, "--trace", path("no-such-trace")], "no-such-trace"),
+    ("unreadable trace", [maria, "--trace", garbage], "garbage.trace"),
+    ("bundle without the extension", [os.path.join(bundles, "levels", "Maria-level0.glb")], "TEXMESH_adaptive_streaming"),
+    ("missing bundle", [path("nope.gltf")], "nope.gltf"),
+    ("unknown policy", [maria, "--policy", "fastest"], "policy"),
+    ("trace with a URL", ["http://127.0.0.1:9/a/b.gltf", "--trace", trace], "trace"),
+]
+for i, (what, args, needle) in enumerate(cases):
+    target = path(f"error{i}.glb")
+    if args is None:
+        with fault_server(bundles, "404", ["--fault-path", "/Maria-gltf/Maria.gltf"]) as port:
+            args = [f"http://127.0.0.1:{port}/Maria-gltf/Maria.gltf"]
+            code, outp, err = run([cli, "stream", *args, "-o", target], timeout=60)
+    else:
+        code, outp, err = run([cli, "stream", *args, "-o", target], timeout=60)
+    lines = err.strip().splitlines()
+    c.expect(code == 2 and len(lines) == 1 and needle in lines[0] and not os.path.exists(target),
+             f"error, {what}: exit 2 with one line naming it ({code}: {lines[:2]})")
+
+print(json.dumps({"failures": c.failures}))
+c.exit()
