@@ -17,7 +17,13 @@ texmesh_tinygltf_first(bench_tiles)
 target_link_libraries(bench_tiles PRIVATE texmesh::converter)
 target_include_directories(bench_tiles PRIVATE ${PROJECT_SOURCE_DIR}/converter/src)
 
+add_executable(bench_streamer streamer_bench.cpp)
+texmesh_target_defaults(bench_streamer)
+texmesh_tinygltf_first(bench_streamer)
+target_link_libraries(bench_streamer PRIVATE texmesh::streamer texmesh::converter)
+target_include_directories(bench_streamer PRIVATE ${PROJECT_SOURCE_DIR}/streamer/src)
+
 add_custom_target(bench
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_all.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/../shared/data
-  DEPENDS bench_ingest bench_lod bench_tiles make_test_scan texmesh-gltf
+  DEPENDS bench_ingest bench_lod bench_tiles bench_streamer make_test_scan texmesh-gltf
   USES_TERMINAL)

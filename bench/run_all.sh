@@ -22,3 +22,12 @@ echo "## Codec sizes (bytes)"
 if [ -n "$data" ] && [ -d "$data/meshes" ]; then
   "$(dirname "$0")/codec_sizes.sh" "$build/cli/texmesh-gltf" "$data"
 fi
+
+echo
+echo "## Streamer ($(date -u +%Y-%m-%d), $(nproc) cores)"
+if [ -n "$data" ] && [ -f "$data/meshes/danish_statue_maria/Maria.obj" ] && [ -f "$data/meshes/ycb_banana/texture_map.png" ]; then
+  [ -f "$gen/maria/Maria.gltf" ] || "$build/cli/texmesh-gltf" -q convert "$data/meshes/danish_statue_maria/Maria.obj" -o "$gen/maria"
+  "$build/bench/bench_streamer" "$gen/maria/Maria.gltf" "$data/meshes/ycb_banana/texture_map.png"
+else
+  echo "(needs ../shared/data: the Maria scan and the ycb_banana 4096^2 texture)"
+fi
