@@ -1,15 +1,26 @@
 # The extension's data model, its JSON through tinygltf values, its binary tables and its rules.
 add_library(texmesh_gltf_ext
   src/accessor_data.cpp
+  src/bundle_rules.cpp
+  src/bundle_validation.cpp
   src/extension.cpp
   src/gltf_file.cpp
   src/image_header.cpp
   src/jpeg_codec.cpp
   src/inspect.cpp
   src/level_reader.cpp
+  src/schema_check.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/schema_files.cpp
   src/tile_addressing.cpp
   src/tile_tables.cpp
 )
+# The spec's schema files, compiled in: `validate` checks against exactly what the spec publishes.
+file(GLOB TEXMESH_SCHEMA_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/spec/schema/*.schema.json)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/schema_files.cpp
+  COMMAND ${CMAKE_COMMAND} -DSCHEMA_DIR=${PROJECT_SOURCE_DIR}/spec/schema -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/schema_files.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_schemas.cmake
+  DEPENDS ${TEXMESH_SCHEMA_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_schemas.cmake
+  COMMENT "Embedding spec/schema")
 add_library(texmesh::gltf_ext ALIAS texmesh_gltf_ext)
 texmesh_target_defaults(texmesh_gltf_ext)
 target_include_directories(texmesh_gltf_ext PUBLIC include PRIVATE src)

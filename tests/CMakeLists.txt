@@ -42,3 +42,14 @@ add_test(NAME real_network
           ${CMAKE_BINARY_DIR}/test-real-network)
 set_tests_properties(real_network PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js;network"
   TIMEOUT 600 RUN_SERIAL TRUE)
+
+# The extension's conformance suite: valid bundles of every option set, and one bundle per case that breaks
+# a single rule of the spec, each with the message validate must give (tests/conformance/cases.json).
+add_test(NAME conformance
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/conformance/run_conformance.py $<TARGET_FILE:texmesh-gltf> $<TARGET_FILE:make_test_scan>
+          ${CMAKE_BINARY_DIR}/test-conformance)
+set_tests_properties(conformance PROPERTIES LABELS integration TIMEOUT 600)
+add_test(NAME conformance_khronos
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/conformance/run_conformance.py $<TARGET_FILE:texmesh-gltf> $<TARGET_FILE:make_test_scan>
+          ${CMAKE_BINARY_DIR}/test-conformance-khronos --khronos)
+set_tests_properties(conformance_khronos PROPERTIES LABELS "integration;js" TIMEOUT 600)

@@ -107,7 +107,7 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
   rec.columns = std::uint32_t(grid.columns);
   rec.rows = std::uint32_t(grid.rows);
   rec.qualities = ladder;
-  rec.tileUri = tiles_folder + "/q{q}/{x}_{y}.jpg";
+  if (o.separateFiles) rec.tileUri = tiles_folder + "/q{q}/{x}_{y}.jpg";
   rec.jpegTablesUri = tiles_folder + "/q{q}/tables.jpg";
   if (o.packs) rec.packUri = tiles_folder + "/q{q}.pack";
   out.tables.used = tiles_reached(grid, lods.mesh.texcoords, triangles);

@@ -67,7 +67,7 @@ Value texture_value(const TiledTexture& t) {
   Value::Array q;
   for (int v : t.qualities) q.push_back(integer(v));
   o["qualities"] = Value(std::move(q));
-  o["tileUri"] = string(t.tileUri);
+  if (!t.tileUri.empty()) o["tileUri"] = string(t.tileUri);
   o["jpegTablesUri"] = string(t.jpegTablesUri);
   if (!t.packUri.empty()) o["packUri"] = string(t.packUri);
   o["sizes"] = integer(t.sizes);
@@ -204,9 +204,10 @@ TiledTexture read_texture(const Value& v, const std::string& at) {
     if (d < 1 || d > 100) Reader::fail(p, "must be in [1, 100]");
     t.qualities.push_back(static_cast<int>(d));
   }
-  t.tileUri = Reader::get_string(v, "tileUri", at);
+  if (v.Has("tileUri")) t.tileUri = Reader::get_string(v, "tileUri", at);
   t.jpegTablesUri = Reader::get_string(v, "jpegTablesUri", at);
   if (v.Has("packUri")) t.packUri = Reader::get_string(v, "packUri", at);
+  if (t.tileUri.empty() && t.packUri.empty()) Reader::fail(at + "/tileUri", "a tiled texture needs tileUri, packUri or both");
   t.sizes = Reader::get_index(v, "sizes", at);
   t.usedTiles = Reader::get_index(v, "usedTiles", at);
   const auto& scales = Reader::get_array(v, "scales", at, 1, 64);

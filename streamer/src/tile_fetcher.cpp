@@ -36,8 +36,13 @@ FetchedTile TileFetcher::fetch(int texture, std::uint32_t tile, std::size_t q, d
     r = transport_.fetch(expand_uri_template(tex.packUri, quality), ByteRange{offset, expected}, deadline);
     if (!r.ok && !r.rangeHonoured) packs_refused_ = true;  // from now on, and for this tile too: its own file
   }
-  if (!from_pack || (!r.ok && packs_refused_ && !r.rangeHonoured))
+  if (!from_pack || (!r.ok && packs_refused_ && !r.rangeHonoured)) {
+    if (tex.tileUri.empty()) {  // a packed-only bundle needs a host with Range support
+      out.fault = "the server refuses Range requests and the bundle has no tile files";
+      return out;
+    }
     r = transport_.fetch(expand_uri_template(tex.tileUri, quality, out.rect.column, out.rect.row), std::nullopt, deadline);
+  }
   if (!r.ok) return failed(r, from_pack && !packs_refused_ ? "pack range" : "tile file");
   out.bytesReceived += r.bytes.size();
   if (r.bytes.size() != expected) {

@@ -62,7 +62,7 @@ struct TiledTexture {
   std::uint32_t tileWidth = 0, tileHeight = 0;  // multiples of 16
   std::uint32_t columns = 0, rows = 0;          // at most 16 each
   std::vector<int> qualities;                   // the ladder, strictly ascending, 1..100
-  std::string tileUri;        // template with {q}, {x}, {y}
+  std::string tileUri;        // template with {q}, {x}, {y}; empty when tiles are only packed
   std::string jpegTablesUri;  // template with {q}
   std::string packUri;        // template with {q}; empty when tiles are not packed
   int sizes = -1;             // buffer view: uint32[qualities][tiles], bytes as transferred

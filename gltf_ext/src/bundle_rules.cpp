@@ -1,0 +1,316 @@
+#include "bundle_rules.h"
+
+#include <algorithm>
+#include <fstream>
+
+#include "texmesh/accessor_data.h"
+#include "texmesh/jpeg_codec.h"
+#include "texmesh/level_reader.h"
+#include "texmesh/tile_addressing.h"
+#include "texmesh/tile_tables.h"
+#include "texmesh/user_error.h"
+
+namespace texmesh {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string level_ptr(std::size_t k) { return kExtensionPointer + "/levels/" + std::to_string(k); }
+std::string texture_ptr(std::size_t t) { return kExtensionPointer + "/textures/" + std::to_string(t); }
+
+bool valid_accessor(const tinygltf::Model& m, int a) { return a >= 0 && std::size_t(a) < m.accessors.size(); }
+
+// Rule 3: the level records are ordered coarsest first.
+void check_order(const StreamingExtension& ext, RuleSink& sink) {
+  for (std::size_t k = 1; k < ext.levels.size(); ++k) {
+    const Level &a = ext.levels[k - 1], &b = ext.levels[k];
+    const std::string at = level_ptr(k);
+    if (b.vertexCount <= a.vertexCount) sink.add(3, at + "/vertexCount", "must exceed the coarser level's " + std::to_string(a.vertexCount));
+    if (b.triangleCount <= a.triangleCount) sink.add(3, at + "/triangleCount", "must exceed the coarser level's " + std::to_string(a.triangleCount));
+    if (b.scale > a.scale) sink.add(3, at + "/scale", "must not exceed the coarser level's " + std::to_string(a.scale));
+    if (b.error.max > a.error.max) sink.add(3, at + "/geometricError/max", "must not exceed the coarser level's");
+    if (b.error.rms > a.error.rms) sink.add(3, at + "/geometricError/rms", "must not exceed the coarser level's");
+  }
+}
+
+// Rules 4 and 5: blocks add up to each prefix; indices stay inside it and sum to triangleCount.
+// Returns whether every level reads, so that rule 7 can compare.
+bool check_blocks_and_indices(const tinygltf::Model& m, const StreamingExtension& ext, RuleSink& sink) {
+  bool readable = true;
+  const auto& names0 = ext.levels.front().vertices;
+  std::uint32_t previous = 0;
+  for (std::size_t k = 0; k < ext.levels.size(); ++k) {
+    const Level& l = ext.levels[k];
+    const std::string at = level_ptr(k);
+    if (!l.vertices.count("POSITION")) sink.add(4, at + "/vertices", "has no POSITION block");
+    bool same = l.vertices.size() == names0.size();
+    for (const auto& [name, accessor] : l.vertices) same = same && names0.count(name);
+    if (!same) sink.add(4, at + "/vertices", "must name the same attributes as level 0");
+    for (const auto& [name, accessor] : l.vertices) {
+      if (!valid_accessor(m, accessor)) {
+        sink.add(4, at + "/vertices/" + name, "accessor " + std::to_string(accessor) + " does not exist");
+        readable = false;
+        continue;
+      }
+      const std::size_t count = m.accessors[std::size_t(accessor)].count;
+      if (l.vertexCount > previous && count != l.vertexCount - previous)
+        sink.add(4, at + "/vertices/" + name, "block of " + std::to_string(count) + " vertices; levels up to " + std::to_string(k) + " then hold " +
+                                                  std::to_string(previous + count) + ", not vertexCount " + std::to_string(l.vertexCount));
+    }
+    previous = l.vertexCount;
+    std::uint64_t triangles = 0;
+    for (std::size_t p = 0; p < l.primitives.size(); ++p) {
+      const std::string pp = at + "/primitives/" + std::to_string(p);
+      const LevelPrimitive& prim = l.primitives[p];
+      if (prim.material < 0 || std::size_t(prim.material) >= m.materials.size()) sink.add(5, pp + "/material", "material " + std::to_string(prim.material) + " does not exist");
+      if (!valid_accessor(m, prim.indices)) {
+        sink.add(5, pp + "/indices", "accessor " + std::to_string(prim.indices) + " does not exist");
+        readable = false;
+        continue;
+      }
+      std::vector<std::uint32_t> indices;
+      try {
+        indices = read_index_accessor(m, prim.indices);
+      } catch (const UserError& e) {
+        sink.add(5, pp + "/indices", e.what());
+        readable = false;
+        continue;
+      }
+      if (indices.size() % 3) sink.add(5, pp + "/indices", std::to_string(indices.size()) + " indices are not whole triangles");
+      triangles += indices.size() / 3;
+      const auto worst = std::max_element(indices.begin(), indices.end());
+      if (worst != indices.end() && *worst >= l.vertexCount) {
+        sink.add(5, pp + "/indices", "index " + std::to_string(*worst) + " at position " + std::to_string(worst - indices.begin()) +
+                                         " reaches past the level's " + std::to_string(l.vertexCount) + " vertices");
+        readable = false;
+      }
+    }
+    if (triangles != l.triangleCount) sink.add(5, at + "/triangleCount", std::to_string(l.triangleCount) + ", but the primitives hold " + std::to_string(triangles));
+  }
+  return readable;
+}
+
+bool draco_compressed(const tinygltf::Primitive& p) { return p.extensions.count("KHR_draco_mesh_compression") > 0; }
+
+// Rule 7: the core mesh shows the fallback level.
+void check_core(const tinygltf::Model& m, const StreamingExtension& ext, bool levels_readable, RuleSink& sink) {
+  const Level& shown = ext.levels[std::size_t(ext.fallbackLevel)];
+  const tinygltf::Mesh& mesh = m.meshes[std::size_t(ext.mesh)];
+  const std::string at = "/meshes/" + std::to_string(ext.mesh) + "/primitives";
+  if (mesh.primitives.size() != shown.primitives.size()) {
+    sink.add(7, at, std::to_string(mesh.primitives.size()) + " primitives, but fallback level " + std::to_string(ext.fallbackLevel) + " has " +
+                        std::to_string(shown.primitives.size()));
+    return;
+  }
+  LevelGeometry geometry;
+  bool have_geometry = false;
+  if (levels_readable) {
+    try {
+      geometry = read_level_geometry(m, ext, std::size_t(ext.fallbackLevel));
+      have_geometry = true;
+    } catch (const UserError& e) {
+      sink.add(7, level_ptr(std::size_t(ext.fallbackLevel)), e.what());
+    }
+  }
+  for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+    const tinygltf::Primitive& core = mesh.primitives[p];
+    const std::string pp = at + "/" + std::to_string(p);
+    if (core.material != shown.primitives[p].material)
+      sink.add(7, pp + "/material", "material " + std::to_string(core.material) + ", but the fallback level's primitive has " + std::to_string(shown.primitives[p].material));
+    if (!valid_accessor(m, core.indices)) continue;
+    const std::size_t expected = valid_accessor(m, shown.primitives[p].indices) ? m.accessors[std::size_t(shown.primitives[p].indices)].count : 0;
+    if (m.accessors[std::size_t(core.indices)].count != expected)
+      sink.add(7, pp + "/indices", std::to_string(m.accessors[std::size_t(core.indices)].count / 3) + " triangles, but the fallback level's primitive has " +
+                                       std::to_string(expected / 3));
+    if (draco_compressed(core) || !have_geometry) continue;  // Draco may reorder points (spec, "Compression")
+    const auto position = core.attributes.find("POSITION");
+    if (position == core.attributes.end() || !valid_accessor(m, position->second)) {
+      sink.add(7, pp + "/attributes/POSITION", "missing");
+      continue;
+    }
+    try {
+      if (read_float_accessor(m, position->second) != geometry.positions)
+        sink.add(7, pp + "/attributes/POSITION", "differs from the fallback level's vertex prefix");
+    } catch (const UserError& e) {
+      sink.add(7, pp + "/attributes/POSITION", e.what());
+    }
+  }
+}
+
+std::uint64_t file_size_or_max(const fs::path& file) {
+  std::error_code ec;
+  const auto size = fs::file_size(file, ec);
+  return ec ? UINT64_MAX : size;
+}
+
+std::vector<std::uint8_t> read_all(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// Rule 9: the ladder and each scale's qualities.
+void check_ladder(const TiledTexture& tex, std::size_t t, std::size_t levels, RuleSink& sink) {
+  const std::string at = texture_ptr(t);
+  for (std::size_t k = 1; k < tex.qualities.size(); ++k)
+    if (tex.qualities[k] <= tex.qualities[k - 1]) sink.add(9, at + "/qualities/" + std::to_string(k), "the ladder must ascend strictly");
+  if (tex.scales.size() != levels)
+    sink.add(9, at + "/scales", std::to_string(tex.scales.size()) + " scales, but the extension has " + std::to_string(levels) + " levels");
+  auto in_ladder = [&](int q) { return std::find(tex.qualities.begin(), tex.qualities.end(), q) != tex.qualities.end(); };
+  for (std::size_t s = 0; s < tex.scales.size(); ++s) {
+    const TileScale& sc = tex.scales[s];
+    const std::string sp = at + "/scales/" + std::to_string(s);
+    if (!in_ladder(sc.defaultQuality)) sink.add(9, sp + "/defaultQuality", std::to_string(sc.defaultQuality) + " is not a ladder quality");
+    for (int b = 0; b < 2; ++b)
+      if (!in_ladder(sc.qualityRange[std::size_t(b)]))
+        sink.add(9, sp + "/qualityRange/" + std::to_string(b), std::to_string(sc.qualityRange[std::size_t(b)]) + " is not a ladder quality");
+    if (!(sc.qualityRange[0] <= sc.defaultQuality && sc.defaultQuality <= sc.qualityRange[1]))
+      sink.add(9, sp + "/defaultQuality", "must lie within qualityRange");
+    if (s > 0 && sc.defaultQuality < tex.scales[s - 1].defaultQuality) sink.add(9, sp + "/defaultQuality", "must not decrease toward finer levels");
+  }
+}
+
+std::size_t ladder_index(const TiledTexture& tex, int quality) {
+  return std::size_t(std::find(tex.qualities.begin(), tex.qualities.end(), quality) - tex.qualities.begin());
+}
+
+// Rule 10: the tables against their definitions and against the stored files; rule 12 with `deep`.
+void check_tables(const tinygltf::Model& m, const TiledTexture& tex, std::size_t t, const fs::path& folder, const ValidationOptions& options, RuleSink& sink) {
+  const std::string at = texture_ptr(t);
+  TileTables tables;
+  try {
+    tables = read_tile_tables(m, tex, t);
+  } catch (const UserError& e) {
+    const std::string what = e.what();
+    const auto sep = what.find(": ");
+    sink.add(10, sep != std::string::npos && what.front() == '/' ? what.substr(0, sep) : at, sep != std::string::npos ? what.substr(sep + 2) : what);
+    return;
+  }
+  const std::size_t tiles = tex.tileCount();
+  for (std::size_t i = 0; i < tiles; ++i)
+    if (tables.used[i] > 1) {
+      sink.add(10, at + "/usedTiles", "tile " + std::to_string(i) + " is marked " + std::to_string(tables.used[i]) + ", not 0 or 1");
+      break;
+    }
+  for (std::size_t s = 0; s < tex.scales.size() && s < tables.scales.size(); ++s) {
+    const TileScale& sc = tex.scales[s];
+    const ScaleTables& st = tables.scales[s];
+    const std::string sp = at + "/scales/" + std::to_string(s);
+    std::uint64_t features = 0;
+    for (std::uint32_t f : st.featureCounts) features += f;
+    if (features != sc.featurePoints) sink.add(10, sp + "/featurePoints", std::to_string(sc.featurePoints) + ", but featureCounts sum to " + std::to_string(features));
+    const std::size_t low = ladder_index(tex, sc.qualityRange[0]), high = ladder_index(tex, sc.qualityRange[1]);
+    bool reported_range = false, reported_sum = false;
+    for (std::size_t g = 0; g < sc.gamma.count; ++g) {
+      std::uint64_t total = 0;
+      for (std::size_t i = 0; i < tiles; ++i) {
+        const std::size_t q = st.qualities[g * tiles + i];
+        if ((q < low || q > high) && !reported_range) {
+          sink.add(10, sp + "/gamma/qualities", "row " + std::to_string(g) + ", tile " + std::to_string(i) + ": ladder index " + std::to_string(q) +
+                                                   " is outside the scale's bounds [" + std::to_string(low) + ", " + std::to_string(high) + "]");
+          reported_range = true;
+        }
+        if (tables.used[i] && q < tex.qualities.size()) total += tables.size(q, i, tiles);
+      }
+      if (total != st.totalSizes[g] && !reported_sum && !reported_range) {
+        sink.add(10, sp + "/gamma/totalSizes", "row " + std::to_string(g) + ": " + std::to_string(st.totalSizes[g]) + " bytes, but its tiles' sizes sum to " +
+                                                   std::to_string(total));
+        reported_sum = true;
+      }
+      if (g > 0 && st.totalSizes[g] > st.totalSizes[g - 1] && !reported_sum) {
+        sink.add(10, sp + "/gamma/totalSizes", "row " + std::to_string(g) + " grows: the totals must not increase with Gamma");
+        reported_sum = true;
+      }
+    }
+  }
+  // Stored files: tables per quality, every tile file, every pack; sizes as the table says.
+  for (std::size_t k = 0; k < tex.qualities.size(); ++k) {
+    const int quality = tex.qualities[k];
+    const std::string tables_uri = expand_uri_template(tex.jpegTablesUri, quality);
+    ++sink.result().filesChecked;
+    if (file_size_or_max(folder / tables_uri) == UINT64_MAX) {
+      sink.add(10, at + "/jpegTablesUri", "'" + tables_uri + "' does not exist");
+      return;
+    }
+    std::uint64_t pack_total = 0;
+    for (std::size_t i = 0; i < tiles; ++i) pack_total += tables.size(k, i, tiles);
+    if (!tex.packUri.empty()) {
+      const std::string pack = expand_uri_template(tex.packUri, quality);
+      const std::uint64_t size = file_size_or_max(folder / pack);
+      ++sink.result().filesChecked;
+      if (size != pack_total) {
+        sink.add(10, at + "/sizes", size == UINT64_MAX ? "'" + pack + "' does not exist"
+                                                       : "'" + pack + "' has " + std::to_string(size) + " bytes, the sizes of quality " + std::to_string(quality) +
+                                                             " sum to " + std::to_string(pack_total));
+        return;
+      }
+    }
+    if (!tex.tileUri.empty())
+      for (std::size_t i = 0; i < tiles; ++i) {
+        const TileRect r = tile_rect(tex, std::uint32_t(i));
+        const std::string uri = expand_uri_template(tex.tileUri, quality, r.column, r.row);
+        const std::uint64_t size = file_size_or_max(folder / uri);
+        ++sink.result().filesChecked;
+        if (size != tables.size(k, i, tiles)) {
+          sink.add(10, at + "/sizes", size == UINT64_MAX ? "'" + uri + "' does not exist"
+                                                         : "'" + uri + "' has " + std::to_string(size) + " bytes, the table says " + std::to_string(tables.size(k, i, tiles)));
+          return;
+        }
+      }
+    if (!options.deep) continue;
+    // Rule 12: every tile, spliced with its quality's tables, decodes at its rectangle's size.
+    const std::vector<std::uint8_t> jpeg_tables = read_all(folder / tables_uri);
+    const std::vector<std::uint8_t> pack = tex.packUri.empty() ? std::vector<std::uint8_t>{} : read_all(folder / expand_uri_template(tex.packUri, quality));
+    std::uint64_t offset = 0;
+    for (std::size_t i = 0; i < tiles; ++i) {
+      const TileRect r = tile_rect(tex, std::uint32_t(i));
+      const std::uint64_t length = tables.size(k, i, tiles);
+      const std::vector<std::uint8_t> tile = pack.empty() ? read_all(folder / expand_uri_template(tex.tileUri, quality, r.column, r.row))
+                                                          : std::vector<std::uint8_t>(pack.begin() + std::ptrdiff_t(offset), pack.begin() + std::ptrdiff_t(offset + length));
+      offset += length;
+      ++sink.result().tilesDecoded;
+      try {
+        int w = 0, h = 0;
+        decode_jpeg(splice_jpeg_tables(jpeg_tables, tile), 3, w, h, std::uint64_t(r.width) * r.height);
+        if (std::uint32_t(w) != r.width || std::uint32_t(h) != r.height)
+          throw std::runtime_error("decodes to " + std::to_string(w) + "x" + std::to_string(h) + ", not " + std::to_string(r.width) + "x" + std::to_string(r.height));
+      } catch (const std::exception& e) {
+        sink.add(12, at + "/sizes", "tile (" + std::to_string(r.column) + ", " + std::to_string(r.row) + ") at quality " + std::to_string(quality) + ": " + e.what());
+        return;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void check_level_rules(const tinygltf::Model& m, const StreamingExtension& ext, RuleSink& sink) {
+  if (ext.mesh < 0 || std::size_t(ext.mesh) >= m.meshes.size())
+    sink.add(2, kExtensionPointer + "/mesh", "mesh " + std::to_string(ext.mesh) + " does not exist (the asset has " + std::to_string(m.meshes.size()) + ")");
+  if (std::size_t(ext.fallbackLevel) >= ext.levels.size())
+    sink.add(2, kExtensionPointer + "/fallbackLevel", std::to_string(ext.fallbackLevel) + " is not a level (there are " + std::to_string(ext.levels.size()) + ")");
+  if (ext.tables >= 0 && std::size_t(ext.tables) >= m.buffers.size())
+    sink.add(2, kExtensionPointer + "/tables", "buffer " + std::to_string(ext.tables) + " does not exist");
+  check_order(ext, sink);
+  const bool readable = check_blocks_and_indices(m, ext, sink);
+  if (std::size_t(ext.fallbackLevel) < ext.levels.size() && ext.mesh >= 0 && std::size_t(ext.mesh) < m.meshes.size()) check_core(m, ext, readable, sink);
+}
+
+void check_texture_rules(const tinygltf::Model& m, const StreamingExtension& ext, const fs::path& folder, const ValidationOptions& options, RuleSink& sink) {
+  for (std::size_t t = 0; t < ext.textures.size(); ++t) {
+    const TiledTexture& tex = ext.textures[t];
+    const std::string at = texture_ptr(t);
+    const std::size_t before = sink.result().violations.size();
+    // Rule 8: the grid.
+    if (tex.texture < 0 || std::size_t(tex.texture) >= m.textures.size()) sink.add(8, at + "/texture", "texture " + std::to_string(tex.texture) + " does not exist");
+    if (tex.tileWidth % 16) sink.add(8, at + "/tileWidth", std::to_string(tex.tileWidth) + " is not a multiple of 16");
+    if (tex.tileHeight % 16) sink.add(8, at + "/tileHeight", std::to_string(tex.tileHeight) + " is not a multiple of 16");
+    if (tex.tileWidth && tex.columns != (tex.width + tex.tileWidth - 1) / tex.tileWidth)
+      sink.add(8, at + "/columns", std::to_string(tex.columns) + " columns of " + std::to_string(tex.tileWidth) + " do not cover width " + std::to_string(tex.width) + " exactly");
+    if (tex.tileHeight && tex.rows != (tex.height + tex.tileHeight - 1) / tex.tileHeight)
+      sink.add(8, at + "/rows", std::to_string(tex.rows) + " rows of " + std::to_string(tex.tileHeight) + " do not cover height " + std::to_string(tex.height) + " exactly");
+    check_ladder(tex, t, ext.levels.size(), sink);
+    if (sink.result().violations.size() == before && ext.tables >= 0) check_tables(m, tex, t, folder, options, sink);
+  }
+}
+
+}  // namespace texmesh

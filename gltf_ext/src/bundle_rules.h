@@ -1,0 +1,30 @@
+// The semantic rules 2 to 10 and 12 of spec/README.md, on a bundle whose JSON already passed the schemas
+// and whose byte ranges were checked (bundle_validation.cpp).
+#pragma once
+
+#include <tiny_gltf.h>
+
+#include <filesystem>
+
+#include "texmesh/bundle_validation.h"
+#include "texmesh/extension.h"
+
+namespace texmesh {
+
+class RuleSink {
+ public:
+  explicit RuleSink(ValidationResult& result) : result_(result) {}
+  void add(int rule, std::string pointer, std::string message) { result_.violations.push_back({rule, std::move(pointer), std::move(message)}); }
+  ValidationResult& result() { return result_; }
+
+ private:
+  ValidationResult& result_;
+};
+
+inline const std::string kExtensionPointer = std::string("/extensions/") + kExtensionName;
+
+void check_level_rules(const tinygltf::Model& model, const StreamingExtension& ext, RuleSink& sink);
+void check_texture_rules(const tinygltf::Model& model, const StreamingExtension& ext, const std::filesystem::path& folder,
+                         const ValidationOptions& options, RuleSink& sink);
+
+}  // namespace texmesh

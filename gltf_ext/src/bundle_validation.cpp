@@ -1,0 +1,341 @@
+// Reading a bundle for validation without trusting it: the container and JSON are checked before any
+// parser that could be misled sees them, URIs before any file is opened, byte ranges before tinygltf
+// loads buffers; then the schemas (rule 1) and the semantic rules.
+#include "texmesh/bundle_validation.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstring>
+#include <fstream>
+
+#include "bundle_rules.h"
+#include "schema_check.h"
+#include "texmesh/gltf_file.h"
+#include "texmesh/user_error.h"
+
+namespace texmesh {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr std::size_t kMaxDepth = 256;
+
+std::vector<std::uint8_t> read_file(const fs::path& file) {
+  std::error_code ec;
+  const auto size = fs::file_size(file, ec);
+  if (ec || !fs::is_regular_file(file)) throw UserError(file.string() + ": cannot read the file");
+  if (size > 0xFFFFFFF0u) throw UserError(file.string() + ": too large for a glTF file");
+  std::ifstream in(file, std::ios::binary);
+  std::vector<std::uint8_t> bytes(size);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size))) throw UserError(file.string() + ": cannot read the file");
+  return bytes;
+}
+
+std::uint32_t le32(const std::uint8_t* p) {
+  std::uint32_t v;
+  std::memcpy(&v, p, 4);
+  return v;
+}
+
+struct Document {
+  std::string jsonText;
+  std::uint64_t binLength = 0;  // GLB BIN chunk, when present
+  bool glb = false;
+};
+
+Document split_container(const std::vector<std::uint8_t>& bytes, const std::string& name) {
+  Document d;
+  d.glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  if (!d.glb) {
+    d.jsonText.assign(bytes.begin(), bytes.end());
+    return d;
+  }
+  auto bad = [&](const std::string& why) { return UserError(name + ": not a valid GLB: " + why); };
+  if (bytes.size() < 20) throw bad("shorter than its header");
+  if (le32(&bytes[4]) != 2) throw bad("version " + std::to_string(le32(&bytes[4])) + ", not 2");
+  if (le32(&bytes[8]) != bytes.size()) throw bad("header says " + std::to_string(le32(&bytes[8])) + " bytes, the file has " + std::to_string(bytes.size()));
+  const std::uint64_t json_length = le32(&bytes[12]);
+  if (le32(&bytes[16]) != 0x4E4F534A) throw bad("the first chunk is not JSON");
+  if (20 + json_length > bytes.size()) throw bad("the JSON chunk runs past the end of the file");
+  d.jsonText.assign(bytes.begin() + 20, bytes.begin() + std::ptrdiff_t(20 + json_length));
+  std::uint64_t at = 20 + json_length;
+  if (at + 8 <= bytes.size()) {
+    const std::uint64_t bin_length = le32(&bytes[at]);
+    if (le32(&bytes[at + 4]) != 0x004E4942) throw bad("the second chunk is not BIN");
+    if (at + 8 + bin_length > bytes.size()) throw bad("the BIN chunk runs past the end of the file");
+    d.binLength = bin_length;
+  }
+  return d;
+}
+
+// nlohmann's parser recurses per level; a hostile file of a million '[' must not reach it.
+void check_depth(const std::string& text, const std::string& name) {
+  std::size_t depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '{' || c == '[') {
+      if (++depth > kMaxDepth) throw UserError(name + ": JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
+    } else if ((c == '}' || c == ']') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
+json parse_json(const std::string& text, const std::string& name) {
+  check_depth(text, name);
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw UserError(name + ": not valid JSON (at byte " + std::to_string(e.byte) + ")");
+  }
+}
+
+std::string percent_decoded(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) && std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
+      out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
+// Empty when `uri` is a relative reference that stays inside the bundle's folder, else the reason.
+std::string uri_problem(const std::string& uri) {
+  if (uri.empty()) return "is empty";
+  const std::string path = percent_decoded(uri);
+  const auto colon = path.find(':'), slash = path.find('/');
+  if (colon != std::string::npos && (slash == std::string::npos || colon < slash)) return "'" + uri + "' is not relative (it has a scheme)";
+  if (path.front() == '/' || path.front() == '\\') return "'" + uri + "' is absolute";
+  if (path.find('\\') != std::string::npos) return "'" + uri + "' contains a backslash";
+  if (path.find('\0') != std::string::npos) return "'" + uri + "' contains a NUL";
+  std::size_t start = 0;
+  while (start <= path.size()) {
+    const std::size_t end = std::min(path.find('/', start), path.size());
+    if (path.compare(start, end - start, "..") == 0) return "'" + uri + "' leaves the bundle's folder";
+    start = end + 1;
+  }
+  return {};
+}
+
+bool is_data_uri(const std::string& uri) { return uri.rfind("data:", 0) == 0; }
+
+// Reads a non-negative integer member that the core glTF schema requires; the Khronos validator judges
+// the core's other rules, we only need these to be safe to use.
+bool get_count(const json& o, const char* key, std::uint64_t& out, std::uint64_t fallback = 0) {
+  if (!o.contains(key)) {
+    out = fallback;
+    return true;
+  }
+  if (!o[key].is_number_unsigned() && !(o[key].is_number_integer() && o[key].get<std::int64_t>() >= 0)) return false;
+  out = o[key].get<std::uint64_t>();
+  return true;
+}
+
+std::uint64_t component_size(int type) {
+  switch (type) {
+    case 5120: case 5121: return 1;
+    case 5122: case 5123: return 2;
+    case 5125: case 5126: return 4;
+  }
+  return 0;
+}
+
+std::uint64_t component_count(const std::string& type) {
+  if (type == "SCALAR") return 1;
+  if (type == "VEC2") return 2;
+  if (type == "VEC3") return 3;
+  if (type == "VEC4" || type == "MAT2") return 4;
+  if (type == "MAT3") return 9;
+  if (type == "MAT4") return 16;
+  return 0;
+}
+
+// Rule 11 for the core: buffer URIs and files, buffer views inside buffers, accessors inside views.
+// Returns false when the bundle's buffers cannot be loaded safely.
+bool check_byte_ranges(const json& root, const Document& doc, const fs::path& folder, RuleSink& sink) {
+  const std::size_t before = sink.result().violations.size();
+  std::vector<std::uint64_t> buffer_lengths;
+  if (root.contains("buffers") && root["buffers"].is_array()) {
+    for (std::size_t i = 0; i < root["buffers"].size(); ++i) {
+      const json& b = root["buffers"][i];
+      const std::string at = "/buffers/" + std::to_string(i);
+      std::uint64_t length = 0;
+      if (!b.is_object() || !get_count(b, "byteLength", length) || !b.contains("byteLength")) {
+        sink.add(11, at + "/byteLength", "must be a non-negative integer");
+        buffer_lengths.push_back(0);
+        continue;
+      }
+      buffer_lengths.push_back(length);
+      if (!b.contains("uri")) {
+        if (!(doc.glb && i == 0)) sink.add(11, at, "has no uri and is not the GLB's BIN chunk");
+        else if (length > doc.binLength) sink.add(11, at + "/byteLength", std::to_string(length) + " bytes, but the BIN chunk has " + std::to_string(doc.binLength));
+        continue;
+      }
+      if (!b["uri"].is_string()) {
+        sink.add(11, at + "/uri", "must be a string");
+        continue;
+      }
+      const std::string uri = b["uri"].get<std::string>();
+      if (is_data_uri(uri)) continue;
+      if (const std::string p = uri_problem(uri); !p.empty()) {
+        sink.add(11, at + "/uri", p);
+        continue;
+      }
+      std::error_code ec;
+      const fs::path file = folder / percent_decoded(uri);
+      const auto size = fs::file_size(file, ec);
+      ++sink.result().filesChecked;
+      if (ec) sink.add(11, at + "/uri", "'" + uri + "' does not exist");
+      else if (size < length) sink.add(11, at + "/byteLength", std::to_string(length) + " bytes, but '" + uri + "' has " + std::to_string(size));
+    }
+  }
+  std::vector<std::uint64_t> view_lengths;
+  if (root.contains("bufferViews") && root["bufferViews"].is_array()) {
+    for (std::size_t i = 0; i < root["bufferViews"].size(); ++i) {
+      const json& v = root["bufferViews"][i];
+      const std::string at = "/bufferViews/" + std::to_string(i);
+      std::uint64_t buffer = 0, offset = 0, length = 0;
+      view_lengths.push_back(0);
+      if (!v.is_object() || !v.contains("buffer") || !get_count(v, "buffer", buffer) || buffer >= buffer_lengths.size()) {
+        sink.add(11, at + "/buffer", "must name a buffer of the asset");
+        continue;
+      }
+      if (!get_count(v, "byteOffset", offset) || !v.contains("byteLength") || !get_count(v, "byteLength", length)) {
+        sink.add(11, at, "byteOffset and byteLength must be non-negative integers");
+        continue;
+      }
+      if (offset > buffer_lengths[buffer] || length > buffer_lengths[buffer] - offset) {
+        sink.add(11, at, "bytes [" + std::to_string(offset) + ", " + std::to_string(offset) + "+" + std::to_string(length) + ") lie outside buffer " +
+                             std::to_string(buffer) + " (" + std::to_string(buffer_lengths[buffer]) + " bytes)");
+        continue;
+      }
+      view_lengths.back() = length;
+    }
+  }
+  if (root.contains("accessors") && root["accessors"].is_array()) {
+    for (std::size_t i = 0; i < root["accessors"].size(); ++i) {
+      const json& a = root["accessors"][i];
+      const std::string at = "/accessors/" + std::to_string(i);
+      if (!a.is_object() || !a.contains("bufferView")) continue;  // sparse-only or Draco: no bytes of its own
+      std::uint64_t view = 0, offset = 0, count = 0;
+      if (!get_count(a, "bufferView", view) || view >= view_lengths.size()) {
+        sink.add(11, at + "/bufferView", "must name a buffer view of the asset");
+        continue;
+      }
+      const std::uint64_t elem = (a.contains("componentType") && a["componentType"].is_number_integer() ? component_size(a["componentType"].get<int>()) : 0) *
+                                 (a.contains("type") && a["type"].is_string() ? component_count(a["type"].get<std::string>()) : 0);
+      if (elem == 0 || !get_count(a, "byteOffset", offset) || !get_count(a, "count", count) || count == 0) {
+        sink.add(11, at, "componentType, type, byteOffset and count must be valid");
+        continue;
+      }
+      std::uint64_t stride = elem;
+      const json& v = root["bufferViews"][view];
+      if (v.is_object() && v.contains("byteStride") && (!get_count(v, "byteStride", stride) || stride < elem)) {
+        sink.add(11, "/bufferViews/" + std::to_string(view) + "/byteStride", "must be at least the element size of its accessors");
+        continue;
+      }
+      // offset + stride * (count - 1) + elem <= view length, without overflow
+      const std::uint64_t limit = view_lengths[view];
+      if (offset > limit || elem > limit - offset || (count - 1) > (limit - offset - elem) / stride)
+        sink.add(11, at, std::to_string(count) + " elements from byte " + std::to_string(offset) + " do not fit buffer view " + std::to_string(view) + " (" +
+                             std::to_string(limit) + " bytes)");
+    }
+  }
+  if (root.contains("images") && root["images"].is_array()) {
+    for (std::size_t i = 0; i < root["images"].size(); ++i) {
+      const json& img = root["images"][i];
+      if (!img.is_object() || !img.contains("uri")) continue;
+      const std::string at = "/images/" + std::to_string(i) + "/uri";
+      if (!img["uri"].is_string()) {
+        sink.add(11, at, "must be a string");
+        continue;
+      }
+      const std::string uri = img["uri"].get<std::string>();
+      if (is_data_uri(uri)) continue;
+      if (const std::string p = uri_problem(uri); !p.empty()) sink.add(11, at, p);
+      else if (++sink.result().filesChecked; !fs::is_regular_file(folder / percent_decoded(uri))) sink.add(11, at, "'" + uri + "' does not exist");
+    }
+  }
+  return sink.result().violations.size() == before;
+}
+
+// Rule 11 for the extension's URI templates: every expansion stays inside the bundle.
+void check_templates(const json& ext, RuleSink& sink) {
+  if (!ext.contains("textures")) return;
+  for (std::size_t t = 0; t < ext["textures"].size(); ++t)
+    for (const char* key : {"tileUri", "jpegTablesUri", "packUri"}) {
+      const json& tex = ext["textures"][t];
+      if (!tex.contains(key)) continue;
+      // The placeholders expand to digits: check the template with digits in their place.
+      std::string probe = tex[key].get<std::string>();
+      for (const char* ph : {"{q}", "{x}", "{y}"})
+        for (std::size_t p; (p = probe.find(ph)) != std::string::npos;) probe.replace(p, 3, "0");
+      if (const std::string p = uri_problem(probe); !p.empty())
+        sink.add(11, kExtensionPointer + "/textures/" + std::to_string(t) + "/" + key, p);
+    }
+}
+
+// "<pointer>: <reason>" from the typed readers, back into its parts.
+Violation from_reader_error(int rule, const std::string& what) {
+  const auto sep = what.find(": ");
+  if (!what.empty() && what.front() == '/' && sep != std::string::npos) return {rule, what.substr(0, sep), what.substr(sep + 2)};
+  return {rule, "", what};
+}
+
+}  // namespace
+
+ValidationResult validate_bundle(const fs::path& file, const ValidationOptions& options) {
+  return validate_bundle_bytes(read_file(file), file.string(), file.parent_path(), options);
+}
+
+ValidationResult validate_bundle_bytes(const std::vector<std::uint8_t>& bytes, const std::string& name, const fs::path& folder,
+                                       const ValidationOptions& options) {
+  ValidationResult result;
+  RuleSink sink(result);
+  const Document doc = split_container(bytes, name);
+  const json root = parse_json(doc.jsonText, name);
+  ++result.filesChecked;
+  if (!root.is_object()) {
+    sink.add(1, "", "the glTF document must be a JSON object");
+    return result;
+  }
+  const bool used = root.contains("extensionsUsed") && root["extensionsUsed"].is_array() &&
+                    std::find(root["extensionsUsed"].begin(), root["extensionsUsed"].end(), json(kExtensionName)) != root["extensionsUsed"].end();
+  if (!root.contains("extensions") || !root["extensions"].is_object() || !root["extensions"].contains(kExtensionName)) {
+    sink.add(1, kExtensionPointer, "missing: this is not a TEXMESH_adaptive_streaming bundle");
+    return result;
+  }
+  if (!used) sink.add(1, "/extensionsUsed", std::string("must list ") + kExtensionName);
+  const json& ext = root["extensions"][kExtensionName];
+  for (const SchemaViolation& v : check_schema(ext, "glTF.TEXMESH_adaptive_streaming.schema.json", kExtensionPointer)) sink.add(1, v.pointer, v.message);
+  if (!result.violations.empty()) return result;  // the rules below assume the schema's types
+
+  check_templates(ext, sink);
+  if (!check_byte_ranges(root, doc, folder, sink) || !result.violations.empty()) return result;
+
+  tinygltf::Model model;
+  StreamingExtension typed;
+  try {
+    model = load_gltf_bytes(bytes, folder.string(), nullptr, name);
+    typed = read_extension(model);
+  } catch (const UserError& e) {
+    result.violations.push_back(from_reader_error(1, e.what()));
+    return result;
+  }
+  check_level_rules(model, typed, sink);
+  check_texture_rules(model, typed, folder, options, sink);
+  return result;
+}
+
+}  // namespace texmesh
