@@ -1,7 +1,11 @@
 # Settings every texmesh target shares: warnings are errors, optional sanitizers.
 set(TEXMESH_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wshadow)
 
-if(TEXMESH_SANITIZE)
+if(TEXMESH_FUZZ)
+  # Coverage for libFuzzer in every texmesh object, with the sanitizers that turn bugs into reports.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(TEXMESH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

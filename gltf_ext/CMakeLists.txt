@@ -27,5 +27,15 @@ target_include_directories(texmesh_gltf_ext PUBLIC include PRIVATE src)
 target_link_libraries(texmesh_gltf_ext PUBLIC TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PRIVATE libjpeg-turbo::turbojpeg)
 
 if(TEXMESH_BUILD_TESTS)
-  texmesh_unit_test(gltf_ext_tests SOURCES test/image_header_test.cpp test/tile_addressing_test.cpp LIBS texmesh::gltf_ext)
+  texmesh_unit_test(gltf_ext_tests SOURCES test/image_header_test.cpp test/tile_addressing_test.cpp test/schema_check_test.cpp
+    test/bundle_validation_test.cpp LIBS texmesh::gltf_ext)
+  target_include_directories(gltf_ext_tests PRIVATE src)
+endif()
+
+if(TEXMESH_FUZZ)
+  add_executable(validate_fuzz fuzz/validate_fuzz.cpp)
+  texmesh_target_defaults(validate_fuzz)
+  texmesh_tinygltf_first(validate_fuzz)
+  target_link_libraries(validate_fuzz PRIVATE texmesh::gltf_ext)
+  target_link_options(validate_fuzz PRIVATE -fsanitize=fuzzer)
 endif()

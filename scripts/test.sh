@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test, on a fresh machine: installs what it needs, builds, runs the whole ctest suite (unit,
-# integration, Khronos validator, browser), then an ASan+UBSan build of the unit and integration tests.
+# integration, Khronos validator, browser, network), then an ASan+UBSan build of the unit and integration
+# tests, then the libFuzzer target of validate for a bounded time.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
@@ -18,5 +19,10 @@ cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTEXMESH_SA
 cmake --build build/asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -L "unit|integration" -LE js
+
+echo "== libFuzzer: validate and the extension readers on mutated bundles, 90 s (clang, ASan+UBSan)"
+CC=clang CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTEXMESH_FUZZ=ON -DTEXMESH_BUILD_TESTS=OFF -DTEXMESH_BUILD_BENCH=OFF >/dev/null
+cmake --build build/fuzz -j "$jobs" --target validate_fuzz
+tests/fuzz/run_fuzz.sh build/fuzz/gltf_ext/validate_fuzz build/release/cli/texmesh-gltf build/release/tools/make_test_scan/make_test_scan build/fuzz/run 90
 
 echo "== all tests passed"

@@ -53,3 +53,11 @@ add_test(NAME conformance_khronos
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/conformance/run_conformance.py $<TARGET_FILE:texmesh-gltf> $<TARGET_FILE:make_test_scan>
           ${CMAKE_BINARY_DIR}/test-conformance-khronos --khronos)
 set_tests_properties(conformance_khronos PROPERTIES LABELS "integration;js" TIMEOUT 600)
+add_test(NAME js_reader_agrees
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/reader_agrees.sh $<TARGET_FILE:texmesh-gltf> ${TEXMESH_TEST_BUNDLES})
+set_tests_properties(js_reader_agrees PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js")
+
+# validate on every converter output: the scans' bundles, deep.
+add_test(NAME validate_scans
+  COMMAND sh -c "status=0; for f in ${TEXMESH_TEST_BUNDLES}/*-gltf/*.gltf ${TEXMESH_TEST_BUNDLES}/*-glb/*.glb ${TEXMESH_TEST_BUNDLES}/edge-cases/*/*.gltf; do [ -e \"$f\" ] || { echo 'SKIP: no bundles'; exit 77; }; $<TARGET_FILE:texmesh-gltf> validate --deep \"$f\" || status=1; done; exit $status")
+set_tests_properties(validate_scans PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS integration)

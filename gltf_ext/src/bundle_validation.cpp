@@ -94,6 +94,8 @@ json parse_json(const std::string& text, const std::string& name) {
     return json::parse(text);
   } catch (const json::parse_error& e) {
     throw UserError(name + ": not valid JSON (at byte " + std::to_string(e.byte) + ")");
+  } catch (const json::exception& e) {  // e.g. a number beyond double's range
+    throw UserError(name + ": not valid JSON (" + std::string(e.what()).substr(std::string(e.what()).find(']') + 2) + ")");
   }
 }
 
