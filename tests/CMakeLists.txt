@@ -61,3 +61,9 @@ set_tests_properties(js_reader_agrees PROPERTIES FIXTURES_REQUIRED scan_bundles 
 add_test(NAME validate_scans
   COMMAND sh -c "status=0; for f in ${TEXMESH_TEST_BUNDLES}/*-gltf/*.gltf ${TEXMESH_TEST_BUNDLES}/*-glb/*.glb ${TEXMESH_TEST_BUNDLES}/edge-cases/*/*.gltf; do [ -e \"$f\" ] || { echo 'SKIP: no bundles'; exit 77; }; $<TARGET_FILE:texmesh-gltf> validate --deep \"$f\" || status=1; done; exit $status")
 set_tests_properties(validate_scans PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS integration)
+# Ajv, a complete JSON Schema 2020-12 implementation, against validate's schema verdict on the
+# conformance suite's valid and broken bundles.
+set_tests_properties(conformance PROPERTIES FIXTURES_SETUP conformance_bundles)
+add_test(NAME schema_agrees
+  COMMAND sh -c "node ${CMAKE_CURRENT_SOURCE_DIR}/js/schema_agrees.mjs $<TARGET_FILE:texmesh-gltf> ${CMAKE_BINARY_DIR}/test-conformance/valid/*/vase.gl* ${CMAKE_BINARY_DIR}/test-conformance/cases/*/vase.gl*")
+set_tests_properties(schema_agrees PROPERTIES FIXTURES_REQUIRED conformance_bundles LABELS "integration;js")
