@@ -2,6 +2,7 @@
 add_library(texmesh_gltf_ext
   src/accessor_data.cpp
   src/bundle_rules.cpp
+  src/bundle_uri.cpp
   src/bundle_validation.cpp
   src/extension.cpp
   src/gltf_file.cpp
@@ -28,7 +29,7 @@ target_link_libraries(texmesh_gltf_ext PUBLIC TinyGLTF::TinyGLTF nlohmann_json::
 
 if(TEXMESH_BUILD_TESTS)
   texmesh_unit_test(gltf_ext_tests SOURCES test/image_header_test.cpp test/tile_addressing_test.cpp test/schema_check_test.cpp
-    test/bundle_validation_test.cpp LIBS texmesh::gltf_ext)
+    test/bundle_validation_test.cpp test/bundle_uri_test.cpp LIBS texmesh::gltf_ext)
   target_include_directories(gltf_ext_tests PRIVATE src)
 endif()
 

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "bundle_rules.h"
+#include "texmesh/bundle_uri.h"
 #include "schema_check.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/user_error.h"
@@ -99,37 +100,6 @@ json parse_json(const std::string& text, const std::string& name) {
   }
 }
 
-std::string percent_decoded(const std::string& s) {
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) && std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
-      out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-      i += 2;
-    } else {
-      out += s[i];
-    }
-  }
-  return out;
-}
-
-// Empty when `uri` is a relative reference that stays inside the bundle's folder, else the reason.
-std::string uri_problem(const std::string& uri) {
-  if (uri.empty()) return "is empty";
-  const std::string path = percent_decoded(uri);
-  const auto colon = path.find(':'), slash = path.find('/');
-  if (colon != std::string::npos && (slash == std::string::npos || colon < slash)) return "'" + uri + "' is not relative (it has a scheme)";
-  if (path.front() == '/' || path.front() == '\\') return "'" + uri + "' is absolute";
-  if (path.find('\\') != std::string::npos) return "'" + uri + "' contains a backslash";
-  if (path.find('\0') != std::string::npos) return "'" + uri + "' contains a NUL";
-  std::size_t start = 0;
-  while (start <= path.size()) {
-    const std::size_t end = std::min(path.find('/', start), path.size());
-    if (path.compare(start, end - start, "..") == 0) return "'" + uri + "' leaves the bundle's folder";
-    start = end + 1;
-  }
-  return {};
-}
-
 bool is_data_uri(const std::string& uri) { return uri.rfind("data:", 0) == 0; }
 
 // Reads a non-negative integer member that the core glTF schema requires; the Khronos validator judges
@@ -190,12 +160,12 @@ bool check_byte_ranges(const json& root, const Document& doc, const fs::path& fo
       }
       const std::string uri = b["uri"].get<std::string>();
       if (is_data_uri(uri)) continue;
-      if (const std::string p = uri_problem(uri); !p.empty()) {
+      if (const std::string p = relative_uri_problem(uri); !p.empty()) {
         sink.add(11, at + "/uri", p);
         continue;
       }
       std::error_code ec;
-      const fs::path file = folder / percent_decoded(uri);
+      const fs::path file = folder / uri_path(uri);
       const auto size = fs::file_size(file, ec);
       ++sink.result().filesChecked;
       if (ec) sink.add(11, at + "/uri", "'" + uri + "' does not exist");
@@ -265,8 +235,8 @@ bool check_byte_ranges(const json& root, const Document& doc, const fs::path& fo
       }
       const std::string uri = img["uri"].get<std::string>();
       if (is_data_uri(uri)) continue;
-      if (const std::string p = uri_problem(uri); !p.empty()) sink.add(11, at, p);
-      else if (++sink.result().filesChecked; !fs::is_regular_file(folder / percent_decoded(uri))) sink.add(11, at, "'" + uri + "' does not exist");
+      if (const std::string p = relative_uri_problem(uri); !p.empty()) sink.add(11, at, p);
+      else if (++sink.result().filesChecked; !fs::is_regular_file(folder / uri_path(uri))) sink.add(11, at, "'" + uri + "' does not exist");
     }
   }
   return sink.result().violations.size() == before;
@@ -283,7 +253,7 @@ void check_templates(const json& ext, RuleSink& sink) {
       std::string probe = tex[key].get<std::string>();
       for (const char* ph : {"{q}", "{x}", "{y}"})
         for (std::size_t p; (p = probe.find(ph)) != std::string::npos;) probe.replace(p, 3, "0");
-      if (const std::string p = uri_problem(probe); !p.empty())
+      if (const std::string p = relative_uri_problem(probe); !p.empty())
         sink.add(11, kExtensionPointer + "/textures/" + std::to_string(t) + "/" + key, p);
     }
 }

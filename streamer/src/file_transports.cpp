@@ -2,6 +2,7 @@
 #include <chrono>
 #include <fstream>
 
+#include "texmesh/bundle_uri.h"
 #include "texmesh/transport.h"
 #include "texmesh/user_error.h"
 
@@ -12,12 +13,11 @@ namespace {
 // The file's bytes, or an error; URIs are confined to the bundle folder.
 FetchResult read_local(const fs::path& folder, const std::string& uri, std::optional<ByteRange> range) {
   FetchResult r;
-  const fs::path relative(uri);
-  if (relative.is_absolute() || uri.find("..") != std::string::npos || uri.find("://") != std::string::npos) {
-    r.error = "refused: URI leaves the bundle";
+  if (const std::string problem = relative_uri_problem(uri); !problem.empty()) {
+    r.error = "refused: " + problem;
     return r;
   }
-  std::ifstream in(folder / relative, std::ios::binary);
+  std::ifstream in(folder / uri_path(uri), std::ios::binary);
   if (!in) {
     r.error = "not found";
     return r;

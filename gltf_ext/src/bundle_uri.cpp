@@ -1,0 +1,37 @@
+#include "texmesh/bundle_uri.h"
+
+#include <algorithm>
+#include <cctype>
+
+namespace texmesh {
+
+std::string uri_path(const std::string& uri) {
+  std::string out;
+  for (std::size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit(static_cast<unsigned char>(uri[i + 1])) && std::isxdigit(static_cast<unsigned char>(uri[i + 2]))) {
+      out += static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += uri[i];
+    }
+  }
+  return out;
+}
+
+std::string relative_uri_problem(const std::string& uri) {
+  if (uri.empty()) return "is empty";
+  const std::string path = uri_path(uri);
+  const auto colon = path.find(':'), slash = path.find('/');
+  if (colon != std::string::npos && (slash == std::string::npos || colon < slash)) return "'" + uri + "' is not relative (it has a scheme)";
+  if (path.front() == '/' || path.front() == '\\') return "'" + uri + "' is absolute";
+  if (path.find('\\') != std::string::npos) return "'" + uri + "' contains a backslash";
+  if (path.find('\0') != std::string::npos) return "'" + uri + "' contains a NUL";
+  for (std::size_t start = 0; start <= path.size();) {
+    const std::size_t end = std::min(path.find('/', start), path.size());
+    if (path.compare(start, end - start, "..") == 0) return "'" + uri + "' leaves the bundle's folder";
+    start = end + 1;
+  }
+  return {};
+}
+
+}  // namespace texmesh
