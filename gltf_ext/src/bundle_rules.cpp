@@ -180,9 +180,7 @@ void check_tables(const tinygltf::Model& m, const TiledTexture& tex, std::size_t
   try {
     tables = read_tile_tables(m, tex, t);
   } catch (const UserError& e) {
-    const std::string what = e.what();
-    const auto sep = what.find(": ");
-    sink.add(10, sep != std::string::npos && what.front() == '/' ? what.substr(0, sep) : at, sep != std::string::npos ? what.substr(sep + 2) : what);
+    sink.add_reader_error(10, e.what(), at);
     return;
   }
   const std::size_t tiles = tex.tileCount();

@@ -15,6 +15,12 @@ class RuleSink {
  public:
   explicit RuleSink(ValidationResult& result) : result_(result) {}
   void add(int rule, std::string pointer, std::string message) { result_.violations.push_back({rule, std::move(pointer), std::move(message)}); }
+  // A typed reader's "<json pointer>: <reason>" error, back into its parts (`fallback` when it has no pointer).
+  void add_reader_error(int rule, const std::string& what, const std::string& fallback) {
+    const auto sep = what.find(": ");
+    if (!what.empty() && what.front() == '/' && sep != std::string::npos) add(rule, what.substr(0, sep), what.substr(sep + 2));
+    else add(rule, fallback, what);
+  }
   ValidationResult& result() { return result_; }
 
  private:

@@ -258,13 +258,6 @@ void check_templates(const json& ext, RuleSink& sink) {
     }
 }
 
-// "<pointer>: <reason>" from the typed readers, back into its parts.
-Violation from_reader_error(int rule, const std::string& what) {
-  const auto sep = what.find(": ");
-  if (!what.empty() && what.front() == '/' && sep != std::string::npos) return {rule, what.substr(0, sep), what.substr(sep + 2)};
-  return {rule, "", what};
-}
-
 }  // namespace
 
 ValidationResult validate_bundle(const fs::path& file, const ValidationOptions& options) {
@@ -302,7 +295,7 @@ ValidationResult validate_bundle_bytes(const std::vector<std::uint8_t>& bytes, c
     model = load_gltf_bytes(bytes, folder.string(), nullptr, name);
     typed = read_extension(model);
   } catch (const UserError& e) {
-    result.violations.push_back(from_reader_error(1, e.what()));
+    sink.add_reader_error(1, e.what(), "");
     return result;
   }
   check_level_rules(model, typed, sink);

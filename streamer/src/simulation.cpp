@@ -47,6 +47,20 @@ TransferOutcome summarize_transfer(const TilePlan& plan, std::vector<TileEvent> 
   return o;
 }
 
+TileEvent start_event(const TilePlan& plan, const TileRequest& request, std::size_t order, double start) {
+  const TileItem& item = plan.items[request.item];
+  TileEvent e;
+  e.order = order;
+  e.texture = item.texture;
+  e.tile = item.tile;
+  e.quality = item.qualities[request.quality];
+  e.bytes = request.bytes;
+  e.start = start;
+  e.est = request.estimate;
+  e.upgrade = request.upgrade;
+  return e;
+}
+
 TransferOutcome simulate_transfer(const TilePlan& plan, SchedulePolicy policy, const BandwidthTrace& trace, double offset, double latency) {
   auto scheduler = make_scheduler(policy, plan);
   std::vector<TileEvent> events;
@@ -57,16 +71,7 @@ TransferOutcome simulate_transfer(const TilePlan& plan, SchedulePolicy policy, c
   while (events.size() < max_requests) {
     const auto request = scheduler->next(t);
     if (!request) break;
-    const TileItem& item = plan.items[request->item];
-    TileEvent e;
-    e.order = events.size();
-    e.texture = item.texture;
-    e.tile = item.tile;
-    e.quality = item.qualities[request->quality];
-    e.bytes = request->bytes;
-    e.start = t;
-    e.est = request->estimate;
-    e.upgrade = request->upgrade;
+    TileEvent e = start_event(plan, *request, events.size(), t);
     const double end = trace.transfer_end(offset + t + latency, double(request->bytes)) - offset;
     if (end > request->cancelAt) {
       e.cancelled = true;

@@ -88,15 +88,7 @@ TexturePhase stream_texture(Transport& transport, const StreamingExtension& ext,
     const auto request = scheduler->next(elapsed);
     if (!request) break;
     const TileItem& item = plan.items[request->item];
-    TileEvent e;
-    e.order = events.size();
-    e.texture = item.texture;
-    e.tile = item.tile;
-    e.quality = item.qualities[request->quality];
-    e.bytes = request->bytes;
-    e.start = elapsed;
-    e.est = request->estimate;
-    e.upgrade = request->upgrade;
+    TileEvent e = start_event(plan, *request, events.size(), elapsed);
     FetchedTile got = fetcher.fetch(item.texture, item.tile, request->quality, start + request->cancelAt, pack_failed[request->item]);
     e.act = transport.now() - start - elapsed;
     e.deltaT = e.est - e.act;

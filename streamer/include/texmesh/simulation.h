@@ -41,6 +41,9 @@ struct TransferOutcome {
   std::vector<TileEvent> events;
 };
 
+// The event of a request as it starts at `start` seconds into the texture phase (act and deltaT to follow).
+TileEvent start_event(const TilePlan& plan, const TileRequest& request, std::size_t order, double start);
+
 // Summarises a finished transfer from its events and final tile qualities (shared by every transport).
 TransferOutcome summarize_transfer(const TilePlan& plan, std::vector<TileEvent> events, const std::vector<int>& final_quality, double T0);
 
