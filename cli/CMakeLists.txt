@@ -1,4 +1,16 @@
-add_executable(texmesh-gltf main.cpp terminal_progress.cpp cmd_convert.cpp cmd_inspect.cpp cmd_extract.cpp cmd_simulate.cpp cmd_stream.cpp cmd_validate.cpp atomic_output.cpp units.cpp)
+# The converter and its image stack are a module loaded by `convert` alone (cli/convert_module.h).
+add_library(texmesh_convert_module MODULE convert_module.cpp)
+set_target_properties(texmesh_convert_module PROPERTIES PREFIX "" OUTPUT_NAME texmesh-convert)
+texmesh_target_defaults(texmesh_convert_module)
+target_link_libraries(texmesh_convert_module PRIVATE texmesh::converter)
+
+add_executable(texmesh-gltf main.cpp terminal_progress.cpp cmd_convert.cpp convert_loader.cpp cmd_inspect.cpp cmd_extract.cpp cmd_simulate.cpp cmd_stream.cpp
+  cmd_validate.cpp atomic_output.cpp process_clock.cpp units.cpp)
 texmesh_target_defaults(texmesh-gltf)
-target_link_libraries(texmesh-gltf PRIVATE texmesh::converter texmesh::streamer texmesh::gltf_ext CLI11::CLI11)
+# The converter's headers only (ConvertOptions is plain data); its code comes from the module.
+target_include_directories(texmesh-gltf PRIVATE $<TARGET_PROPERTY:texmesh_converter,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_definitions(texmesh-gltf PRIVATE TEXMESH_CONVERT_MODULE="$<TARGET_FILE_NAME:texmesh_convert_module>")
+target_link_libraries(texmesh-gltf PRIVATE texmesh::streamer texmesh::gltf_ext CLI11::CLI11 ${CMAKE_DL_LIBS})
+target_link_options(texmesh-gltf PRIVATE "LINKER:--as-needed")
 texmesh_tinygltf_first(texmesh-gltf)
+add_dependencies(texmesh-gltf texmesh_convert_module)

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "convert_module.h"
 #include "terminal_progress.h"
 #include "texmesh/convert.h"
 #include "texmesh/user_error.h"
@@ -161,7 +162,7 @@ Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
             options->lod.axis = *axis == "x" ? 0 : (*axis == "y" ? 1 : 2);
             options->lod.targets = parse_level_targets(*levels);
             TerminalProgress progress(global.quiet);
-            const ConvertResult r = convert(*options, progress);
+            const ConvertResult r = load_converter()(*options, progress);
             if (!global.quiet) {
               std::uint64_t total = 0;
               for (const auto& f : r.files) total += f.bytes;

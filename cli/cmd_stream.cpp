@@ -3,6 +3,7 @@
 
 #include "atomic_output.h"
 #include "commands.h"
+#include "process_clock.h"
 #include "terminal_progress.h"
 #include "texmesh/bandwidth_trace.h"
 #include "texmesh/stream_session.h"
@@ -35,20 +36,27 @@ Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
     std::string source, output, report, timeLimit = "10s", bandwidth, trace, policy = "deadline";
     std::optional<double> distance;
     int level = -1;
-    double traceOffset = 0, latency = 0, fov = 45, viewport = 1080, threshold = 1, stall = 5;
+    double traceOffset = 0, latency = 0, fov = 45, viewport = 1080, threshold = 1, stall = 5, meshShare = 0.5;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("stream", "Stream a bundle within a time limit: its mesh, then the texture tiles the time allows");
   sub->footer("Examples:\n  texmesh-gltf stream https://example.org/statue/statue.gltf --time-limit 10s --bandwidth 40KB/s -o received.glb --report r.json\n"
               "  texmesh-gltf stream bundles/statue/statue.gltf --trace traces/fcc/trace_7289 --time-limit 10s -o received.glb\n\n"
-              "Units: KB = 1000 bytes. Without --bandwidth, beta0 is the throughput measured while the mesh arrived.");
+              "The time limit runs from the start of the process to the output complete on disk. Units: KB = 1000 bytes.\n"
+              "Without --bandwidth, beta0 is the throughput measured while the core arrived.\n"
+              "Exit codes: 0 the transfer completed or ran to the limit; 4 the source failed and the output holds less than\n"
+              "planned; 2 not even the core could be had (nothing written); 130 interrupted (what arrived is written).");
   sub->add_option("source", o->source, "The bundle's .gltf or .glb: an http(s):// URL or a local path (e.g. bundles/statue/statue.gltf)")->required();
   sub->add_option("-o,--output", o->output, "The .glb to write with what arrived (e.g. -o received.glb)")->required();
   sub->add_option("--report", o->report, "Write the JSON report here (e.g. --report r.json)");
-  sub->add_option("--time-limit", o->timeLimit, "Time for mesh and texture together (e.g. --time-limit 10s)")->capture_default_str();
+  sub->add_option("--time-limit", o->timeLimit, "From the start of the process to the output written: mesh, texture, output (e.g. --time-limit 10s)")->capture_default_str();
+  sub->add_option("--mesh-share", o->meshShare, "At most this share of the time left after the core goes to finer levels (e.g. --mesh-share 0.3)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   sub->add_option("--bandwidth", o->bandwidth, "Estimated bandwidth beta0 (e.g. --bandwidth 40KB/s); default: measured during the mesh phase");
   sub->add_option("--distance", o->distance, "Viewing distance in model units; default: the model fills the view (e.g. --distance 2.5)");
-  sub->add_option("--level", o->level, "Use this level instead of choosing one by distance, 0 = the coarsest (e.g. --level 2)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--level", o->level, "Aim for this level instead of choosing one by distance, 0 = the coarsest; the link may allow less (e.g. --level 2)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--fov", o->fov, "Vertical field of view in degrees (e.g. --fov 60)")->check(CLI::Range(1.0, 179.0))->capture_default_str();
   sub->add_option("--viewport", o->viewport, "Viewport height in pixels (e.g. --viewport 720)")->check(CLI::Range(1.0, 100000.0))->capture_default_str();
   sub->add_option("--pixel-threshold", o->threshold, "Largest tolerated geometric error on screen, pixels (e.g. --pixel-threshold 2)")
@@ -67,33 +75,54 @@ Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
             if (!o->bandwidth.empty()) so.bandwidth = parse_bytes_per_second(o->bandwidth, "--bandwidth");
             so.distance = o->distance;
             so.view = {o->fov, o->viewport, o->threshold};
+            so.meshShare = o->meshShare;
             if (o->level >= 0) so.level = std::size_t(o->level);
             const auto policy = parse_policy(o->policy);
             if (!policy) throw UserError("--policy: unknown policy '" + o->policy + "' (deadline, paper, smoothed, equal, static)");
             so.policy = *policy;
+            so.cancelled = cancel_requested;
             const auto [base, core] = split_source(o->source);
             std::unique_ptr<Transport> transport;
+            const bool replay = !o->trace.empty();
             if (is_url(o->source)) {
-              if (!o->trace.empty()) throw UserError("--trace replays a local bundle; it cannot pace a URL");
+              if (replay) throw UserError("--trace replays a local bundle; it cannot pace a URL");
               HttpOptions ho;
               ho.stallTimeout = o->stall;
+              ho.cancelled = cancel_requested;
               transport = make_http_transport(base, ho);
-            } else if (!o->trace.empty()) {
+            } else if (replay) {
               transport = make_trace_transport(base, BandwidthTrace::load(o->trace), o->traceOffset, o->latency);
             } else {
               transport = make_local_transport(base);
+            }
+            // A replay's clock is virtual: it starts with the transfer, and writing costs it nothing. A real
+            // transfer's limit runs on the user's clock, from the start of the process.
+            if (!replay) {
+              so.clockOrigin = transport->now() - seconds_since_process_start();
+              so.outputSeconds = planned_output_seconds;
             }
             TerminalProgress progress(global.quiet);
             const StreamResult r = stream_bundle(*transport, core, so, progress);
             save_glb_atomically(r.received, o->output);
             if (!o->report.empty()) write_text_atomically(o->report, r.report.dump(2) + "\n");
-            if (!global.quiet) {
+            const double done = replay ? transport->now() : seconds_since_process_start();
+            if (!global.quiet || r.status != StreamStatus::Complete) {
               const TransferOutcome& t = r.texture;
-              std::fprintf(stderr, "texmesh-gltf: wrote %s: level %zu (mesh %.2f s); %zu of %zu tiles, mean quality %.1f, min %d; Pi %+.3f s (%+.2f%% of T0 %.2f s); %zu faults\n",
-                           o->output.c_str(), r.level, r.meshSeconds, t.delivered, t.delivered + t.dropped, t.meanQuality, t.minQuality, t.Pi,
-                           t.T0 > 0 ? t.Pi / t.T0 * 100 : 0.0, t.T0, r.report["texture"].value("faults", nlohmann::json::array()).size());
+              const auto faults = r.report["texture"].value("faults", nlohmann::json::array());
+              std::string first_fault = faults.empty() ? "" : ", first: " + faults.front().value("fault", std::string());
+              std::fprintf(stderr,
+                           "texmesh-gltf: wrote %s (%s): level %zu of %zu wanted; %zu of %zu tiles, mean quality %.1f; done at %.2f s of the %.2f s limit (%+.1f%%)%s; "
+                           "%zu tile faults%s\n",
+                           o->output.c_str(), status_name(r.status), r.level, r.wantedLevel, t.delivered, t.delivered + t.dropped, t.meanQuality, done,
+                           so.timeLimit, (done - so.timeLimit) / so.timeLimit * 100, replay ? " on the trace's clock" : "", faults.size(), first_fault.c_str());
+              for (const std::string& p : r.problems) std::fprintf(stderr, "texmesh-gltf: missing: %s\n", p.c_str());
             }
-            return 0;
+            switch (r.status) {
+              case StreamStatus::Complete: return 0;
+              case StreamStatus::SourceFailed: return 4;
+              case StreamStatus::Interrupted: return 130;
+            }
+            return 3;
           }};
 }
 

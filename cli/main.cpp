@@ -4,7 +4,7 @@
 
 #include "commands.h"
 #include "terminal_progress.h"
-#include "texmesh/convert.h"
+#include "texmesh/version.h"
 #include "texmesh/user_error.h"
 
 int main(int argc, char** argv) {

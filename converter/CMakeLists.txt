@@ -28,7 +28,6 @@ add_library(texmesh_converter
 add_library(texmesh::converter ALIAS texmesh_converter)
 texmesh_target_defaults(texmesh_converter)
 target_include_directories(texmesh_converter PUBLIC include PRIVATE src)
-target_compile_definitions(texmesh_converter PRIVATE TEXMESH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(texmesh_converter
   PUBLIC texmesh::gltf_ext
   PRIVATE PkgConfig::OIIO libjpeg-turbo::turbojpeg meshoptimizer::meshoptimizer draco::draco OpenMeshCore Threads::Threads)

@@ -14,6 +14,7 @@ add_library(texmesh_gltf_ext
   ${CMAKE_CURRENT_BINARY_DIR}/schema_files.cpp
   src/tile_addressing.cpp
   src/tile_tables.cpp
+  src/version.cpp
 )
 # The spec's schema files, compiled in: `validate` checks against exactly what the spec publishes.
 file(GLOB TEXMESH_SCHEMA_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/spec/schema/*.schema.json)
@@ -25,6 +26,7 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/schema_files.cpp
 add_library(texmesh::gltf_ext ALIAS texmesh_gltf_ext)
 texmesh_target_defaults(texmesh_gltf_ext)
 target_include_directories(texmesh_gltf_ext PUBLIC include PRIVATE src)
+target_compile_definitions(texmesh_gltf_ext PRIVATE TEXMESH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(texmesh_gltf_ext PUBLIC TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PRIVATE libjpeg-turbo::turbojpeg)
 
 if(TEXMESH_BUILD_TESTS)

@@ -7,11 +7,13 @@ add_library(texmesh_streamer
   src/http_transport.cpp
   src/level_choice.cpp
   src/level_export.cpp
+  src/output_texture.cpp
   src/simulation.cpp
   src/stream_report.cpp
   src/stream_session.cpp
   src/streaming_bundle_file.cpp
   src/texture_canvas.cpp
+  src/texture_transfer.cpp
   src/tile_fetcher.cpp
   src/tile_plan.cpp
   src/tile_scheduler.cpp

@@ -12,6 +12,7 @@
 #include "texmesh/gltf_file.h"
 #include "texmesh/user_error.h"
 #include "texmesh/tile_tables.h"
+#include "texmesh/version.h"
 #include "texture_tiles.h"
 #include "gltf_builder.h"
 
@@ -82,8 +83,6 @@ void verify_bundle(const fs::path& core, const LodSet& lods, std::size_t fallbac
 }
 
 }  // namespace
-
-std::string generator_name() { return std::string("texmesh-gltf ") + TEXMESH_VERSION; }
 
 ConvertResult convert(const ConvertOptions& options, Progress& progress) {
   StagedDirectory staged(options.outputDir, options.force);  // refuses a non-empty target before any work

@@ -1,5 +1,6 @@
 #include "bundle_fetch.h"
 
+#include <algorithm>
 #include <cstring>
 #include <set>
 
@@ -66,11 +67,9 @@ bool read_served(std::vector<unsigned char>* out, std::string* err, const std::s
 
 }  // namespace
 
-CoreDocument fetch_core(Transport& transport, const std::string& core) {
-  FetchResult r = transport.fetch(core, std::nullopt);
-  if (!r.ok) throw UserError(transport.location(core) + ": cannot fetch the bundle (" + r.error + ")");
+CoreDocument read_core(std::vector<std::uint8_t> file, const std::string& core) {
   CoreDocument d;
-  d.file = std::move(r.bytes);
+  d.file = std::move(file);
   d.glb = d.file.size() >= 20 && std::memcmp(d.file.data(), "glTF", 4) == 0;
   std::string text;
   if (d.glb) {
@@ -101,21 +100,53 @@ CoreDocument fetch_core(Transport& transport, const std::string& core) {
   return d;
 }
 
-std::vector<int> buffers_for_level(const CoreDocument& core, std::size_t level) {
+std::vector<int> level_buffers(const CoreDocument& core, std::size_t level) {
   std::set<int> wanted;
   try {
     for (std::size_t k = 0; k <= level; ++k)
       for (const auto& [name, accessor] : core.ext.levels[k].vertices) wanted.insert(buffer_of_accessor(core.doc, accessor));
     for (const auto& p : core.ext.levels[level].primitives) wanted.insert(buffer_of_accessor(core.doc, p.indices));
-    if (core.ext.tables >= 0) wanted.insert(core.ext.tables);
-    wanted.insert(0);
   } catch (const nlohmann::json::exception& e) {
     throw UserError(std::string("malformed glTF: ") + e.what());
   }
   std::vector<int> out;
   for (int b : wanted)
-    if (b >= 0 && std::size_t(b) < core.bufferUris.size() && !core.bufferUris[std::size_t(b)].empty()) out.push_back(b);
+    if (b > 0 && std::size_t(b) < core.bufferUris.size() && !core.bufferUris[std::size_t(b)].empty()) out.push_back(b);
   return out;
+}
+
+std::vector<ByteRange> table_ranges(const CoreDocument& core, std::size_t level) {
+  constexpr std::uint64_t kMergeGap = 4096;  // cheaper to fetch than a request of its own
+  std::vector<ByteRange> views;
+  auto add = [&](int view) {
+    if (view < 0) return;
+    const auto& v = core.doc.at("bufferViews").at(std::size_t(view));
+    if (v.at("buffer").get<int>() != core.ext.tables) throw UserError("a tile table's buffer view is not in the tables buffer");
+    views.push_back({v.value("byteOffset", std::uint64_t(0)), v.at("byteLength").get<std::uint64_t>()});
+  };
+  try {
+    for (const TiledTexture& t : core.ext.textures) {
+      add(t.sizes);
+      add(t.usedTiles);
+      if (level < t.scales.size()) {
+        add(t.scales[level].featureCounts);
+        add(t.scales[level].gamma.totalSizes);
+        add(t.scales[level].gamma.qualities);
+      }
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw UserError(std::string("malformed glTF: ") + e.what());
+  }
+  std::sort(views.begin(), views.end(), [](const ByteRange& a, const ByteRange& b) { return a.offset < b.offset; });
+  std::vector<ByteRange> merged;
+  for (const ByteRange& v : views) {
+    if (!merged.empty() && v.offset <= merged.back().offset + merged.back().length + kMergeGap) {
+      merged.back().length = std::max(merged.back().offset + merged.back().length, v.offset + v.length) - merged.back().offset;
+    } else {
+      merged.push_back(v);
+    }
+  }
+  return merged;
 }
 
 tinygltf::Model parse_core(const CoreDocument& core, const std::map<std::string, std::vector<std::uint8_t>>& fetched) {

@@ -1,6 +1,6 @@
-// The mesh phase's reading: the core file's JSON through a transport, then exactly the buffers and
-// images the chosen level needs, parsed by tinygltf with every other buffer stood in by zeros (they are
-// never read), so nothing a level does not use crosses the network.
+// The mesh phase's reading: the core file's JSON through a transport, parsed by tinygltf with every
+// external buffer stood in by zeros; the session then fills in exactly the buffers (or, for the tables,
+// the byte ranges) that the level it reaches needs, so nothing a level does not use crosses the network.
 #pragma once
 
 #include <tiny_gltf.h>
@@ -28,15 +28,20 @@ struct CoreDocument {
   std::vector<double> positionMin, positionMax;  // of the core mesh, for the default viewing distance
 };
 
-// Throws UserError when the file cannot be fetched, is not glTF, or lacks the extension.
-CoreDocument fetch_core(Transport& transport, const std::string& core);
+// Reads the fetched .gltf or .glb `file` (`name` for messages). Throws UserError when it is not glTF or
+// lacks the extension.
+CoreDocument read_core(std::vector<std::uint8_t> file, const std::string& name);
 
-// Buffers the level needs: the blocks of it and of every coarser level, its indices, the tables; and
-// the core mesh's own buffer (small, and it describes the fallback).
-std::vector<int> buffers_for_level(const CoreDocument& core, std::size_t level);
+// External buffers that a model of `level` reads: the vertex blocks of it and of every coarser level and
+// its indices (the core mesh's own buffer, index 0, stands apart: it comes with the core).
+std::vector<int> level_buffers(const CoreDocument& core, std::size_t level);
 
-// Parses the core with `fetched` (uri -> bytes) for the buffers and images that were fetched; any
-// other external buffer reads as zeros of its declared length.
+// Byte ranges of the tables buffer that a client of `level` reads: the size and used-tile tables of
+// every texture and that level's feature counts and Gamma tables; neighbours closer than a few KB merged.
+std::vector<ByteRange> table_ranges(const CoreDocument& core, std::size_t level);
+
+// Parses the core with `fetched` (uri -> bytes) for the buffers and images already fetched; every other
+// external buffer reads as zeros of its declared length until the session fills it in.
 tinygltf::Model parse_core(const CoreDocument& core, const std::map<std::string, std::vector<std::uint8_t>>& fetched);
 
 }  // namespace texmesh

@@ -6,9 +6,22 @@
 #include <random>
 
 #include "texmesh/simulation.h"
+#include "texmesh/texture_transfer.h"
 #include "texmesh/tile_plan.h"
+#include "texmesh/transport.h"
 
 namespace texmesh {
+
+TransferOutcome replay_texture(const StreamingBundle& b, std::size_t level, SchedulePolicy policy, const BandwidthTrace& trace, double offset, double latency,
+                               double T0, double beta0) {
+  auto transport = make_trace_transport(b.folder, trace, offset, latency);
+  TextureTransferOptions o;
+  o.policy = policy;
+  o.T0 = T0;
+  o.beta0 = beta0;
+  SilentProgress quiet;
+  return transfer_texture(*transport, b.ext, b.tables, level, o, nullptr, quiet).outcome;
+}
 
 std::vector<PaperRow> paper_protocol(const StreamingBundle& b, std::size_t level, const BandwidthTrace& trace, const std::vector<double>& beta0s,
                                      const std::vector<SchedulePolicy>& policies, double latency) {
@@ -22,7 +35,7 @@ std::vector<PaperRow> paper_protocol(const StreamingBundle& b, std::size_t level
     row.beta0 = beta0;
     row.T0 = T0;
     for (SchedulePolicy p : policies) {
-      const TransferOutcome o = simulate_transfer(plan, p, trace, 0, latency);
+      const TransferOutcome o = replay_texture(b, level, p, trace, 0, latency, T0, beta0);
       row.piPercent.push_back({p, 100 * o.Pi / T0});
       if (p == SchedulePolicy::Paper) row.Lambda = o.Lambda;
     }
@@ -48,7 +61,7 @@ std::vector<RealisticRun> realistic_protocol(const StreamingBundle& b, std::size
         for (const TileItem& it : plan.items) t = trace.transfer_end(t + o.latency, double(it.sizes[it.low]));
         const bool feasible = t - offset <= T0;
         for (SchedulePolicy p : policies) {
-          const TransferOutcome out = simulate_transfer(plan, p, trace, offset, o.latency);
+          const TransferOutcome out = replay_texture(b, level, p, trace, offset, o.latency, T0, beta0);
           RealisticRun r;
           r.trace = trace.name();
           r.offset = offset;

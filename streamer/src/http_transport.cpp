@@ -1,10 +1,14 @@
 // HTTP/HTTPS through libcurl: one easy handle for the whole session (keep-alive), a per-request time
-// limit from the caller's deadline, a stall limit, and Range requests whose refusal (a 200 with the whole
-// file) is noticed on the first bytes and abandoned rather than downloaded.
+// limit from the caller's deadline, a stall limit, an early end for a transfer whose rate so far cannot
+// bring the rest by the deadline (a server dripping bytes included), a cap at the declared size, and Range
+// requests whose refusal (a 200 with the whole file) is noticed on the first bytes and abandoned rather
+// than downloaded.
 #include <curl/curl.h>
 
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <thread>
 
 #include "texmesh/transport.h"
 #include "texmesh/user_error.h"
@@ -12,29 +16,52 @@
 namespace texmesh {
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
+// A transfer is judged hopeless only after this long: the first round trips and TCP's slow start say
+// little about the rate that follows.
+constexpr double kProjectionGrace = 0.5;
+
 struct Receiver {
   std::vector<std::uint8_t>* bytes;
   CURL* curl;
   bool range_requested;
-  std::uint64_t range_length;
+  std::uint64_t expected;  // 0 = unknown
   double stall_timeout;
-  bool range_refused = false;
-  bool stalled = false;
+  Clock::time_point deadline;
+  const std::function<bool()>* cancelled;
+  Clock::time_point start = Clock::now();
+  bool range_refused = false, stalled = false, hopeless = false, oversized = false, interrupted = false;
   curl_off_t last_bytes = -1;
-  std::chrono::steady_clock::time_point last_progress = std::chrono::steady_clock::now();
+  Clock::time_point last_progress = Clock::now();
 };
+
+double seconds_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 // libcurl's own low-speed limit averages over a window of several seconds, so a server that sends half a
 // tile and falls silent would hold the client far longer than the stall timeout: watch the bytes here.
-int on_progress(void* user, curl_off_t, curl_off_t received, curl_off_t, curl_off_t) {
+int on_progress(void* user, curl_off_t total, curl_off_t received, curl_off_t, curl_off_t) {
   auto* r = static_cast<Receiver*>(user);
-  const auto now = std::chrono::steady_clock::now();
+  const auto now = Clock::now();
+  if (*r->cancelled && (*r->cancelled)()) {
+    r->interrupted = true;
+    return 1;
+  }
+  // Whether the rest can come by the deadline at the rate seen so far.
+  const std::uint64_t whole = r->expected ? r->expected : total > 0 ? std::uint64_t(total) : 0;
+  const double elapsed = seconds_between(r->start, now);
+  if (whole > 0 && elapsed > kProjectionGrace && std::uint64_t(received) < whole) {
+    const double rate = double(received) / elapsed;
+    const double left = seconds_between(now, r->deadline);
+    r->hopeless = rate * left < double(whole - std::uint64_t(received));
+    if (r->hopeless) return 1;
+  }
   if (received != r->last_bytes) {
     r->last_bytes = received;
     r->last_progress = now;
     return 0;
   }
-  r->stalled = std::chrono::duration<double>(now - r->last_progress).count() > r->stall_timeout;
+  r->stalled = seconds_between(r->last_progress, now) > r->stall_timeout;
   return r->stalled ? 1 : 0;
 }
 
@@ -47,6 +74,10 @@ std::size_t on_data(char* data, std::size_t size, std::size_t n, void* user) {
       r->range_refused = true;
       return 0;
     }
+  }
+  if (r->expected && r->bytes->size() + size * n > r->expected) {  // more than declared: never stored
+    r->oversized = true;
+    return 0;
   }
   r->bytes->insert(r->bytes->end(), data, data + size * n);
   return size * n;
@@ -63,7 +94,7 @@ class HttpTransport final : public Transport {
   }
   ~HttpTransport() override { curl_easy_cleanup(curl_); }
 
-  FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double deadline) override {
+  FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double deadline, std::uint64_t expected_size) override {
     FetchResult r;
     const double t0 = now();
     const double budget = deadline - t0;
@@ -71,7 +102,10 @@ class HttpTransport final : public Transport {
       r.error = "timed out";
       return r;
     }
-    Receiver rx{&r.bytes, curl_, range.has_value(), range ? range->length : 0, options_.stallTimeout};
+    const std::uint64_t expected = range ? range->length : expected_size;
+    const auto clock_deadline = std::isfinite(budget) ? Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(budget))
+                                                      : Clock::time_point::max();
+    Receiver rx{&r.bytes, curl_, range.has_value(), expected, options_.stallTimeout, clock_deadline, &options_.cancelled};
     const std::string url = base_ + uri;
     curl_easy_reset(curl_);  // keeps the connection cache: keep-alive survives
     curl_easy_setopt(curl_, CURLOPT_URL, url.c_str());
@@ -80,6 +114,8 @@ class HttpTransport final : public Transport {
     curl_easy_setopt(curl_, CURLOPT_NOSIGNAL, 1L);
     curl_easy_setopt(curl_, CURLOPT_FOLLOWLOCATION, 1L);
     curl_easy_setopt(curl_, CURLOPT_MAXREDIRS, 5L);
+    curl_easy_setopt(curl_, CURLOPT_PROTOCOLS_STR, "http,https");
+    curl_easy_setopt(curl_, CURLOPT_REDIR_PROTOCOLS_STR, "http,https");
     curl_easy_setopt(curl_, CURLOPT_CONNECTTIMEOUT_MS, long(options_.connectTimeout * 1000));
     curl_easy_setopt(curl_, CURLOPT_NOPROGRESS, 0L);
     curl_easy_setopt(curl_, CURLOPT_XFERINFOFUNCTION, on_progress);
@@ -98,13 +134,21 @@ class HttpTransport final : public Transport {
       return r;
     }
     if (rc != CURLE_OK) {
-      r.error = rx.stalled ? std::string("stalled: no bytes within the stall timeout")
+      r.error = rx.interrupted  ? std::string("interrupted")
+                : rx.hopeless  ? std::string("timed out: too slow to finish by the deadline")
+                : rx.oversized ? "longer than the declared " + std::to_string(expected) + " bytes"
+                : rx.stalled   ? std::string("stalled: no bytes within the stall timeout")
                 : rc == CURLE_OPERATION_TIMEDOUT ? "timed out" : std::string(curl_easy_strerror(rc));
       r.bytes.clear();
       return r;
     }
     if (status < 200 || status >= 300) {
       r.error = "HTTP " + std::to_string(status);
+      r.bytes.clear();
+      return r;
+    }
+    if (!range && expected && r.bytes.size() != expected) {
+      r.error = "short answer: " + std::to_string(r.bytes.size()) + " of the declared " + std::to_string(expected) + " bytes";
       r.bytes.clear();
       return r;
     }
@@ -119,6 +163,7 @@ class HttpTransport final : public Transport {
   }
 
   double now() const override { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  void wait(double seconds) override { std::this_thread::sleep_for(std::chrono::duration<double>(seconds)); }
   std::string location(const std::string& uri) const override { return base_ + uri; }
 
  private:

@@ -2,52 +2,68 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "bundle_fetch.h"
+#include "output_texture.h"
 #include "stream_report.h"
 #include "texmesh/accessor_data.h"
 #include "texmesh/level_export.h"
-#include "texmesh/tile_plan.h"
+#include "texmesh/texture_transfer.h"
 #include "texmesh/tile_tables.h"
 #include "texmesh/user_error.h"
 #include "texture_canvas.h"
-#include "tile_fetcher.h"
 
 namespace texmesh {
 namespace {
 
-struct MeshPhase {
-  std::map<std::string, std::vector<std::uint8_t>> fetched;  // uri -> bytes
+// A failed request is tried again after this long, doubled each time (and never past the deadline).
+constexpr double kFirstBackoff = 0.1;
+// The texture phase is not started with less time than this: one round trip and a tile.
+constexpr double kShortestTexturePhase = 0.05;
+
+bool is_timeout(const std::string& error) { return error.rfind("timed out", 0) == 0; }
+
+// Every request of the mesh phase, how long it took, and the link they measured together.
+struct MeshRequests {
+  nlohmann::json log = nlohmann::json::array();
   std::uint64_t bytes = 0;
-  nlohmann::json requests = nlohmann::json::array();
+  double seconds = 0;  // time the requests took, waits between attempts excluded
+  std::vector<std::pair<std::uint64_t, double>> samples;  // (bytes, seconds) of each successful request
 };
 
-// A mesh-phase file: without it there is nothing to show, so it is retried and then an error.
-void fetch_required(Transport& transport, const std::string& uri, MeshPhase& phase) {
-  std::string last;
+// One file (or range) with retries that back off. Timeouts are not retried: the deadline has come.
+FetchResult fetch_with_retries(Transport& transport, const std::string& uri, std::optional<ByteRange> range, double deadline, std::uint64_t expected,
+                               MeshRequests& log, const std::function<bool()>& cancelled) {
+  FetchResult r;
+  double backoff = kFirstBackoff;
   for (int attempt = 0; attempt < kMaxTileAttempts; ++attempt) {
-    FetchResult r = transport.fetch(uri, std::nullopt);
+    if (attempt > 0) {
+      if (transport.now() + backoff >= deadline) break;
+      transport.wait(backoff);
+      backoff *= 2;
+    }
+    if (cancelled && cancelled()) {
+      r = {};
+      r.error = "interrupted";
+      return r;
+    }
+    r = transport.fetch(uri, range, deadline, expected);
     nlohmann::json req{{"uri", uri}, {"seconds", r.seconds}};
+    if (range) req["range"] = {range->offset, range->length};
+    log.seconds += r.seconds;
     if (r.ok) {
       req["bytes"] = r.bytes.size();
-      phase.requests.push_back(req);
-      phase.bytes += r.bytes.size();
-      phase.fetched[uri] = std::move(r.bytes);
-      return;
+      log.log.push_back(req);
+      log.bytes += r.bytes.size();
+      log.samples.emplace_back(r.bytes.size(), r.seconds);
+      return r;
     }
     req["fault"] = r.error;
-    phase.requests.push_back(req);
-    last = r.error;
+    log.log.push_back(req);
+    if (is_timeout(r.error) || r.error == "interrupted" || !r.rangeHonoured) return r;
   }
-  throw UserError(transport.location(uri) + ": cannot fetch (" + last + ")");
-}
-
-std::vector<std::string> image_uris(const CoreDocument& core) {
-  std::vector<std::string> out;
-  if (core.doc.contains("images"))
-    for (const auto& img : core.doc["images"])
-      if (img.contains("uri") && img["uri"].is_string()) out.push_back(img["uri"].get<std::string>());
-  return out;
+  return r;
 }
 
 std::array<double, 3> vec3(const std::vector<double>& v) {
@@ -60,161 +76,337 @@ int image_of_texture(const tinygltf::Model& m, int texture) {
   return m.textures[std::size_t(texture)].source;
 }
 
-struct TexturePhase {
-  TilePlan plan;
-  TransferOutcome outcome;
-  std::vector<TextureCanvas> canvases;
-  std::uint64_t wireBytes = 0;
-  bool packsRefused = false;
+// The session's state between its phases.
+class Session {
+ public:
+  Session(Transport& transport, const std::string& core_uri, const StreamOptions& o, Progress& progress)
+      : t_(transport), core_uri_(core_uri), o_(o), progress_(progress) {}
+
+  StreamResult run();
+
+ private:
+  bool cancelled() const {
+    if (o_.cancelled && o_.cancelled()) interrupted_ = true;
+    return interrupted_;
+  }
+  // Records a problem; a fault of the source (not the deadline, not the user) marks the result.
+  void problem(const std::string& what, const std::string& error) {
+    result_.problems.push_back(what + ": " + error);
+    if (error == "interrupted") interrupted_ = true;
+    else if (!is_timeout(error)) source_failed_ = true;
+  }
+  void fetch_core_files();
+  void refine_mesh();
+  bool fetch_tables();
+  void stream_texture();
+  void assemble();
+  // Fetches every buffer in `buffers` not yet held, whole; false (and a problem) when one fails.
+  bool fetch_buffers(const std::vector<int>& buffers, double deadline, const std::string& purpose);
+  std::uint64_t missing_bytes(const std::vector<int>& buffers) const;
+  double link_seconds(double bytes, std::size_t requests) const;
+  void step_progress(std::string_view step) {
+    try {
+      progress_.begin(step, 0);
+    } catch (const Cancelled&) {
+      interrupted_ = true;
+    }
+  }
+
+  Transport& t_;
+  const std::string& core_uri_;
+  const StreamOptions& o_;
+  Progress& progress_;
+  StreamResult result_;
+  CoreDocument core_;
+  tinygltf::Model model_;
+  std::map<std::string, std::vector<std::uint8_t>> fetched_;
+  std::set<int> held_;  // external buffers fetched whole
+  MeshRequests mesh_;
+  std::vector<TileTables> tables_;
+  std::vector<ImageBytes> images_;
+  std::vector<TextureCanvas> canvases_;
+  std::optional<TextureTransfer> texture_;
+  nlohmann::json steps_ = nlohmann::json::array();
+  nlohmann::json tables_report_ = nlohmann::json::object();
+  double deadline_ = 0;
+  double beta0_ = 0;
+  double texture_start_ = 0;
+  mutable bool interrupted_ = false;
+  bool source_failed_ = false;
 };
 
-TexturePhase stream_texture(Transport& transport, const StreamingExtension& ext, const std::vector<TileTables>& tables, std::size_t level,
-                            double T0, double beta0, SchedulePolicy policy, std::vector<TextureCanvas> canvases, Progress& progress) {
-  TexturePhase phase;
-  phase.plan = plan_tiles(ext, tables, level, T0, beta0);
-  phase.canvases = std::move(canvases);
-  const TilePlan& plan = phase.plan;
-  auto scheduler = make_scheduler(policy, plan);
-  TileFetcher fetcher(transport, ext, tables);
-  std::vector<TileEvent> events;
-  std::vector<int> quality(plan.items.size(), -1);
-  std::vector<bool> pack_failed(plan.items.size(), false);
-  const double start = transport.now();
-  const std::size_t max_requests = plan.items.size() * 8 + 16;  // no policy needs more
-  progress.begin("texture tiles", plan.items.size());
-  std::size_t delivered = 0;
-  while (events.size() < max_requests) {
-    const double elapsed = transport.now() - start;
-    const auto request = scheduler->next(elapsed);
-    if (!request) break;
-    const TileItem& item = plan.items[request->item];
-    TileEvent e = start_event(plan, *request, events.size(), elapsed);
-    FetchedTile got = fetcher.fetch(item.texture, item.tile, request->quality, start + request->cancelAt, pack_failed[request->item]);
-    e.act = transport.now() - start - elapsed;
-    e.deltaT = e.est - e.act;
-    phase.wireBytes += got.bytesReceived;
-    if (got.fault.empty()) {
-      const TileRect& r = got.rect;
-      phase.canvases[std::size_t(item.texture)].paste(int(r.x0), int(r.y0), int(r.width), int(r.height), got.rgb);
-      quality[request->item] = std::max(quality[request->item], e.quality);
-      events.push_back(e);
-      scheduler->completed(*request, e.act);
-      if (!request->upgrade) progress.advance(++delivered);
-      continue;
+double Session::link_seconds(double bytes, std::size_t requests) const {
+  LinkModel link(beta0_, 8);
+  for (const auto& [b, s] : mesh_.samples) link.add(b, s);
+  return link.seconds(bytes, requests);
+}
+
+std::uint64_t Session::missing_bytes(const std::vector<int>& buffers) const {
+  std::uint64_t total = 0;
+  for (int b : buffers)
+    if (!held_.contains(b)) total += core_.bufferLengths[std::size_t(b)];
+  return total;
+}
+
+bool Session::fetch_buffers(const std::vector<int>& buffers, double deadline, const std::string& purpose) {
+  for (int b : buffers) {
+    if (held_.contains(b)) continue;
+    const std::string& uri = core_.bufferUris[std::size_t(b)];
+    FetchResult r = fetch_with_retries(t_, uri, std::nullopt, deadline, core_.bufferLengths[std::size_t(b)], mesh_, o_.cancelled);
+    if (!r.ok) {
+      problem(purpose + ": " + t_.location(uri), r.error);
+      return false;
     }
-    e.cancelled = got.timedOut && std::isfinite(request->cancelAt);
-    e.fault = e.cancelled ? "cancelled at the deadline" : got.fault;
-    pack_failed[request->item] = true;
-    if (!e.cancelled) progress.notice("tile " + std::to_string(item.tile) + " of texture " + std::to_string(item.texture) + ": " + got.fault);
-    events.push_back(e);
-    scheduler->failed(*request, e.act);
+    fetched_[uri] = std::move(r.bytes);
+    held_.insert(b);
   }
-  progress.end();
-  phase.packsRefused = fetcher.packsRefused();
-  phase.outcome = summarize_transfer(plan, std::move(events), quality, T0);
-  return phase;
+  return true;
+}
+
+// The floor: everything a model of the fallback level needs. Failing here is failing altogether.
+void Session::fetch_core_files() {
+  const double user_deadline = o_.clockOrigin + o_.timeLimit;
+  auto required = [&](const std::string& uri, std::uint64_t expected) {
+    FetchResult r = fetch_with_retries(t_, uri, std::nullopt, user_deadline, expected, mesh_, o_.cancelled);
+    if (r.error == "interrupted" || cancelled()) throw Cancelled();
+    if (!r.ok) throw UserError(t_.location(uri) + ": cannot fetch (" + r.error + ")");
+    return std::move(r.bytes);
+  };
+  core_ = read_core(required(core_uri_, 0), core_uri_);
+  const StreamingExtension& ext = core_.ext;
+  if (ext.levels.empty()) throw UserError(core_uri_ + ": the extension lists no levels");
+  if (std::size_t(ext.fallbackLevel) >= ext.levels.size()) throw UserError(core_uri_ + ": fallbackLevel is not a level");
+  std::uint64_t texels = 0;
+  for (const TiledTexture& tex : ext.textures) texels += std::uint64_t(tex.width) * tex.height;
+  result_.deadline = deadline_ = user_deadline - (o_.outputSeconds ? o_.outputSeconds(texels) : 0.0);
+
+  std::vector<int> floor = level_buffers(core_, std::size_t(ext.fallbackLevel));
+  if (!core_.bufferUris.empty() && !core_.bufferUris[0].empty()) floor.insert(floor.begin(), 0);
+  for (int b : floor) {
+    if (held_.contains(b)) continue;
+    fetched_[core_.bufferUris[std::size_t(b)]] = required(core_.bufferUris[std::size_t(b)], core_.bufferLengths[std::size_t(b)]);
+    held_.insert(b);
+  }
+  model_ = parse_core(core_, fetched_);
+  // The fallback images come after the mesh: a link too slow for them by the deadline still gets the
+  // mesh, shown in a neutral grey (what a canvas without a fallback starts as).
+  for (const tinygltf::Image& img : model_.images) {
+    ImageBytes ib;
+    if (img.bufferView >= 0) {
+      const auto view = buffer_view_bytes(model_, img.bufferView);
+      ib.bytes.assign(view.begin(), view.end());
+    } else {
+      FetchResult r = fetch_with_retries(t_, img.uri, std::nullopt, deadline_, 0, mesh_, o_.cancelled);
+      if (r.error == "interrupted" || cancelled()) throw Cancelled();
+      if (r.ok) ib.bytes = std::move(r.bytes);
+      else problem("fallback image " + t_.location(img.uri) + " (grey instead)", r.error);
+    }
+    ib.mimeType = image_mime_type(ib.bytes);
+    if (ib.mimeType.empty() && !ib.bytes.empty()) throw UserError(core_uri_ + ": image '" + img.name + img.uri + "' is neither JPEG nor PNG");
+    if (ib.bytes.empty()) ib = {TextureCanvas(16, 16, {}).encode_jpeg(90), "image/jpeg"};
+    images_.push_back(std::move(ib));
+  }
+  result_.level = std::size_t(ext.fallbackLevel);
+  beta0_ = o_.bandwidth > 0 ? o_.bandwidth : double(mesh_.bytes) / std::max(mesh_.seconds, 1e-6);
+}
+
+// Level by level toward the level the view asks for, each step the finest that the link can carry within
+// the mesh's share of the time left; a failed step leaves the last complete level.
+void Session::refine_mesh() {
+  const StreamingExtension& ext = core_.ext;
+  const double distance = o_.distance ? *o_.distance : framing_distance(vec3(core_.positionMin), vec3(core_.positionMax), o_.view);
+  if (o_.level && *o_.level >= ext.levels.size())
+    throw UserError("level " + std::to_string(*o_.level) + " does not exist: the bundle has " + std::to_string(ext.levels.size()) + " levels");
+  const std::size_t wanted = std::max(o_.level ? *o_.level : choose_level(ext, distance, o_.view), result_.level);
+  result_.wantedLevel = wanted;
+  const double mesh_end = t_.now() + o_.meshShare * std::max(0.0, deadline_ - t_.now());
+  step_progress("mesh");
+  while (result_.level < wanted && !cancelled()) {
+    std::optional<std::size_t> step;
+    double estimate = 0;
+    for (std::size_t l = wanted; l > result_.level; --l) {
+      const std::vector<int> need = level_buffers(core_, l);
+      estimate = link_seconds(double(missing_bytes(need)), need.size());
+      if (t_.now() + estimate <= mesh_end) {
+        step = l;
+        break;
+      }
+    }
+    if (!step) {
+      result_.problems.push_back("level " + std::to_string(result_.level + 1) + " and finer not fetched: the link would need " +
+                                 std::to_string(estimate) + " s, the mesh's share of the time left is " + std::to_string(std::max(0.0, mesh_end - t_.now())) + " s");
+      break;
+    }
+    const double begin = t_.now();
+    // A step may run a little past the mesh's share (the estimate is an estimate), never past a quarter of
+    // what the texture was left.
+    const double step_deadline = std::min(deadline_, mesh_end + 0.25 * (deadline_ - mesh_end));
+    const bool ok = fetch_buffers(level_buffers(core_, *step), step_deadline, "level " + std::to_string(*step));
+    steps_.push_back({{"level", *step}, {"estimate", estimate}, {"seconds", t_.now() - begin}, {"complete", ok}});
+    if (!ok) break;
+    result_.level = *step;
+  }
+  for (const auto& [uri, bytes] : fetched_)
+    for (std::size_t b = 0; b < model_.buffers.size(); ++b)
+      if (b < core_.bufferUris.size() && core_.bufferUris[b] == uri) model_.buffers[b].data = bytes;
+  result_.report["level"] = {{"wanted", wanted},
+                             {"reached", result_.level},
+                             {"forced", o_.level.has_value()},
+                             {"distance", distance},
+                             {"projectedErrorPixels", projected_error_pixels(ext.levels[result_.level].error.max, distance, o_.view)},
+                             {"vertexCount", ext.levels[result_.level].vertexCount},
+                             {"triangleCount", ext.levels[result_.level].triangleCount},
+                             {"steps", steps_}};
+}
+
+// The reached level's rows of the tile tables, into the model's tables buffer.
+bool Session::fetch_tables() {
+  const StreamingExtension& ext = core_.ext;
+  const int b = ext.tables;
+  if (b < 0 || std::size_t(b) >= core_.bufferUris.size()) {
+    result_.problems.push_back("the bundle has no tables buffer: no tiles");
+    return false;
+  }
+  const std::string& uri = core_.bufferUris[std::size_t(b)];
+  if (!uri.empty() && !held_.contains(b)) {
+    auto& data = model_.buffers[std::size_t(b)].data;
+    std::uint64_t got = 0;
+    bool whole = false;
+    for (const ByteRange& range : table_ranges(core_, result_.level)) {
+      FetchResult r = fetch_with_retries(t_, uri, range, deadline_, 0, mesh_, o_.cancelled);
+      if (!r.ok && !r.rangeHonoured) {
+        whole = true;  // a host without Range support: the whole buffer it is
+        break;
+      }
+      if (!r.ok) {
+        problem("tile tables: " + t_.location(uri), r.error);
+        return false;
+      }
+      if (range.offset + r.bytes.size() > data.size()) throw UserError(core_uri_ + ": a tile table lies outside the tables buffer");
+      std::copy(r.bytes.begin(), r.bytes.end(), data.begin() + std::ptrdiff_t(range.offset));
+      got += r.bytes.size();
+    }
+    if (whole) {
+      FetchResult r = fetch_with_retries(t_, uri, std::nullopt, deadline_, core_.bufferLengths[std::size_t(b)], mesh_, o_.cancelled);
+      if (!r.ok) {
+        problem("tile tables: " + t_.location(uri), r.error);
+        return false;
+      }
+      got = r.bytes.size();
+      data = std::move(r.bytes);
+      held_.insert(b);
+    }
+    tables_report_ = {{"bytes", got}, {"of", core_.bufferLengths[std::size_t(b)]}, {"byRange", !whole}};
+  }
+  for (std::size_t t = 0; t < ext.textures.size(); ++t) tables_.push_back(read_tile_tables(model_, ext.textures[t], t));
+  return true;
+}
+
+void Session::stream_texture() {
+  const StreamingExtension& ext = core_.ext;
+  // The canvases start as the fallback images, so a tile that never arrives shows the coarse texture.
+  for (const TiledTexture& tex : ext.textures) {
+    const int image = image_of_texture(model_, tex.texture);
+    canvases_.emplace_back(int(tex.width), int(tex.height), image >= 0 ? std::span<const std::uint8_t>(images_[std::size_t(image)].bytes) : std::span<const std::uint8_t>());
+  }
+  texture_start_ = t_.now();
+  const double T0 = deadline_ - texture_start_;
+  if (T0 < kShortestTexturePhase) {
+    result_.problems.push_back("no texture tiles: the mesh phase left " + std::to_string(std::max(0.0, T0)) + " s");
+    return;
+  }
+  TextureTransferOptions to;
+  to.policy = o_.policy;
+  to.T0 = T0;
+  to.beta0 = beta0_;
+  to.hardDeadline = deadline_;
+  to.cancelled = [this] { return cancelled(); };
+  texture_ = transfer_texture(t_, ext, tables_, result_.level, to, &canvases_, progress_);
+  if (texture_->interrupted) interrupted_ = true;
+  for (const TileEvent& e : texture_->outcome.events)
+    if (!e.fault.empty() && !e.cancelled && e.fault != "interrupted") source_failed_ = true;
+  if (texture_->outcome.dropped > 0)
+    result_.problems.push_back(std::to_string(texture_->outcome.dropped) + " of " + std::to_string(texture_->plan.items.size()) +
+                               " tiles keep the fallback texture (the time ran out, or they failed 3 times)");
+}
+
+void Session::assemble() {
+  const StreamingExtension& ext = core_.ext;
+  nlohmann::json& report = result_.report;
+  const double transfer_end = t_.now();
+  if (texture_) {
+    report["texture"] = texture_outcome_json(texture_->outcome, texture_->plan, ext);
+    report["texture"]["wireBytes"] = texture_->wireBytes;
+    report["texture"]["packs"] = ext.textures.front().packUri.empty() ? "absent" : texture_->packsRefused ? "range refused: tile files used" : "range requests";
+    nlohmann::json written = nlohmann::json::array();
+    for (std::size_t t = 0; t < ext.textures.size(); ++t) {
+      const int image = image_of_texture(model_, ext.textures[t].texture);
+      const OutputTexture out = output_texture(canvases_[t], texture_->outcome, int(t));
+      if (image >= 0 && out.tiles > 0) images_[std::size_t(image)] = {out.jpeg, "image/jpeg"};
+      written.push_back({{"texture", t}, {"tilesDelivered", out.tiles}, {"jpegQuality", out.quality}, {"bytes", out.tiles ? out.jpeg.size() : 0}});
+    }
+    report["texture"]["output"] = written;
+    result_.texture = texture_->outcome;
+  } else {
+    report["texture"] = {{"T0", std::max(0.0, deadline_ - texture_start_)}, {"skipped", ext.textures.empty() ? "the bundle has no tiled texture" : "no time or no tables for tiles"}};
+    result_.texture.T0 = std::max(0.0, deadline_ - texture_start_);
+  }
+  result_.status = interrupted_ ? StreamStatus::Interrupted : source_failed_ ? StreamStatus::SourceFailed : StreamStatus::Complete;
+  report["status"] = status_name(result_.status);
+  report["problems"] = result_.problems;
+  report["mesh"] = {{"seconds", result_.meshSeconds}, {"bytes", mesh_.bytes}, {"requests", mesh_.log}};
+  if (!tables_report_.empty()) report["tables"] = tables_report_;
+  std::uint64_t texture_wire = texture_ ? texture_->wireBytes : 0;
+  const double total = transfer_end - o_.clockOrigin;
+  report["total"] = {{"seconds", total},
+                     {"deadline", deadline_ - o_.clockOrigin},
+                     {"bytes", mesh_.bytes + texture_wire},
+                     {"surplusSeconds", o_.timeLimit - total},
+                     {"surplusPercent", (o_.timeLimit - total) / o_.timeLimit * 100},
+                     {"plannedOutputSeconds", o_.timeLimit - (deadline_ - o_.clockOrigin)},
+                     {"assemblySeconds", 0.0}};
+  result_.received = standalone_level(model_, images_, result_.level);
+  report["total"]["assemblySeconds"] = t_.now() - transfer_end;
+}
+
+StreamResult Session::run() {
+  if (!(o_.timeLimit > 0) || !std::isfinite(o_.timeLimit)) throw UserError("the time limit must be a positive number of seconds");
+  if (o_.bandwidth < 0 || !std::isfinite(o_.bandwidth)) throw UserError("the bandwidth must be positive");
+  if (o_.distance && !(*o_.distance > 0)) throw UserError("the viewing distance must be positive");
+  if (!(o_.meshShare >= 0 && o_.meshShare <= 1)) throw UserError("the mesh's share of the time must be between 0 and 1");
+  step_progress("core");
+  if (interrupted_) throw Cancelled();
+  fetch_core_files();
+  nlohmann::json& report = result_.report;
+  report["units"] = {{"time", "seconds"}, {"bytes", "bytes"}, {"bandwidth", "bytes per second (1 KB = 1000 bytes)"}};
+  report["source"] = t_.location(core_uri_);
+  report["policy"] = policy_name(o_.policy);
+  report["timeLimit"] = o_.timeLimit;
+  report["beta0Source"] = o_.bandwidth > 0 ? "given" : "measured on the mesh phase's requests";
+  refine_mesh();
+  progress_.end();
+  const bool has_tables = !core_.ext.textures.empty() && !cancelled() && fetch_tables();
+  result_.meshSeconds = t_.now() - o_.clockOrigin;
+  report["beta0"] = beta0_;
+  if (has_tables && !cancelled()) stream_texture();
+  assemble();
+  return std::move(result_);
 }
 
 }  // namespace
 
+const char* status_name(StreamStatus s) {
+  switch (s) {
+    case StreamStatus::Complete: return "complete";
+    case StreamStatus::SourceFailed: return "source failed";
+    case StreamStatus::Interrupted: return "interrupted";
+  }
+  return "?";
+}
+
 StreamResult stream_bundle(Transport& transport, const std::string& core_uri, const StreamOptions& o, Progress& progress) {
-  if (!(o.timeLimit > 0) || !std::isfinite(o.timeLimit)) throw UserError("the time limit must be a positive number of seconds");
-  if (o.bandwidth < 0 || !std::isfinite(o.bandwidth)) throw UserError("the bandwidth must be positive");
-  if (o.distance && !(*o.distance > 0)) throw UserError("the viewing distance must be positive");
-  const double t_start = transport.now();
-  MeshPhase mesh;
-  progress.begin("mesh", 0);
-  const CoreDocument core = fetch_core(transport, core_uri);
-  mesh.bytes += core.file.size();
-  const StreamingExtension& cext = core.ext;
-  if (cext.levels.empty()) throw UserError(core_uri + ": the extension lists no levels");
-
-  const double distance = o.distance ? *o.distance : framing_distance(vec3(core.positionMin), vec3(core.positionMax), o.view);
-  std::size_t level = 0;
-  if (o.level) {
-    if (*o.level >= cext.levels.size())
-      throw UserError("level " + std::to_string(*o.level) + " does not exist: the bundle has " + std::to_string(cext.levels.size()) + " levels");
-    level = *o.level;
-  } else {
-    level = choose_level(cext, distance, o.view);
-  }
-
-  for (int b : buffers_for_level(core, level)) fetch_required(transport, core.bufferUris[std::size_t(b)], mesh);
-  for (const std::string& uri : image_uris(core)) fetch_required(transport, uri, mesh);
-  const double fetch_seconds = transport.now() - t_start;  // the bytes' time alone: what beta0 is measured over
-  progress.end();
-  const tinygltf::Model model = parse_core(core, mesh.fetched);
-  const StreamingExtension ext = read_extension(model);
-  std::vector<TileTables> tables;
-  for (std::size_t t = 0; t < ext.textures.size(); ++t) tables.push_back(read_tile_tables(model, ext.textures[t], t));
-
-  std::vector<ImageBytes> images;
-  for (const tinygltf::Image& img : model.images) {
-    ImageBytes ib;
-    if (img.bufferView >= 0) {
-      const auto view = buffer_view_bytes(model, img.bufferView);
-      ib.bytes.assign(view.begin(), view.end());
-    } else {
-      ib.bytes = mesh.fetched.at(img.uri);
-    }
-    ib.mimeType = image_mime_type(ib.bytes);
-    if (ib.mimeType.empty()) throw UserError(core_uri + ": image '" + img.name + img.uri + "' is neither JPEG nor PNG");
-    images.push_back(std::move(ib));
-  }
-
-  // The canvases start as the fallback images, so a tile that never arrives shows the coarse texture.
-  // Decoding them is part of getting ready, like parsing: it counts before T0 starts.
-  std::vector<TextureCanvas> canvases;
-  for (const TiledTexture& t : ext.textures) {
-    const int image = image_of_texture(model, t.texture);
-    canvases.emplace_back(int(t.width), int(t.height), image >= 0 ? images[std::size_t(image)].bytes : std::vector<std::uint8_t>{});
-  }
-
-  StreamResult result;
-  result.level = level;
-  result.meshSeconds = transport.now() - t_start;
-  const double T0 = o.timeLimit - result.meshSeconds;
-  const double beta0 = o.bandwidth > 0 ? o.bandwidth : double(mesh.bytes) / std::max(fetch_seconds, 1e-6);
-  const Level& chosen = ext.levels[level];
-  nlohmann::json& report = result.report;
-  report["units"] = {{"time", "seconds"}, {"bytes", "bytes"}, {"bandwidth", "bytes per second (1 KB = 1000 bytes)"}};
-  report["source"] = transport.location(core_uri);
-  report["policy"] = policy_name(o.policy);
-  report["timeLimit"] = o.timeLimit;
-  report["level"] = {{"index", level},
-                     {"forced", o.level.has_value()},
-                     {"distance", distance},
-                     {"projectedErrorPixels", projected_error_pixels(chosen.error.max, distance, o.view)},
-                     {"vertexCount", chosen.vertexCount},
-                     {"triangleCount", chosen.triangleCount}};
-  report["mesh"] = {{"seconds", result.meshSeconds}, {"bytes", mesh.bytes}, {"requests", mesh.requests}};
-  report["beta0Source"] = o.bandwidth > 0 ? "given" : "measured in the mesh phase";
-
-  std::uint64_t texture_wire = 0;
-  double transfer_end = transport.now();
-  if (T0 > 0 && !ext.textures.empty()) {
-    TexturePhase phase = stream_texture(transport, ext, tables, level, T0, beta0, o.policy, std::move(canvases), progress);
-    texture_wire = phase.wireBytes;
-    transfer_end = transport.now();
-    report["texture"] = texture_outcome_json(phase.outcome, phase.plan, ext);
-    report["texture"]["wireBytes"] = phase.wireBytes;
-    report["texture"]["packs"] = ext.textures.front().packUri.empty() ? "absent" : phase.packsRefused ? "range refused: tile files used" : "range requests";
-    // The received model shows the assembled texture in place of each fallback.
-    for (std::size_t t = 0; t < ext.textures.size(); ++t) {
-      const int image = image_of_texture(model, ext.textures[t].texture);
-      if (image >= 0) images[std::size_t(image)] = {phase.canvases[t].encode_jpeg(o.assembledQuality), "image/jpeg"};
-    }
-    result.texture = std::move(phase.outcome);
-  } else {
-    report["texture"] = {{"T0", T0}, {"skipped", ext.textures.empty() ? "the bundle has no tiled texture" : "the mesh took the whole time limit"}};
-    result.texture.T0 = T0;
-  }
-  // The time limit is for the transfer; decoding and re-encoding the texture come after it, reported apart.
-  const double total = transfer_end - t_start;
-  report["total"] = {{"seconds", total}, {"bytes", mesh.bytes + texture_wire}, {"surplusSeconds", o.timeLimit - total},
-                     {"surplusPercent", (o.timeLimit - total) / o.timeLimit * 100}, {"assemblySeconds", transport.now() - transfer_end}};
-  result.received = standalone_level(model, images, level);
-  return result;
+  Session session(transport, core_uri, o, progress);
+  return session.run();
 }
 
 }  // namespace texmesh

@@ -4,8 +4,8 @@
 
 namespace texmesh {
 
-TileFetcher::TileFetcher(Transport& transport, const StreamingExtension& ext, const std::vector<TileTables>& tables)
-    : transport_(transport), ext_(ext), tables_(tables) {
+TileFetcher::TileFetcher(Transport& transport, const StreamingExtension& ext, const std::vector<TileTables>& tables, bool decode)
+    : transport_(transport), ext_(ext), tables_(tables), decode_(decode) {
   for (std::size_t t = 0; t < ext.textures.size(); ++t) offsets_.push_back(pack_offsets(ext.textures[t], tables[t]));
 }
 
@@ -16,13 +16,14 @@ FetchedTile TileFetcher::fetch(int texture, std::uint32_t tile, std::size_t q, d
   out.rect = tile_rect(tex, tile);
   auto failed = [&](const FetchResult& r, const std::string& what) {
     out.fault = what + ": " + r.error;
-    out.timedOut = r.error == "timed out";
+    out.timedOut = r.error.rfind("timed out", 0) == 0;
+    out.interrupted = r.error == "interrupted";
     return out;
   };
 
   const auto key = std::make_pair(texture, q);
   if (!jpeg_tables_.contains(key)) {
-    FetchResult r = transport_.fetch(expand_uri_template(tex.jpegTablesUri, quality), std::nullopt, deadline);
+    FetchResult r = transport_.fetch(expand_uri_template(tex.jpegTablesUri, quality), std::nullopt, deadline, 0);
     if (!r.ok) return failed(r, "tables");
     out.bytesReceived += r.bytes.size();
     jpeg_tables_[key] = std::move(r.bytes);
@@ -41,7 +42,7 @@ FetchedTile TileFetcher::fetch(int texture, std::uint32_t tile, std::size_t q, d
       out.fault = "the server refuses Range requests and the bundle has no tile files";
       return out;
     }
-    r = transport_.fetch(expand_uri_template(tex.tileUri, quality, out.rect.column, out.rect.row), std::nullopt, deadline);
+    r = transport_.fetch(expand_uri_template(tex.tileUri, quality, out.rect.column, out.rect.row), std::nullopt, deadline, expected);
   }
   if (!r.ok) return failed(r, from_pack && !packs_refused_ ? "pack range" : "tile file");
   out.bytesReceived += r.bytes.size();
@@ -49,6 +50,7 @@ FetchedTile TileFetcher::fetch(int texture, std::uint32_t tile, std::size_t q, d
     out.fault = "tile is " + std::to_string(r.bytes.size()) + " bytes, the tables say " + std::to_string(expected);
     return out;
   }
+  if (!decode_) return out;
   try {
     int w = 0, h = 0;
     out.rgb = decode_jpeg(splice_jpeg_tables(jpeg_tables_[key], r.bytes), 3, w, h, std::uint64_t(out.rect.width) * out.rect.height);

@@ -20,6 +20,7 @@ namespace texmesh {
 struct FetchedTile {
   std::string fault;               // empty on success
   bool timedOut = false;           // the deadline passed before the tile arrived
+  bool interrupted = false;        // the user asked to stop while it was on its way
   TileRect rect;
   std::vector<std::uint8_t> rgb;   // rect.width * rect.height * 3
   std::uint64_t bytesReceived = 0; // tile and (first use of a quality) tables, as they crossed the link
@@ -27,7 +28,8 @@ struct FetchedTile {
 
 class TileFetcher {
  public:
-  TileFetcher(Transport& transport, const StreamingExtension& ext, const std::vector<TileTables>& tables);
+  // `decode`: false checks each tile's size but makes no pixels (simulation).
+  TileFetcher(Transport& transport, const StreamingExtension& ext, const std::vector<TileTables>& tables, bool decode);
   // `deadline` on the transport's clock. `avoid_pack` after the tile has already failed once from its pack.
   FetchedTile fetch(int texture, std::uint32_t tile, std::size_t quality_index, double deadline, bool avoid_pack);
   bool packsRefused() const { return packs_refused_; }
@@ -38,6 +40,7 @@ class TileFetcher {
   const std::vector<TileTables>& tables_;
   std::vector<std::vector<std::vector<std::uint64_t>>> offsets_;  // [texture][quality][tile + 1]
   std::map<std::pair<int, std::size_t>, std::vector<std::uint8_t>> jpeg_tables_;
+  bool decode_;
   bool packs_refused_ = false;  // the server answered a Range request with the whole file
 };
 

@@ -46,7 +46,4 @@ struct ConvertResult {
 
 ConvertResult convert(const ConvertOptions& options, Progress& progress);
 
-// The tool's version string, written as the glTF asset generator.
-std::string generator_name();
-
 }  // namespace texmesh

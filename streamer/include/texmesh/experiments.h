@@ -1,4 +1,5 @@
 // The two simulation protocols of `texmesh-gltf simulate`.
+// Both replay the client's own texture loop over a trace transport (replay_texture).
 //  - paper (section VI-B, Fig. 6.2): one stable trace, beta_0 swept below and above its mean, the
 //    texture budget T_0 = D / beta_0 with D the bytes at the default qualities; per beta_0 the
 //    surplus or deficit Pi of each policy as % of T_0, Lambda of the paper's policy, and the static plan's.
@@ -10,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -17,15 +19,23 @@
 
 #include "texmesh/bandwidth_trace.h"
 #include "texmesh/extension.h"
+#include "texmesh/simulation.h"
 #include "texmesh/tile_scheduler.h"
 #include "texmesh/tile_tables.h"
 
 namespace texmesh {
 
 struct StreamingBundle {
+  std::filesystem::path folder;  // where its files are: the replays fetch them
   StreamingExtension ext;
   std::vector<TileTables> tables;
 };
+
+// One texture transfer of the client's own loop (texture_transfer.h) over `trace` from `offset`, the
+// bundle's files served by a trace transport, tiles checked but not decoded. The policies' own limits
+// apply; the client's hard deadline does not, so overruns can be measured.
+TransferOutcome replay_texture(const StreamingBundle& bundle, std::size_t level, SchedulePolicy policy, const BandwidthTrace& trace, double offset,
+                               double latency, double T0, double beta0);
 
 struct PaperRow {
   double beta0 = 0;   // bytes/s

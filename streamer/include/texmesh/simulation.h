@@ -1,6 +1,5 @@
-// Replays a texture transfer over a bandwidth trace: a scheduler asks for tiles, the trace says when
-// each would arrive (a request waits `latency` seconds, then its bytes cross the piecewise-constant
-// link), fully deterministic. The paper's protocol and the realistic one are built on it.
+// What a texture transfer produced, tile by tile, and its summary (the paper's Pi and Lambda, overrun,
+// unused time), shared by the client's loop and the scheduler-only replay below.
 #pragma once
 
 #include <cstdint>
@@ -47,7 +46,10 @@ TileEvent start_event(const TilePlan& plan, const TileRequest& request, std::siz
 // Summarises a finished transfer from its events and final tile qualities (shared by every transport).
 TransferOutcome summarize_transfer(const TilePlan& plan, std::vector<TileEvent> events, const std::vector<int>& final_quality, double T0);
 
-// `offset`: where in the trace the texture phase begins (seconds); `latency`: per-request wait.
+// A scheduler-only replay over the tables alone (no files, no transport), for the schedulers' unit tests
+// and the per-decision cost benchmark; `simulate` and the documented figures run the client's own loop
+// instead (experiments.h). `offset`: where in the trace the texture phase begins (seconds); `latency`:
+// per-request wait.
 TransferOutcome simulate_transfer(const TilePlan& plan, SchedulePolicy policy, const BandwidthTrace& trace, double offset, double latency);
 
 }  // namespace texmesh

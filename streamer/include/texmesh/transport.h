@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -31,11 +32,15 @@ class Transport {
  public:
   virtual ~Transport() = default;
   // Fetches `uri` (relative to the bundle's folder), or a range of it; gives up at `deadline` seconds on
-  // this transport's clock.
+  // this transport's clock, and earlier when the bytes so far show that the rest cannot arrive by then.
+  // `expected_size` (0 = unknown): the size the tables or `byteLength` declare; a response that grows past
+  // it is refused before it is stored.
   virtual FetchResult fetch(const std::string& uri, std::optional<ByteRange> range,
-                            double deadline = std::numeric_limits<double>::infinity()) = 0;
+                            double deadline = std::numeric_limits<double>::infinity(), std::uint64_t expected_size = 0) = 0;
   // Seconds since the transport was made.
   virtual double now() const = 0;
+  // Lets `seconds` pass on this transport's clock (a retry's back-off).
+  virtual void wait(double seconds) = 0;
   // Where `uri` is fetched from, for messages and reports: a path, a URL, or a path and its trace.
   virtual std::string location(const std::string& uri) const = 0;
 };
@@ -45,6 +50,7 @@ std::unique_ptr<Transport> make_local_transport(const std::filesystem::path& fol
 struct HttpOptions {
   double connectTimeout = 10;  // seconds
   double stallTimeout = 5;     // a transfer moving no bytes for this long is abandoned
+  std::function<bool()> cancelled;  // polled while bytes flow: true ends the transfer at once (Ctrl-C)
 };
 // `base_url` is the bundle folder's URL (ending in '/'). Throws UserError for an unusable URL.
 std::unique_ptr<Transport> make_http_transport(const std::string& base_url, const HttpOptions& options = {});

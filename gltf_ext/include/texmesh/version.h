@@ -1,0 +1,10 @@
+// The tool's name and version, written as every glTF asset's generator and printed by --version.
+#pragma once
+
+#include <string>
+
+namespace texmesh {
+
+std::string generator_name();
+
+}  // namespace texmesh
