@@ -2,6 +2,7 @@
 add_library(texmesh_streamer
   src/bandwidth_trace.cpp
   src/bundle_fetch.cpp
+  src/core_prefix.cpp
   src/experiments.cpp
   src/file_transports.cpp
   src/http_transport.cpp

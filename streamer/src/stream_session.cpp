@@ -5,6 +5,7 @@
 #include <set>
 
 #include "bundle_fetch.h"
+#include "core_prefix.h"
 #include "output_texture.h"
 #include "stream_report.h"
 #include "texmesh/accessor_data.h"
@@ -157,7 +158,7 @@ bool Session::fetch_buffers(const std::vector<int>& buffers, double deadline, co
       problem(purpose + ": " + t_.location(uri), r.error);
       return false;
     }
-    fetched_[uri] = std::move(r.bytes);
+    model_.buffers[std::size_t(b)].data = std::move(r.bytes);
     held_.insert(b);
   }
   return true;
@@ -180,14 +181,19 @@ void Session::fetch_core_files() {
   for (const TiledTexture& tex : ext.textures) texels += std::uint64_t(tex.width) * tex.height;
   result_.deadline = deadline_ = user_deadline - (o_.outputSeconds ? o_.outputSeconds(texels) : 0.0);
 
-  std::vector<int> floor = level_buffers(core_, std::size_t(ext.fallbackLevel));
-  if (!core_.bufferUris.empty() && !core_.bufferUris[0].empty()) floor.insert(floor.begin(), 0);
-  for (int b : floor) {
-    if (held_.contains(b)) continue;
-    fetched_[core_.bufferUris[std::size_t(b)]] = required(core_.bufferUris[std::size_t(b)], core_.bufferLengths[std::size_t(b)]);
-    held_.insert(b);
+  // The core buffer first; the fallback level's blocks come out of it when it is uncompressed, so only
+  // the level's indices (and, for a Draco core, its blocks) remain to fetch.
+  if (!core_.bufferUris.empty() && !core_.bufferUris[0].empty()) {
+    fetched_[core_.bufferUris[0]] = required(core_.bufferUris[0], core_.bufferLengths[0]);
+    held_.insert(0);
   }
   model_ = parse_core(core_, fetched_);
+  held_.merge(fill_fallback_blocks_from_core(model_, ext));
+  for (int b : level_buffers(core_, std::size_t(ext.fallbackLevel))) {
+    if (held_.contains(b)) continue;
+    model_.buffers[std::size_t(b)].data = required(core_.bufferUris[std::size_t(b)], core_.bufferLengths[std::size_t(b)]);
+    held_.insert(b);
+  }
   // The fallback images come after the mesh: a link too slow for them by the deadline still gets the
   // mesh, shown in a neutral grey (what a canvas without a fallback starts as).
   for (const tinygltf::Image& img : model_.images) {
@@ -246,9 +252,6 @@ void Session::refine_mesh() {
     if (!ok) break;
     result_.level = *step;
   }
-  for (const auto& [uri, bytes] : fetched_)
-    for (std::size_t b = 0; b < model_.buffers.size(); ++b)
-      if (b < core_.bufferUris.size() && core_.bufferUris[b] == uri) model_.buffers[b].data = bytes;
   result_.report["level"] = {{"wanted", wanted},
                              {"reached", result_.level},
                              {"forced", o_.level.has_value()},
@@ -310,6 +313,7 @@ void Session::stream_texture() {
     canvases_.emplace_back(int(tex.width), int(tex.height), image >= 0 ? std::span<const std::uint8_t>(images_[std::size_t(image)].bytes) : std::span<const std::uint8_t>());
   }
   texture_start_ = t_.now();
+  result_.meshSeconds = texture_start_ - o_.clockOrigin;
   const double T0 = deadline_ - texture_start_;
   if (T0 < kShortestTexturePhase) {
     result_.problems.push_back("no texture tiles: the mesh phase left " + std::to_string(std::max(0.0, T0)) + " s");
@@ -323,8 +327,14 @@ void Session::stream_texture() {
   to.cancelled = [this] { return cancelled(); };
   texture_ = transfer_texture(t_, ext, tables_, result_.level, to, &canvases_, progress_);
   if (texture_->interrupted) interrupted_ = true;
-  for (const TileEvent& e : texture_->outcome.events)
-    if (!e.fault.empty() && !e.cancelled && e.fault != "interrupted") source_failed_ = true;
+  // A fault costs the result only when its tile never arrived (a retry that succeeded lost nothing).
+  std::set<std::pair<int, std::uint32_t>> arrived, faulty;
+  for (const TileEvent& e : texture_->outcome.events) {
+    if (e.fault.empty()) arrived.insert({e.texture, e.tile});
+    else if (!e.cancelled && e.fault != "interrupted") faulty.insert({e.texture, e.tile});
+  }
+  for (const auto& tile : faulty)
+    if (!arrived.contains(tile)) source_failed_ = true;
   if (texture_->outcome.dropped > 0)
     result_.problems.push_back(std::to_string(texture_->outcome.dropped) + " of " + std::to_string(texture_->plan.items.size()) +
                                " tiles keep the fallback texture (the time ran out, or they failed 3 times)");
@@ -386,7 +396,8 @@ StreamResult Session::run() {
   refine_mesh();
   progress_.end();
   const bool has_tables = !core_.ext.textures.empty() && !cancelled() && fetch_tables();
-  result_.meshSeconds = t_.now() - o_.clockOrigin;
+  texture_start_ = t_.now();  // stream_texture moves it past the canvases' set-up
+  result_.meshSeconds = texture_start_ - o_.clockOrigin;
   report["beta0"] = beta0_;
   if (has_tables && !cancelled()) stream_texture();
   assemble();

@@ -86,7 +86,10 @@ class FailingTransport final : public Transport {
 };
 
 TEST_F(StreamSession, TheDeadlineCoversMeshAndTextureAndTheLevelFollowsTheLink) {
-  const StreamResult crawl = stream_at(25e3, 10);
+  // A rate at which the core mesh fits in 10 s but its fallback image does not.
+  const fs::path dir = core_.parent_path();
+  const double mesh_core = double(fs::file_size(core_) + fs::file_size(dir / "Maria.bin") + fs::file_size(dir / "Maria.lod0.indices.bin"));
+  const StreamResult crawl = stream_at((mesh_core + 0.5 * double(fs::file_size(dir / "Maria_occlusion.jpg"))) / 9, 10);
   const StreamResult slow = stream_at(50e3, 10);
   const StreamResult fast = stream_at(2e6, 10);
   for (const StreamResult* r : {&crawl, &slow, &fast}) {
@@ -94,8 +97,8 @@ TEST_F(StreamSession, TheDeadlineCoversMeshAndTextureAndTheLevelFollowsTheLink) 
     EXPECT_LE(r->report["total"]["seconds"].get<double>(), 10.0 + 1e-9);
     EXPECT_EQ(triangles(r->received), read_extension(load_gltf(core_)).levels[r->level].triangleCount);
   }
-  // At 25 KB/s the core mesh arrives but its 170 KB fallback image cannot by the deadline: the image is
-  // given up early and the time goes to the mesh instead. At 50 KB/s the finest level (700 KB of blocks) cannot come within half of what
+  // The crawling link brings the core mesh but not its fallback image by the deadline: the image is given
+  // up early and the time goes to the mesh instead. At 50 KB/s the finest level (700 KB of blocks) cannot come within half of what
   // the core left; at 2 MB/s it does.
   EXPECT_LT(crawl.level, crawl.wantedLevel);
   EXPECT_EQ(crawl.received.images.size(), 1u);

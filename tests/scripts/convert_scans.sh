@@ -22,7 +22,7 @@ for obj in "$data"/meshes/*/*.obj; do
     "$cli" -q extract "$out/$name-gltf/$name.gltf" --level $k -o "$out/levels/$name-level$k.glb"
   done
   mkdir -p "$out/received"
-  "$cli" -q stream "$out/$name-gltf/$name.gltf" --time-limit 8s --trace "$data/traces/hsdpa_norway/norway_bus_11" --trace-offset 60 \
+  "$cli" -q stream "$out/$name-gltf/$name.gltf" --time-limit 20s --trace "$data/traces/hsdpa_norway/norway_bus_11" --trace-offset 60 \
     -o "$out/received/$name.glb" --report "$out/received/$name.json"
   echo "converted $obj ($levels levels), streamed it"
 done

@@ -92,8 +92,10 @@ FAULTS = [
 for fault, args, message, recovers in FAULTS:
     with fault_server(bundles, fault, args) as port:
         code, err, r = stream(cli, f"http://127.0.0.1:{port}/Maria-gltf/Maria.gltf", path(f"fault-{fault}.glb"), path(f"fault-{fault}.json"),
-                              ["--time-limit", f"{LIMIT}s", "--stall-timeout", "1"], timeout=60)
-    if not c.expect(code == 0 and r is not None, f"fault {fault}: exit 0, no crash or hang ({err})"):
+                              ["--time-limit", f"{LIMIT}s", "--stall-timeout", "1"], timeout=60, ok_codes=(4,))
+    # Exit 0 when every retry recovered; 4 when some tiles are lost to the source's faults.
+    want = 0 if recovers else 4
+    if not c.expect(code == want and r is not None, f"fault {fault}: exit {want}, no crash or hang ({code}: {err})"):
         continue
     check_report(c, r, f"fault {fault}", LIMIT)
     t = r["texture"]
@@ -109,6 +111,15 @@ for fault, args, message, recovers in FAULTS:
 with fault_server(bundles, "500", ["--fault-path", "/Maria-gltf/Maria.bin", "--once"]) as port:
     code, err, r = stream(cli, f"http://127.0.0.1:{port}/Maria-gltf/Maria.gltf", path("mesh-500.glb"), path("mesh-500.json"), ["--time-limit", f"{LIMIT}s"])
 c.expect(code == 0 and r is not None and any(q.get("fault") == "HTTP 500" for q in r["mesh"]["requests"]), f"a mesh buffer's 500 is retried and reported ({err})")
+
+# A level file that never comes (permanent 500): the core level is written, the report says what is
+# missing, and the exit code says the source failed.
+with fault_server(bundles, "500", ["--fault-path", "/Maria-gltf/Maria.lod4.vertices.bin"]) as port:
+    code, err, r = stream(cli, f"http://127.0.0.1:{port}/Maria-gltf/Maria.gltf", path("level-500.glb"), path("level-500.json"), ["--time-limit", f"{LIMIT}s"],
+                          ok_codes=(4,))
+c.expect(code == 4 and r is not None and r["status"] == "source failed" and r["level"]["reached"] < r["level"]["wanted"]
+         and any("level 4" in p for p in r["problems"]) and os.path.exists(path("level-500.glb")),
+         f"a level that cannot be had: exit 4, a coarser level written, the report names it ({code}: {err})")
 
 # Errors: exit 2, one line, and no output written.
 garbage = path("garbage.trace")

@@ -48,7 +48,11 @@ def check_report(c, r, label, time_limit):
     """Recomputes every total of a stream report from its per-tile records and the mesh phase."""
     t = r["texture"]
     tiles = t["tiles"]
-    c.expect(close(t["T0"], time_limit - r["mesh"]["seconds"]), f"{label}: T0 = limit - mesh time")
+    total = r["total"]
+    c.expect(close(t["T0"], total["deadline"] - r["mesh"]["seconds"]), f"{label}: T0 = deadline - mesh time")
+    c.expect(total["deadline"] <= time_limit and close(total["deadline"] + total["plannedOutputSeconds"], time_limit),
+             f"{label}: the deadline leaves the planned output time ({total['plannedOutputSeconds']:.3f} s) within the limit")
+    c.expect(total["seconds"] <= total["deadline"] + 1e-6, f"{label}: the transfer ended by the deadline ({total['seconds']:.3f} of {total['deadline']:.3f} s)")
     c.expect([e["order"] for e in tiles] == list(range(len(tiles))), f"{label}: tiles in transmission order")
     c.expect(all(close(e["deltaT"], e["est"] - e["act"]) for e in tiles), f"{label}: deltaT = est - act per tile (eq. 10)")
     finish = max((e["start"] + e["act"] for e in tiles), default=0.0)
@@ -67,14 +71,13 @@ def check_report(c, r, label, time_limit):
         c.expect(t["minQuality"] == min(best.values()), f"{label}: minimum quality")
     faults = [e for e in tiles if "fault" in e]
     c.expect(len(t["faults"]) == len(faults), f"{label}: every fault listed ({len(faults)})")
-    total = r["total"]
     c.expect(close(total["surplusSeconds"], time_limit - total["seconds"]), f"{label}: total surplus = limit - transfer time")
 
 
-def stream(cli, source, out_glb, report, extra=(), prefix=(), timeout=300):
+def stream(cli, source, out_glb, report, extra=(), prefix=(), timeout=300, ok_codes=()):
     code, _, err = run([cli, "-q", "stream", source, "-o", out_glb, "--report", report, *extra], timeout=timeout, prefix=prefix)
     data = None
-    if code == 0 and os.path.exists(report):
+    if (code == 0 or code in ok_codes) and os.path.exists(report):
         with open(report) as f:
             data = json.load(f)
     return code, err.strip(), data
