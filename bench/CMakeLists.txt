@@ -27,3 +27,11 @@ add_custom_target(bench
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_all.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/../shared/data
   DEPENDS bench_ingest bench_lod bench_tiles bench_streamer make_test_scan texmesh-gltf
   USES_TERMINAL)
+
+# Start-up (bench/startup.py): a libc-only reference and the version line with the image stack linked.
+add_executable(bench_startup_trivial startup_trivial.cpp)
+target_link_options(bench_startup_trivial PRIVATE "LINKER:--as-needed" -static-libstdc++ -static-libgcc)
+add_executable(bench_startup_linked startup_linked.cpp)
+texmesh_target_defaults(bench_startup_linked)
+texmesh_tinygltf_first(bench_startup_linked)
+target_link_libraries(bench_startup_linked PRIVATE texmesh::converter)

@@ -31,3 +31,7 @@ if [ -n "$data" ] && [ -f "$data/meshes/danish_statue_maria/Maria.obj" ] && [ -f
 else
   echo "(needs ../shared/data: the Maria scan and the ycb_banana 4096^2 texture)"
 fi
+
+echo
+echo "## Start-up"
+python3 "$(dirname "$0")/startup.py" "$build"

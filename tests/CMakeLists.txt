@@ -38,6 +38,9 @@ add_test(NAME stream_client
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/stream_client_test.py $<TARGET_FILE:texmesh-gltf> ${TEXMESH_TEST_BUNDLES} ${TEXMESH_TRACES}
           ${CMAKE_BINARY_DIR}/test-stream)
 set_tests_properties(stream_client PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;network" TIMEOUT 600)
+add_test(NAME stream_deadline
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/deadline_test.py $<TARGET_FILE:texmesh-gltf> ${TEXMESH_TEST_BUNDLES} ${CMAKE_BINARY_DIR}/test-deadline)
+set_tests_properties(stream_deadline PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js;network" TIMEOUT 300 RUN_SERIAL TRUE)
 add_test(NAME real_network
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/real_network_test.py $<TARGET_FILE:texmesh-gltf> ${TEXMESH_TEST_BUNDLES} ${TEXMESH_TRACES}
           ${CMAKE_BINARY_DIR}/test-real-network)

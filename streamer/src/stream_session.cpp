@@ -394,7 +394,11 @@ StreamResult Session::run() {
   report["timeLimit"] = o_.timeLimit;
   report["beta0Source"] = o_.bandwidth > 0 ? "given" : "measured on the mesh phase's requests";
   refine_mesh();
-  progress_.end();
+  try {
+    progress_.end();
+  } catch (const Cancelled&) {  // past the core, a stop keeps what arrived
+    interrupted_ = true;
+  }
   const bool has_tables = !core_.ext.textures.empty() && !cancelled() && fetch_tables();
   texture_start_ = t_.now();  // stream_texture moves it past the canvases' set-up
   result_.meshSeconds = texture_start_ - o_.clockOrigin;

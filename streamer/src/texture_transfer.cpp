@@ -69,7 +69,11 @@ TextureTransfer transfer_texture(Transport& transport, const StreamingExtension&
     events.push_back(e);
     scheduler->failed(*request, e.act);
   }
-  progress.end();
+  try {
+    progress.end();
+  } catch (const Cancelled&) {
+    out.interrupted = true;
+  }
   out.packsRefused = fetcher.packsRefused();
   out.outcome = summarize_transfer(plan, std::move(events), quality, o.T0);
   return out;

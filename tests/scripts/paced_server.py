@@ -1,0 +1,137 @@
+#!/usr/bin/env python3
+"""A static HTTP/1.1 server on 127.0.0.1 whose output is paced like a slow link, for the wall-clock tests.
+
+Every byte of every response (all connections together, as one access link) passes one token bucket
+filled at --rate bytes per second, or at the rate a bandwidth trace gives for the current second
+(--trace: two columns "seconds Mbit/s"). Range requests are honoured (206), keep-alive included.
+
+--drip: one byte per second, whatever the rate (a server that holds a client forever).
+--die-after S: the process exits S seconds after its first request (a server that goes away).
+
+Writes its port to --port-file once listening.
+"""
+import argparse
+import http.server
+import os
+import re
+import socket
+import sys
+import threading
+import time
+import urllib.parse
+
+RANGE = re.compile(r"bytes=(\d+)-(\d*)$")
+
+
+class Link:
+    """A token bucket shared by every connection; `take` blocks until `n` bytes may leave."""
+
+    def __init__(self, rate, trace):
+        self.rate, self.trace = rate, trace
+        self.lock = threading.Lock()
+        self.start = time.monotonic()
+        self.sent_until = self.start  # when the link is next free
+
+    def rate_at(self, t):
+        if not self.trace:
+            return self.rate
+        times, rates = self.trace
+        t = t % times[-1] if times[-1] > 0 else 0
+        k = max(i for i, s in enumerate(times) if s <= t)
+        return max(rates[min(k, len(rates) - 1)], 1.0)
+
+    def take(self, n):
+        with self.lock:
+            now = time.monotonic()
+            begin = max(now, self.sent_until)
+            self.sent_until = begin + n / self.rate_at(begin - self.start)
+            wait = self.sent_until - now
+        if wait > 0:
+            time.sleep(wait)
+
+
+def load_trace(path, scale):
+    times, rates = [], []
+    with open(path) as f:
+        for line in f:
+            parts = line.split()
+            if len(parts) >= 2:
+                times.append(float(parts[0]))
+                rates.append(float(parts[1]) * 1e6 / 8 * scale)
+    times = [t - times[0] for t in times]
+    return times, rates
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--root", required=True)
+    ap.add_argument("--port-file", required=True)
+    ap.add_argument("--rate", type=float, default=50e3, help="bytes per second")
+    ap.add_argument("--trace", help="two-column trace (seconds, Mbit/s) to follow instead of --rate")
+    ap.add_argument("--trace-scale", type=float, default=1.0)
+    ap.add_argument("--drip", action="store_true")
+    ap.add_argument("--die-after", type=float)
+    args = ap.parse_args()
+    root = os.path.realpath(args.root)
+    link = Link(1.0 if args.drip else args.rate, load_trace(args.trace, args.trace_scale) if args.trace else None)
+    first_request = []
+
+    class Handler(http.server.BaseHTTPRequestHandler):
+        protocol_version = "HTTP/1.1"
+
+        def setup(self):
+            super().setup()
+            self.connection.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+
+        def log_message(self, fmt, *a):
+            pass
+
+        def do_GET(self):
+            if args.die_after is not None and not first_request:
+                first_request.append(True)
+                threading.Timer(args.die_after, lambda: os._exit(0)).start()
+            path = urllib.parse.unquote(urllib.parse.urlsplit(self.path).path)
+            full = os.path.realpath(os.path.join(root, path.lstrip("/")))
+            if not full.startswith(root + os.sep) or not os.path.isfile(full):
+                return self.send_body(404, b"not found", None)
+            with open(full, "rb") as f:
+                body = f.read()
+            m = RANGE.match(self.headers.get("Range", ""))
+            if m:
+                first = int(m.group(1))
+                last = int(m.group(2)) if m.group(2) else len(body) - 1
+                if first >= len(body) or last < first:
+                    return self.send_body(416, b"", None)
+                last = min(last, len(body) - 1)
+                return self.send_body(206, body[first:last + 1], f"bytes {first}-{last}/{len(body)}")
+            return self.send_body(200, body, None)
+
+        def send_body(self, status, body, content_range):
+            self.send_response(status)
+            self.send_header("Content-Length", str(len(body)))
+            self.send_header("Content-Type", "application/octet-stream")
+            if content_range:
+                self.send_header("Content-Range", content_range)
+            self.end_headers()
+            self.wfile.flush()
+            chunk = 1 if args.drip else 1460
+            try:
+                for i in range(0, len(body), chunk):
+                    piece = body[i:i + chunk]
+                    link.take(len(piece))
+                    self.wfile.write(piece)
+                    self.wfile.flush()
+            except (BrokenPipeError, ConnectionResetError):
+                self.close_connection = True
+
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+    server.daemon_threads = True
+    tmp = args.port_file + ".tmp"
+    with open(tmp, "w") as f:
+        f.write(str(server.server_address[1]))
+    os.rename(tmp, args.port_file)
+    server.serve_forever()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
