@@ -51,7 +51,7 @@ FetchResult read_local(const fs::path& folder, const std::string& uri, std::opti
 class LocalTransport final : public Transport {
  public:
   explicit LocalTransport(fs::path folder) : folder_(std::move(folder)), start_(std::chrono::steady_clock::now()) {}
-  FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double, std::uint64_t expected) override {
+  FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double, std::uint64_t expected, bool) override {
     const double t0 = now();
     FetchResult r = read_local(folder_, uri, range, expected);
     r.seconds = now() - t0;
@@ -70,13 +70,13 @@ class TraceTransport final : public Transport {
  public:
   TraceTransport(fs::path folder, BandwidthTrace trace, double offset, double latency)
       : folder_(std::move(folder)), trace_(std::move(trace)), offset_(offset), latency_(latency) {}
-  FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double deadline, std::uint64_t expected) override {
+  FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double deadline, std::uint64_t expected, bool give_up_early) override {
     FetchResult r = read_local(folder_, uri, range, expected);
     const double start = clock_;
     // A missing file costs a round trip; a present one its bytes across the link.
     const double end = r.ok ? trace_.transfer_end(offset_ + clock_ + latency_, double(r.bytes.size())) - offset_ : clock_ + latency_;
     if (end > deadline) {
-      clock_ = r.ok ? abandon_time(start, double(r.bytes.size()), deadline) : std::max(clock_, deadline);
+      clock_ = r.ok && give_up_early ? abandon_time(start, double(r.bytes.size()), deadline) : std::max(clock_, deadline);
       const bool early = clock_ < deadline;
       r = {};
       r.error = early ? "timed out: too slow to finish by the deadline" : "timed out";

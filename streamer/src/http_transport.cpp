@@ -29,6 +29,7 @@ struct Receiver {
   std::uint64_t expected;  // 0 = unknown
   double stall_timeout;
   Clock::time_point deadline;
+  bool give_up_early;
   const std::function<bool()>* cancelled;
   Clock::time_point start = Clock::now();
   bool range_refused = false, stalled = false, hopeless = false, oversized = false, interrupted = false;
@@ -50,7 +51,7 @@ int on_progress(void* user, curl_off_t total, curl_off_t received, curl_off_t, c
   // Whether the rest can come by the deadline at the rate seen so far.
   const std::uint64_t whole = r->expected ? r->expected : total > 0 ? std::uint64_t(total) : 0;
   const double elapsed = seconds_between(r->start, now);
-  if (whole > 0 && elapsed > kProjectionGrace && std::uint64_t(received) < whole) {
+  if (r->give_up_early && whole > 0 && elapsed > kProjectionGrace && std::uint64_t(received) < whole) {
     const double rate = double(received) / elapsed;
     const double left = seconds_between(now, r->deadline);
     r->hopeless = rate * left < double(whole - std::uint64_t(received));
@@ -94,7 +95,7 @@ class HttpTransport final : public Transport {
   }
   ~HttpTransport() override { curl_easy_cleanup(curl_); }
 
-  FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double deadline, std::uint64_t expected_size) override {
+  FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double deadline, std::uint64_t expected_size, bool give_up_early) override {
     FetchResult r;
     const double t0 = now();
     const double budget = deadline - t0;
@@ -105,7 +106,7 @@ class HttpTransport final : public Transport {
     const std::uint64_t expected = range ? range->length : expected_size;
     const auto clock_deadline = std::isfinite(budget) ? Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(budget))
                                                       : Clock::time_point::max();
-    Receiver rx{&r.bytes, curl_, range.has_value(), expected, options_.stallTimeout, clock_deadline, &options_.cancelled};
+    Receiver rx{&r.bytes, curl_, range.has_value(), expected, options_.stallTimeout, clock_deadline, give_up_early, &options_.cancelled};
     const std::string url = base_ + uri;
     curl_easy_reset(curl_);  // keeps the connection cache: keep-alive survives
     curl_easy_setopt(curl_, CURLOPT_URL, url.c_str());

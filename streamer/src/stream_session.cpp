@@ -35,7 +35,7 @@ struct MeshRequests {
 
 // One file (or range) with retries that back off. Timeouts are not retried: the deadline has come.
 FetchResult fetch_with_retries(Transport& transport, const std::string& uri, std::optional<ByteRange> range, double deadline, std::uint64_t expected,
-                               MeshRequests& log, const std::function<bool()>& cancelled) {
+                               MeshRequests& log, const std::function<bool()>& cancelled, bool give_up_early = true) {
   FetchResult r;
   double backoff = kFirstBackoff;
   for (int attempt = 0; attempt < kMaxTileAttempts; ++attempt) {
@@ -49,7 +49,7 @@ FetchResult fetch_with_retries(Transport& transport, const std::string& uri, std
       r.error = "interrupted";
       return r;
     }
-    r = transport.fetch(uri, range, deadline, expected);
+    r = transport.fetch(uri, range, deadline, expected, give_up_early);
     nlohmann::json req{{"uri", uri}, {"seconds", r.seconds}};
     if (range) req["range"] = {range->offset, range->length};
     log.seconds += r.seconds;
@@ -167,8 +167,10 @@ bool Session::fetch_buffers(const std::vector<int>& buffers, double deadline, co
 // The floor: everything a model of the fallback level needs. Failing here is failing altogether.
 void Session::fetch_core_files() {
   const double user_deadline = o_.clockOrigin + o_.timeLimit;
+  double floor_deadline = user_deadline;  // until the output's planned time is known
+  // The floor waits for its deadline rather than give up early: the link may still recover.
   auto required = [&](const std::string& uri, std::uint64_t expected) {
-    FetchResult r = fetch_with_retries(t_, uri, std::nullopt, user_deadline, expected, mesh_, o_.cancelled);
+    FetchResult r = fetch_with_retries(t_, uri, std::nullopt, floor_deadline, expected, mesh_, o_.cancelled, false);
     if (r.error == "interrupted" || cancelled()) throw Cancelled();
     if (!r.ok) throw UserError(t_.location(uri) + ": cannot fetch (" + r.error + ")");
     return std::move(r.bytes);
@@ -179,7 +181,7 @@ void Session::fetch_core_files() {
   if (std::size_t(ext.fallbackLevel) >= ext.levels.size()) throw UserError(core_uri_ + ": fallbackLevel is not a level");
   std::uint64_t texels = 0;
   for (const TiledTexture& tex : ext.textures) texels += std::uint64_t(tex.width) * tex.height;
-  result_.deadline = deadline_ = user_deadline - (o_.outputSeconds ? o_.outputSeconds(texels) : 0.0);
+  result_.deadline = floor_deadline = deadline_ = user_deadline - (o_.outputSeconds ? o_.outputSeconds(texels) : 0.0);
 
   // The core buffer first; the fallback level's blocks come out of it when it is uncompressed, so only
   // the level's indices (and, for a Draco core, its blocks) remain to fetch.

@@ -70,8 +70,8 @@ std::uint32_t triangles(const tinygltf::Model& m) {
 class FailingTransport final : public Transport {
  public:
   FailingTransport(std::unique_ptr<Transport> inner, int good) : inner_(std::move(inner)), good_(good) {}
-  FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double deadline, std::uint64_t expected) override {
-    if (good_-- > 0) return inner_->fetch(uri, range, deadline, expected);
+  FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double deadline, std::uint64_t expected, bool early) override {
+    if (good_-- > 0) return inner_->fetch(uri, range, deadline, expected, early);
     FetchResult r;
     r.error = "connection refused";
     return r;

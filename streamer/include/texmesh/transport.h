@@ -34,9 +34,11 @@ class Transport {
   // Fetches `uri` (relative to the bundle's folder), or a range of it; gives up at `deadline` seconds on
   // this transport's clock, and earlier when the bytes so far show that the rest cannot arrive by then.
   // `expected_size` (0 = unknown): the size the tables or `byteLength` declare; a response that grows past
-  // it is refused before it is stored.
+  // it is refused before it is stored. `give_up_early` false: wait for the deadline itself (for the core,
+  // without which there is nothing to show, on a link that may still recover).
   virtual FetchResult fetch(const std::string& uri, std::optional<ByteRange> range,
-                            double deadline = std::numeric_limits<double>::infinity(), std::uint64_t expected_size = 0) = 0;
+                            double deadline = std::numeric_limits<double>::infinity(), std::uint64_t expected_size = 0,
+                            bool give_up_early = true) = 0;
   // Seconds since the transport was made.
   virtual double now() const = 0;
   // Lets `seconds` pass on this transport's clock (a retry's back-off).
