@@ -4,12 +4,21 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cstdint>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 namespace texmesh::test {
 
 inline std::filesystem::path shared_data() { return std::filesystem::path(TEXMESH_SHARED_DATA); }
+
+// A whole file's bytes (empty when it cannot be read).
+inline std::vector<std::uint8_t> file_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 // Skips the calling test with a clear message when ../shared is not beside the checkout.
 #define TEXMESH_REQUIRE_SHARED_DATA()                                                                 \

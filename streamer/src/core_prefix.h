@@ -1,6 +1,6 @@
 // An uncompressed core already holds the fallback level's vertices (spec rule 7: its attribute accessors
 // are that level's vertex prefix byte for byte), so a client need not fetch the blocks of levels
-// 0..fallbackLevel again (spec, "Streaming client", step 3): they are copied out of the core instead.
+// 0..fallbackLevel again (spec, "Streaming client", step 1): they are copied out of the core instead.
 #pragma once
 
 #include <tiny_gltf.h>

@@ -94,8 +94,8 @@ class TraceTransport final : public Transport {
   // When the HTTP client would give up on a transfer that ends after `deadline`: it watches the bytes as
   // they come and abandons the transfer once their rate cannot bring the rest in time (http_transport.cpp).
   double abandon_time(double start, double size, double deadline) const {
-    constexpr double grace = 0.5, poll = 0.1;
-    for (double t = start + grace; t < deadline; t += poll) {
+    constexpr double poll = 0.1;  // how often libcurl calls the HTTP client's progress check, about
+    for (double t = start + kGiveUpGrace; t < deadline; t += poll) {
       const double received = std::max(0.0, trace_.bytes_between(offset_ + start + latency_, offset_ + t));
       const double rate = received / (t - start);
       if (received < size && rate * (deadline - t) < size - received) return t;

@@ -18,10 +18,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// A transfer is judged hopeless only after this long: the first round trips and TCP's slow start say
-// little about the rate that follows.
-constexpr double kProjectionGrace = 0.5;
-
 struct Receiver {
   std::vector<std::uint8_t>* bytes;
   CURL* curl;
@@ -51,7 +47,7 @@ int on_progress(void* user, curl_off_t total, curl_off_t received, curl_off_t, c
   // Whether the rest can come by the deadline at the rate seen so far.
   const std::uint64_t whole = r->expected ? r->expected : total > 0 ? std::uint64_t(total) : 0;
   const double elapsed = seconds_between(r->start, now);
-  if (r->give_up_early && whole > 0 && elapsed > kProjectionGrace && std::uint64_t(received) < whole) {
+  if (r->give_up_early && whole > 0 && elapsed > kGiveUpGrace && std::uint64_t(received) < whole) {
     const double rate = double(received) / elapsed;
     const double left = seconds_between(now, r->deadline);
     r->hopeless = rate * left < double(whole - std::uint64_t(received));

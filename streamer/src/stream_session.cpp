@@ -120,7 +120,6 @@ class Session {
   StreamResult result_;
   CoreDocument core_;
   tinygltf::Model model_;
-  std::map<std::string, std::vector<std::uint8_t>> fetched_;
   std::set<int> held_;  // external buffers fetched whole
   MeshRequests mesh_;
   std::vector<TileTables> tables_;
@@ -181,15 +180,16 @@ void Session::fetch_core_files() {
   if (std::size_t(ext.fallbackLevel) >= ext.levels.size()) throw UserError(core_uri_ + ": fallbackLevel is not a level");
   std::uint64_t texels = 0;
   for (const TiledTexture& tex : ext.textures) texels += std::uint64_t(tex.width) * tex.height;
-  result_.deadline = floor_deadline = deadline_ = user_deadline - (o_.outputSeconds ? o_.outputSeconds(texels) : 0.0);
+  floor_deadline = deadline_ = user_deadline - (o_.outputSeconds ? o_.outputSeconds(texels) : 0.0);
 
   // The core buffer first; the fallback level's blocks come out of it when it is uncompressed, so only
   // the level's indices (and, for a Draco core, its blocks) remain to fetch.
+  std::map<std::string, std::vector<std::uint8_t>> core_buffer;
   if (!core_.bufferUris.empty() && !core_.bufferUris[0].empty()) {
-    fetched_[core_.bufferUris[0]] = required(core_.bufferUris[0], core_.bufferLengths[0]);
+    core_buffer[core_.bufferUris[0]] = required(core_.bufferUris[0], core_.bufferLengths[0]);
     held_.insert(0);
   }
-  model_ = parse_core(core_, fetched_);
+  model_ = parse_core(core_, core_buffer);
   held_.merge(fill_fallback_blocks_from_core(model_, ext));
   for (int b : level_buffers(core_, std::size_t(ext.fallbackLevel))) {
     if (held_.contains(b)) continue;

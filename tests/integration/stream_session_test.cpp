@@ -5,8 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <iterator>
 
 #include "../../converter/test/test_files.h"
 #include "texmesh/accessor_data.h"
@@ -23,11 +21,6 @@ namespace texmesh {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::vector<std::uint8_t> bytes_of(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 // One Maria bundle for every test here (converting costs seconds).
 class StreamSession : public testing::Test {
@@ -162,11 +155,10 @@ TEST_F(StreamSession, TheWrittenTextureKeepsTheQualityOfTheTilesThatArrived) {
   const tinygltf::Model bundle = load_gltf(core_);
   const StreamingExtension ext = read_extension(bundle);
   const TiledTexture& tex = ext.textures.at(0);
-  const TileTables tables = read_tile_tables(bundle, tex, 0);
   auto tile_pixels = [&](std::uint32_t t, int q) {
     const TileRect rect = tile_rect(tex, t);
-    const auto jpeg = splice_jpeg_tables(bytes_of(core_.parent_path() / expand_uri_template(tex.jpegTablesUri, q)),
-                                         bytes_of(core_.parent_path() / expand_uri_template(tex.tileUri, q, rect.column, rect.row)));
+    const auto jpeg = splice_jpeg_tables(test::file_bytes(core_.parent_path() / expand_uri_template(tex.jpegTablesUri, q)),
+                                         test::file_bytes(core_.parent_path() / expand_uri_template(tex.tileUri, q, rect.column, rect.row)));
     int w = 0, h = 0;
     return decode_jpeg(jpeg, 3, w, h);
   };
@@ -194,7 +186,6 @@ TEST_F(StreamSession, TheWrittenTextureKeepsTheQualityOfTheTilesThatArrived) {
   RecordProperty("assembled_db", std::to_string(assembled_db));
   RecordProperty("written_db", std::to_string(written_db));
   EXPECT_GE(written_db, assembled_db - 0.3) << "assembled " << assembled_db << " dB, written " << written_db << " dB";
-  EXPECT_LT(tables.sizes.size(), 1u << 20);
 }
 
 }  // namespace

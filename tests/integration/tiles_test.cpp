@@ -21,11 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::uint8_t> bytes_of(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 std::string expand(std::string uri, int q, int x, int y) {
   char qq[8];
   std::snprintf(qq, sizeof qq, "%03d", q);
@@ -83,13 +78,13 @@ TEST_P(TilesOfScan, EveryTileAtEveryQualityDecodesToItsSizeAndMatchesTheTables) 
   const std::size_t tiles = tex_.tileCount();
   for (std::size_t qi = 0; qi < tex_.qualities.size(); ++qi) {
     const int q = tex_.qualities[qi];
-    const auto tables = bytes_of(dir / expand(tex_.jpegTablesUri, q, 0, 0));
-    const auto pack = bytes_of(dir / expand(tex_.packUri, q, 0, 0));
+    const auto tables = test::file_bytes(dir / expand(tex_.jpegTablesUri, q, 0, 0));
+    const auto pack = test::file_bytes(dir / expand(tex_.packUri, q, 0, 0));
     std::size_t offset = 0;
     for (std::uint32_t y = 0; y < tex_.rows; ++y)
       for (std::uint32_t x = 0; x < tex_.columns; ++x) {
         const std::size_t t = y * tex_.columns + x;
-        const auto tile = bytes_of(dir / expand(tex_.tileUri, q, int(x), int(y)));
+        const auto tile = test::file_bytes(dir / expand(tex_.tileUri, q, int(x), int(y)));
         ASSERT_EQ(tile.size(), tables_.size(qi, t, tiles)) << "q" << q << " tile " << x << "," << y;
         ASSERT_LE(offset + tile.size(), pack.size());
         ASSERT_TRUE(std::equal(tile.begin(), tile.end(), pack.begin() + std::ptrdiff_t(offset))) << "pack differs at q" << q << " tile " << t;
@@ -110,13 +105,13 @@ TEST_P(TilesOfScan, UniformQualityReassemblyMatchesTheTextureWithinJpegError) {
   for (int q : {40, 90}) {
     const std::size_t qi = std::size_t(std::find(tex_.qualities.begin(), tex_.qualities.end(), q) - tex_.qualities.begin());
     ASSERT_LT(qi, tex_.qualities.size());
-    const auto tables = bytes_of(dir / expand(tex_.jpegTablesUri, q, 0, 0));
+    const auto tables = test::file_bytes(dir / expand(tex_.jpegTablesUri, q, 0, 0));
     std::vector<std::uint8_t> whole(std::size_t(W) * std::size_t(H) * 3, 0);
     for (std::uint32_t y = 0; y < tex_.rows; ++y)
       for (std::uint32_t x = 0; x < tex_.columns; ++x) {
         if (!tables_.used[y * tex_.columns + x]) continue;
         int w = 0, h = 0;
-        const auto px = decode(splice(tables, bytes_of(dir / expand(tex_.tileUri, q, int(x), int(y)))), w, h, 3);
+        const auto px = decode(splice(tables, test::file_bytes(dir / expand(tex_.tileUri, q, int(x), int(y)))), w, h, 3);
         for (int yy = 0; yy < h; ++yy)
           std::copy(px.begin() + std::ptrdiff_t(yy * w * 3), px.begin() + std::ptrdiff_t((yy + 1) * w * 3),
                     whole.begin() + std::ptrdiff_t(((std::size_t(y) * tex_.tileHeight + std::size_t(yy)) * std::size_t(W) + x * tex_.tileWidth) * 3));
@@ -196,7 +191,7 @@ TEST_P(TilesOfScan, FeatureCountsAndQualitiesFollowTheSpecFromTheLevelData) {
 
 TEST_P(TilesOfScan, TheCoreTextureIsAReducedJpeg) {
   const auto& image = model_.images.at(std::size_t(model_.textures.at(std::size_t(tex_.texture)).source));
-  const auto bytes = bytes_of(core_.parent_path() / image.uri);
+  const auto bytes = test::file_bytes(core_.parent_path() / image.uri);
   int w = 0, h = 0;
   decode(bytes, w, h, 3);
   EXPECT_LE(std::max(w, h), 1024);

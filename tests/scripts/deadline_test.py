@@ -11,7 +11,6 @@ Usage: deadline_test.py CLI BUNDLES OUT [--table FILE TRACES]   (exit 77 = skipp
 With --table it also streams at 25/50/100/200/1000 KB/s and over every two-column trace scaled to a
 50 KB/s mean, and writes the Markdown table of docs/streaming.md to FILE.
 """
-import contextlib
 import glob
 import json
 import os
@@ -19,10 +18,9 @@ import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 
-from streaming import Checks, HERE, validate_glb
+from streaming import Checks, script_server, validate_glb
 
 cli, bundles, out = sys.argv[1:4]
 table_file = sys.argv[sys.argv.index("--table") + 1] if "--table" in sys.argv else None
@@ -37,24 +35,8 @@ c = Checks()
 LIMIT = 10.0
 
 
-@contextlib.contextmanager
 def paced_server(*args):
-    with tempfile.TemporaryDirectory(prefix="texmesh-paced-") as d:
-        port_file = os.path.join(d, "port")
-        proc = subprocess.Popen([sys.executable, os.path.join(HERE, "paced_server.py"), "--root", bundles, "--port-file", port_file, *args],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
-        try:
-            deadline = time.time() + 10
-            while not os.path.exists(port_file) and time.time() < deadline and proc.poll() is None:
-                time.sleep(0.05)
-            if not os.path.exists(port_file):
-                raise RuntimeError("paced server did not start")
-            with open(port_file) as f:
-                yield int(f.read()), proc
-        finally:
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
+    return script_server("paced_server.py", bundles, args)
 
 
 def timed_stream(port, name, limit=LIMIT, extra=(), interrupt_at=None):

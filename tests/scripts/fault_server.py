@@ -14,7 +14,6 @@ Writes its port to --port-file once listening; log lines of every fault go to st
 """
 import argparse
 import hashlib
-import http.server
 import os
 import re
 import socket
@@ -22,7 +21,8 @@ import struct
 import sys
 import threading
 import time
-import urllib.parse
+
+from loopback_http import StaticHandler, serve
 
 TILE = re.compile(r"/q\d+/\d+_\d+\.jpg$")
 
@@ -54,25 +54,12 @@ def main():
             seen.add(path)
         return first or not args.once
 
-    class Handler(http.server.BaseHTTPRequestHandler):
-        protocol_version = "HTTP/1.1"
-
-        def setup(self):
-            super().setup()
-            # Headers and body leave in separate writes: without this, Nagle's algorithm and the client's
-            # delayed ACK would add 40 ms to every keep-alive answer.
-            self.connection.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-
-        def log_message(self, fmt, *a):
-            pass
-
+    class Handler(StaticHandler):
         def do_GET(self):
-            path = urllib.parse.unquote(urllib.parse.urlsplit(self.path).path)
-            full = os.path.realpath(os.path.join(root, path.lstrip("/")))
-            if not full.startswith(root + os.sep) or not os.path.isfile(full):
+            path = self.request_path()
+            body = self.file_bytes(path)
+            if body is None:
                 return self.answer(404, b"not found")
-            with open(full, "rb") as f:
-                body = f.read()
             if not faulty(path):
                 return self.answer(200, body)
             print(f"fault {args.fault}: {path}", file=sys.stderr, flush=True)
@@ -101,13 +88,8 @@ def main():
             self.end_headers()
             self.wfile.write(body)
 
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Handler)
-    server.daemon_threads = True
-    tmp = args.port_file + ".tmp"
-    with open(tmp, "w") as f:
-        f.write(str(server.server_address[1]))
-    os.rename(tmp, args.port_file)
-    server.serve_forever()
+    Handler.root = root
+    serve(Handler, args.port_file)
 
 
 if __name__ == "__main__":

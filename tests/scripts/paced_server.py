@@ -11,14 +11,13 @@ filled at --rate bytes per second, or at the rate a bandwidth trace gives for th
 Writes its port to --port-file once listening.
 """
 import argparse
-import http.server
 import os
 import re
-import socket
 import sys
 import threading
 import time
-import urllib.parse
+
+from loopback_http import StaticHandler, serve
 
 RANGE = re.compile(r"bytes=(\d+)-(\d*)$")
 
@@ -76,26 +75,14 @@ def main():
     link = Link(1.0 if args.drip else args.rate, load_trace(args.trace, args.trace_scale) if args.trace else None)
     first_request = []
 
-    class Handler(http.server.BaseHTTPRequestHandler):
-        protocol_version = "HTTP/1.1"
-
-        def setup(self):
-            super().setup()
-            self.connection.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-
-        def log_message(self, fmt, *a):
-            pass
-
+    class Handler(StaticHandler):
         def do_GET(self):
             if args.die_after is not None and not first_request:
                 first_request.append(True)
                 threading.Timer(args.die_after, lambda: os._exit(0)).start()
-            path = urllib.parse.unquote(urllib.parse.urlsplit(self.path).path)
-            full = os.path.realpath(os.path.join(root, path.lstrip("/")))
-            if not full.startswith(root + os.sep) or not os.path.isfile(full):
+            body = self.file_bytes(self.request_path())
+            if body is None:
                 return self.send_body(404, b"not found", None)
-            with open(full, "rb") as f:
-                body = f.read()
             m = RANGE.match(self.headers.get("Range", ""))
             if m:
                 first = int(m.group(1))
@@ -124,13 +111,8 @@ def main():
             except (BrokenPipeError, ConnectionResetError):
                 self.close_connection = True
 
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Handler)
-    server.daemon_threads = True
-    tmp = args.port_file + ".tmp"
-    with open(tmp, "w") as f:
-        f.write(str(server.server_address[1]))
-    os.rename(tmp, args.port_file)
-    server.serve_forever()
+    Handler.root = root
+    serve(Handler, args.port_file)
 
 
 if __name__ == "__main__":

@@ -148,23 +148,30 @@ http {{
 
 
 @contextlib.contextmanager
-def fault_server(root, fault, extra=(), prefix=()):
-    with tempfile.TemporaryDirectory(prefix="texmesh-fault-") as d:
+def script_server(script, root, args=(), prefix=()):
+    """One of this folder's server scripts on 127.0.0.1: yields (port, process); killed by its PID."""
+    with tempfile.TemporaryDirectory(prefix="texmesh-server-") as d:
         port_file = os.path.join(d, "port")
-        proc = subprocess.Popen(list(prefix) + [sys.executable, os.path.join(HERE, "fault_server.py"), "--root", root, "--port-file", port_file,
-                                                "--fault", fault, *extra], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
+        proc = subprocess.Popen(list(prefix) + [sys.executable, os.path.join(HERE, script), "--root", root, "--port-file", port_file, *args],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
         try:
             deadline = time.time() + 10
             while not os.path.exists(port_file) and time.time() < deadline and proc.poll() is None:
                 time.sleep(0.05)
             if not os.path.exists(port_file):
-                raise RuntimeError("fault server did not start")
+                raise RuntimeError(f"{script} did not start")
             with open(port_file) as f:
-                yield int(f.read())
+                yield int(f.read()), proc
         finally:
             with contextlib.suppress(ProcessLookupError):
                 os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
+
+
+@contextlib.contextmanager
+def fault_server(root, fault, extra=(), prefix=()):
+    with script_server("fault_server.py", root, ["--fault", fault, *extra], prefix) as (port, _):
+        yield port
 
 
 def validate_glb(path):

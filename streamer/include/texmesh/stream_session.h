@@ -59,7 +59,6 @@ struct StreamResult {
   std::size_t level = 0;        // reached
   std::size_t wantedLevel = 0;  // what the view asked for
   double meshSeconds = 0;       // from the user's clock's start to the texture phase
-  double deadline = 0;          // transport clock: when the transfer had to stop for the output to be in time
   StreamStatus status = StreamStatus::Complete;
   std::vector<std::string> problems;  // what is missing and why, one line each
 };

@@ -28,6 +28,10 @@ struct FetchResult {
   std::string error;           // when !ok: "HTTP 404", "timed out", "connection reset", ...
 };
 
+// A transfer is judged hopeless (its rate so far cannot bring the rest by the deadline) only after this
+// many seconds: the first round trips and TCP's slow start say little about the rate that follows.
+inline constexpr double kGiveUpGrace = 0.5;
+
 class Transport {
  public:
   virtual ~Transport() = default;
