@@ -53,7 +53,7 @@ Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--mesh-share", o->meshShare, "At most this share of the time left after the core goes to finer levels (e.g. --mesh-share 0.3)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  sub->add_option("--bandwidth", o->bandwidth, "Estimated bandwidth beta0 (e.g. --bandwidth 40KB/s); default: measured during the mesh phase");
+  sub->add_option("--bandwidth", o->bandwidth, "Estimated bandwidth beta0 (e.g. --bandwidth 40KB/s); default: measured while the core arrives");
   sub->add_option("--distance", o->distance, "Viewing distance in model units; default: the model fills the view (e.g. --distance 2.5)");
   sub->add_option("--level", o->level, "Aim for this level instead of choosing one by distance, 0 = the coarsest; the link may allow less (e.g. --level 2)")
       ->check(CLI::NonNegativeNumber);
