@@ -57,7 +57,7 @@ double planned_output_seconds(std::uint64_t texels) {
   double best = 1e9;
   for (int k = 0; k < 3; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
-    encoder.encode({rgb.data(), side, side, side * 3, 3}, 95);
+    encoder.encode({rgb.data(), side, side, side * 3, 3}, 100);  // the costliest quality the output may take
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   const double encode = best * double(texels) / double(side * side);
