@@ -19,7 +19,9 @@ cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTEXMESH_SA
 cmake --build build/asan -j "$jobs"
 # detect_odr_violation=0: the converter module (cli/convert_module.h) carries its own copy of the static
 # libraries beside the executable's, by design; neither exports them, so no symbol is interposed.
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_odr_violation=0 LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+# intercept_tls_get_addr=0: the module's libraries keep thread-locals in dynamic TLS, whose scan crashes
+# LeakSanitizer's tracer now and then at exit (google/sanitizers#1322); leaks are still checked.
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_odr_violation=0:intercept_tls_get_addr=0 LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -L "unit|integration" -LE js
 
 echo "== libFuzzer: validate and the extension readers on mutated bundles, 90 s (clang, ASan+UBSan)"
