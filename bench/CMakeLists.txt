@@ -35,3 +35,10 @@ add_executable(bench_startup_linked startup_linked.cpp)
 texmesh_target_defaults(bench_startup_linked)
 texmesh_tinygltf_first(bench_startup_linked)
 target_link_libraries(bench_startup_linked PRIVATE texmesh::converter)
+
+# Quality per byte in texture space over real traces (bench/texture_quality.cpp, docs/streaming.md).
+add_executable(bench_texture_quality texture_quality.cpp)
+texmesh_target_defaults(bench_texture_quality)
+texmesh_tinygltf_first(bench_texture_quality)
+target_link_libraries(bench_texture_quality PRIVATE texmesh::streamer texmesh::converter)
+target_include_directories(bench_texture_quality PRIVATE ${PROJECT_SOURCE_DIR}/converter/src)

@@ -33,7 +33,7 @@ std::pair<std::string, std::string> split_source(const std::string& source) {
 
 Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
   struct Options {
-    std::string source, output, report, timeLimit = "10s", bandwidth, trace, policy = "deadline";
+    std::string source, output, report, timeLimit = "10s", bandwidth, trace, policy = "rd";
     std::optional<double> distance;
     int level = -1;
     double traceOffset = 0, latency = 0, fov = 45, viewport = 1080, threshold = 1, stall = 5, meshShare = 0.5;
@@ -62,7 +62,7 @@ Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--pixel-threshold", o->threshold, "Largest tolerated geometric error on screen, pixels (e.g. --pixel-threshold 2)")
       ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
-  sub->add_option("--policy", o->policy, "Tile scheduling: deadline, paper, smoothed, equal or static (e.g. --policy paper)")->capture_default_str();
+  sub->add_option("--policy", o->policy, "Tile scheduling: rd (rate-distortion, the default), deadline, paper, smoothed, equal or static (e.g. --policy paper)")->capture_default_str();
   sub->add_option("--trace", o->trace, "Replay a local bundle over this bandwidth trace on a virtual clock (e.g. --trace traces/fcc/trace_7289)");
   sub->add_option("--trace-offset", o->traceOffset, "Start this many seconds into the trace (e.g. --trace-offset 120)")->check(CLI::NonNegativeNumber);
   sub->add_option("--latency", o->latency, "With --trace: seconds each request waits before its bytes flow (e.g. --latency 0.05)")->check(CLI::Range(0.0, 10.0));
@@ -78,7 +78,7 @@ Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
             so.meshShare = o->meshShare;
             if (o->level >= 0) so.level = std::size_t(o->level);
             const auto policy = parse_policy(o->policy);
-            if (!policy) throw UserError("--policy: unknown policy '" + o->policy + "' (deadline, paper, smoothed, equal, static)");
+            if (!policy) throw UserError("--policy: unknown policy '" + o->policy + "' (rd, deadline, paper, smoothed, equal, static)");
             so.policy = *policy;
             so.cancelled = cancel_requested;
             const auto [base, core] = split_source(o->source);

@@ -21,6 +21,7 @@ add_library(texmesh_converter
   src/mtl_parser.cpp
   src/obj_parser.cpp
   src/obj_reader.cpp
+  src/rate_distortion_tables.cpp
   src/staged_directory.cpp
   src/text_decoding.cpp
   src/triangulate.cpp

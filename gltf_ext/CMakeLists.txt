@@ -7,12 +7,14 @@ add_library(texmesh_gltf_ext
   src/extension.cpp
   src/gltf_file.cpp
   src/image_header.cpp
+  src/image_scale.cpp
   src/jpeg_codec.cpp
   src/inspect.cpp
   src/level_reader.cpp
   src/schema_check.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/schema_files.cpp
   src/tile_addressing.cpp
+  src/rate_distortion.cpp
   src/tile_tables.cpp
   src/version.cpp
 )

@@ -9,6 +9,7 @@ add_library(texmesh_streamer
   src/level_choice.cpp
   src/level_export.cpp
   src/output_texture.cpp
+  src/rate_distortion_scheduler.cpp
   src/simulation.cpp
   src/stream_report.cpp
   src/stream_session.cpp

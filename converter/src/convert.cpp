@@ -53,6 +53,14 @@ void store_tables(GltfBuilder& builder, int buffer, const TileTables& tables, Ti
     rec.scales[s].gamma.totalSizes = view(table_bytes(tables.scales[s].totalSizes));
     rec.scales[s].gamma.qualities = view(tables.scales[s].qualities);
   }
+  if (tables.rd && rec.rateDistortion) {
+    RateDistortion& rd = *rec.rateDistortion;
+    rd.distortions = view(table_bytes(tables.rd->distortions));
+    rd.fallbackDistortions = view(table_bytes(tables.rd->fallbackDistortions));
+    rd.lambda.values = view(table_bytes(tables.rd->lambdas));
+    rd.lambda.totalSizes = view(table_bytes(tables.rd->totalSizes));
+    rd.lambda.qualities = view(tables.rd->qualities);
+  }
 }
 
 std::string percent(double fraction) {

@@ -47,11 +47,32 @@ std::vector<std::uint8_t> flat_tile(const Pixels& px, const TileGrid& g, int x, 
 
 }  // namespace
 
-std::vector<std::uint32_t> encode_ladder(const LadderJob& job, Progress& progress) {
+double weighted_squared_error(const std::uint8_t* decoded, const Pixels& px, const std::vector<float>& weights, int x0, int y0, int w, int h) {
+  const std::size_t c = std::size_t(px.channels);
+  double total = 0;
+  for (int y = 0; y < h; ++y) {
+    const std::size_t row = std::size_t(y0 + y) * std::size_t(px.width) + std::size_t(x0);
+    for (int x = 0; x < w; ++x) {
+      const float weight = weights[row + std::size_t(x)];
+      if (weight == 0) continue;
+      const std::uint8_t* a = &px.data[(row + std::size_t(x)) * c];
+      const std::uint8_t* b = &decoded[(std::size_t(y) * std::size_t(w) + std::size_t(x)) * c];
+      double e = 0;
+      for (std::size_t k = 0; k < c; ++k) e += (double(a[k]) - b[k]) * (double(a[k]) - b[k]);
+      total += double(weight) * e / double(c);
+    }
+  }
+  return total;
+}
+
+LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
   const Pixels& px = *job.pixels;
   const TileGrid& g = job.grid;
   const std::size_t tiles = std::size_t(g.count()), qualities = job.qualities.size();
-  std::vector<std::uint32_t> sizes(qualities * tiles, 0);
+  LadderResult result;
+  std::vector<std::uint32_t>& sizes = result.sizes;
+  sizes.assign(qualities * tiles, 0);
+  if (job.weights) result.distortions.assign(qualities * tiles, 0.0);
   std::vector<std::vector<std::uint8_t>> flat(tiles);
   for (int y = 0; y < g.rows; ++y)
     for (int x = 0; x < g.columns; ++x)
@@ -109,7 +130,14 @@ std::vector<std::uint32_t> encode_ladder(const LadderJob& job, Progress& progres
           }
           for (std::size_t qi = 0; qi < qualities; ++qi) {
             const int q = job.qualities[qi];
-            const JpegParts parts = split_jpeg_tables(encoder.encode(image, q));
+            const std::vector<std::uint8_t> jpeg = encoder.encode(image, q);
+            // What this quality costs the picture: the tile as a client decodes it, against the source.
+            if (job.weights && job.used[t]) {
+              int dw = 0, dh = 0;
+              const std::vector<std::uint8_t> decoded = decode_jpeg(jpeg, px.channels, dw, dh);
+              result.distortions[qi * tiles + t] = weighted_squared_error(decoded.data(), px, *job.weights, g.x0(x), g.y0(y), dw, dh);
+            }
+            const JpegParts parts = split_jpeg_tables(jpeg);
             {
               std::lock_guard<std::mutex> guard(packs[qi].lock);
               if (packs[qi].tables.empty()) {
@@ -166,7 +194,7 @@ std::vector<std::uint32_t> encode_ladder(const LadderJob& job, Progress& progres
   for (auto& p : packs)
     if (job.packs && !p.out) throw UserError("cannot write a tile pack");
   progress.end();
-  return sizes;
+  return result;
 }
 
 }  // namespace texmesh

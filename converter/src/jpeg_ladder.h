@@ -21,12 +21,23 @@ struct LadderJob {
   std::vector<std::uint8_t> used;  // per tile; unused tiles are encoded flat, in their mean colour
   std::filesystem::path folder;    // the bundle: the templates below are relative to it
   std::string tileUri, tablesUri, packUri;  // the TiledTexture's URI templates ({q}, {x}, {y})
+  const std::vector<float>* weights = nullptr;  // per texel (texel_weights); null: no distortions measured
   bool separateFiles = true;
   bool packs = true;
   int threads = 0;
 };
 
-// Returns sizes[quality index * tiles + tile]: bytes of each abbreviated tile stream.
-std::vector<std::uint32_t> encode_ladder(const LadderJob& job, Progress& progress);
+struct LadderResult {
+  std::vector<std::uint32_t> sizes;  // [quality index * tiles + tile]: bytes of each abbreviated tile stream
+  // [quality index * tiles + tile]: the weighted squared error of the decoded tile against the source,
+  // summed over its texels (mean over channels); 0 for unused tiles, empty without weights.
+  std::vector<double> distortions;
+};
+
+LadderResult encode_ladder(const LadderJob& job, Progress& progress);
+
+// Sum over the rectangle of weight * mean-over-channels squared difference; `decoded` is w x h x channels,
+// tightly packed, `source` and `weights` cover the whole image (width `image_width`).
+double weighted_squared_error(const std::uint8_t* decoded, const Pixels& source, const std::vector<float>& weights, int x0, int y0, int w, int h);
 
 }  // namespace texmesh

@@ -6,6 +6,8 @@
 #include "feature_stats.h"
 #include "texmesh/jpeg_codec.h"
 #include "jpeg_ladder.h"
+#include "rate_distortion_tables.h"
+#include "texmesh/image_scale.h"
 #include "tile_previews.h"
 #include "texmesh/image_io.h"
 #include "texmesh/user_error.h"
@@ -124,7 +126,12 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
   job.separateFiles = o.separateFiles;
   job.packs = o.packs;
   job.threads = o.threads;
-  out.tables.sizes = encode_ladder(job, progress);
+  progress.begin("texel weights", 0);
+  const std::vector<float> weights = texel_weights(px.width, px.height, lods.mesh.texcoords, lods.mesh.positions, triangles, o.surfaceWeights);
+  progress.end();
+  job.weights = &weights;
+  LadderResult ladder_result = encode_ladder(job, progress);
+  out.tables.sizes = std::move(ladder_result.sizes);
 
   // Per level: which vertices of this texture it has, their statistics, and the Gamma table.
   const QualityRule base{o.quality, o.qualityLow, o.qualityHigh, o.deltaQ < 0 ? double(o.qualityHigh - o.qualityLow) : o.deltaQ};
@@ -178,6 +185,31 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
   out.fallbackWidth = reduced.width;
   out.fallbackHeight = reduced.height;
   write_bytes(bundle / out.fallbackFile, jpeg);
+  progress.end();
+
+  // What each tile costs the picture at each quality, and at the fallback a client starts from.
+  progress.begin("rate-distortion tables", 0);
+  int fw = 0, fh = 0;
+  const std::vector<std::uint8_t> small = decode_jpeg(jpeg, px.channels, fw, fh);
+  const std::vector<std::uint8_t> shown = scale_bilinear(small, fw, fh, px.channels, px.width, px.height);
+  std::vector<double> fallback(std::size_t(grid.count()), 0.0);
+  for (int y = 0; y < grid.rows; ++y)
+    for (int x = 0; x < grid.columns; ++x) {
+      const std::size_t t = std::size_t(y * grid.columns + x);
+      if (!out.tables.used[t]) continue;
+      std::vector<std::uint8_t> block(std::size_t(grid.w(x)) * std::size_t(grid.h(y)) * std::size_t(px.channels));
+      const std::size_t row_bytes = std::size_t(grid.w(x)) * std::size_t(px.channels);
+      for (int yy = 0; yy < grid.h(y); ++yy)
+        std::copy_n(&shown[(std::size_t(grid.y0(y) + yy) * std::size_t(px.width) + std::size_t(grid.x0(x))) * std::size_t(px.channels)], row_bytes,
+                    &block[std::size_t(yy) * row_bytes]);
+      fallback[t] = weighted_squared_error(block.data(), px, weights, grid.x0(x), grid.y0(y), grid.w(x), grid.h(y));
+    }
+  out.tables.rd = rate_distortion_tables(out.tables.sizes, ladder_result.distortions, fallback, out.tables.used, ladder.size(), o.lambdaCount);
+  RateDistortion rd;
+  rd.weighting = o.surfaceWeights ? "surface" : "texel";
+  for (float w : weights) rd.coveredTexels += w > 0;
+  rd.lambda.count = std::uint32_t(out.tables.rd->lambdas.size());
+  rec.rateDistortion = rd;
   progress.end();
   return out;
 }

@@ -105,38 +105,92 @@ std::vector<std::uint8_t> tiles_reached(const TileGrid& g, std::span<const float
   return used;
 }
 
+namespace {
+
+// Calls `visit(x, y)` (wrapped into the texture) for every texel a triangle covers: its corners' texels
+// and every texel whose centre lies inside it; a triangle spanning many repetitions gives its corners only.
+template <typename Visit>
+void for_each_texel(int width, int height, const UvTriangle& t, Visit&& visit) {
+  auto at = [&](long x, long y) { visit(((x % width) + width) % width, ((y % height) + height) % height); };
+  double px[3], py[3];
+  for (int k = 0; k < 3; ++k) {
+    px[k] = t.u[k] * width;
+    py[k] = t.v[k] * height;
+    at(static_cast<long>(std::floor(px[k])), static_cast<long>(std::floor(py[k])));
+  }
+  const double area = (px[1] - px[0]) * (py[2] - py[0]) - (py[1] - py[0]) * (px[2] - px[0]);
+  if (area == 0) return;
+  const long y0 = static_cast<long>(std::floor(std::min({py[0], py[1], py[2]}))), y1 = static_cast<long>(std::ceil(std::max({py[0], py[1], py[2]})));
+  const long x0 = static_cast<long>(std::floor(std::min({px[0], px[1], px[2]}))), x1 = static_cast<long>(std::ceil(std::max({px[0], px[1], px[2]})));
+  if ((x1 - x0) * (y1 - y0) > 4l * width * height) return;
+  for (long y = y0; y <= y1; ++y)
+    for (long x = x0; x <= x1; ++x) {
+      const double cx = x + 0.5, cy = y + 0.5;
+      double w[3];
+      for (int k = 0; k < 3; ++k) {
+        const int a = (k + 1) % 3, b = (k + 2) % 3;
+        w[k] = ((px[b] - px[a]) * (cy - py[a]) - (py[b] - py[a]) * (cx - px[a])) / area;
+      }
+      if (w[0] >= 0 && w[1] >= 0 && w[2] >= 0) at(x, y);
+    }
+}
+
+double surface_area(std::span<const float> p, const std::uint32_t* tri) {
+  double e1[3], e2[3];
+  for (int k = 0; k < 3; ++k) {
+    e1[k] = double(p[3 * std::size_t(tri[1]) + std::size_t(k)]) - p[3 * std::size_t(tri[0]) + std::size_t(k)];
+    e2[k] = double(p[3 * std::size_t(tri[2]) + std::size_t(k)]) - p[3 * std::size_t(tri[0]) + std::size_t(k)];
+  }
+  const double c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+  return 0.5 * std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+}
+
+}  // namespace
+
 std::vector<std::uint8_t> texels_reached(int width, int height, std::span<const float> tc, std::span<const std::uint32_t> tris) {
   std::vector<std::uint8_t> reached(std::size_t(width) * std::size_t(height), 0);
-  auto mark = [&](long x, long y) {
-    x = ((x % width) + width) % width;
-    y = ((y % height) + height) % height;
-    reached[std::size_t(y) * std::size_t(width) + std::size_t(x)] = 1;
-  };
-  for (std::size_t i = 0; i + 2 < tris.size(); i += 3) {
-    const UvTriangle t = uv_triangle(tc, &tris[i]);
-    double px[3], py[3];
-    for (int k = 0; k < 3; ++k) {
-      px[k] = t.u[k] * width;
-      py[k] = t.v[k] * height;
-      mark(static_cast<long>(std::floor(px[k])), static_cast<long>(std::floor(py[k])));
-    }
-    const double area = (px[1] - px[0]) * (py[2] - py[0]) - (py[1] - py[0]) * (px[2] - px[0]);
-    if (area == 0) continue;
-    const long y0 = static_cast<long>(std::floor(std::min({py[0], py[1], py[2]}))), y1 = static_cast<long>(std::ceil(std::max({py[0], py[1], py[2]})));
-    const long x0 = static_cast<long>(std::floor(std::min({px[0], px[1], px[2]}))), x1 = static_cast<long>(std::ceil(std::max({px[0], px[1], px[2]})));
-    if ((x1 - x0) * (y1 - y0) > 4l * width * height) continue;  // a triangle spanning many repetitions: corners only
-    for (long y = y0; y <= y1; ++y)
-      for (long x = x0; x <= x1; ++x) {
-        const double cx = x + 0.5, cy = y + 0.5;
-        double w[3];
-        for (int k = 0; k < 3; ++k) {
-          const int a = (k + 1) % 3, b = (k + 2) % 3;
-          w[k] = ((px[b] - px[a]) * (cy - py[a]) - (py[b] - py[a]) * (cx - px[a])) / area;
-        }
-        if (w[0] >= 0 && w[1] >= 0 && w[2] >= 0) mark(x, y);
-      }
-  }
+  for (std::size_t i = 0; i + 2 < tris.size(); i += 3)
+    for_each_texel(width, height, uv_triangle(tc, &tris[i]), [&](long x, long y) { reached[std::size_t(y) * std::size_t(width) + std::size_t(x)] = 1; });
   return reached;
+}
+
+std::vector<float> texel_weights(int width, int height, std::span<const float> tc, std::span<const float> positions, std::span<const std::uint32_t> tris,
+                                 bool by_surface) {
+  std::vector<double> weight(std::size_t(width) * std::size_t(height), 0.0);
+  std::vector<std::size_t> texels;
+  for (std::size_t i = 0; i + 2 < tris.size(); i += 3) {
+    texels.clear();
+    for_each_texel(width, height, uv_triangle(tc, &tris[i]), [&](long x, long y) { texels.push_back(std::size_t(y) * std::size_t(width) + std::size_t(x)); });
+    if (!by_surface) {
+      for (std::size_t k : texels) weight[k] = 1;
+      continue;
+    }
+    // The triangle's surface spread evenly over the texels it covers.
+    const double share = surface_area(positions, &tris[i]) / double(texels.size());
+    for (std::size_t k : texels) weight[k] += share;
+  }
+  double total = 0;
+  std::size_t covered = 0;
+  for (double w : weight) {
+    total += w;
+    covered += w > 0;
+  }
+  // A texel that the UVs reach but whose triangles have no area still counts a little.
+  const double floor_weight = covered && total > 0 ? 1e-3 * total / double(covered) : 1.0;
+  std::vector<std::uint8_t> reached = texels_reached(width, height, tc, tris);
+  std::size_t reached_count = 0;
+  double sum = 0;
+  for (std::size_t k = 0; k < weight.size(); ++k)
+    if (reached[k]) {
+      weight[k] = std::max(weight[k], floor_weight);
+      sum += weight[k];
+      ++reached_count;
+    }
+  std::vector<float> out(weight.size(), 0.0f);
+  if (sum > 0)
+    for (std::size_t k = 0; k < weight.size(); ++k)
+      if (reached[k]) out[k] = float(weight[k] * double(reached_count) / sum);
+  return out;
 }
 
 }  // namespace texmesh

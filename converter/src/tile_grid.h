@@ -37,4 +37,11 @@ std::vector<std::uint8_t> tiles_reached(const TileGrid& grid, std::span<const fl
 // corners lies in it; what a renderer can sample, short of filtering across edges.
 std::vector<std::uint8_t> texels_reached(int width, int height, std::span<const float> texcoords, std::span<const std::uint32_t> triangles);
 
+// Per texel: how much the picture's error there counts. 0 where the UVs do not reach; where they do,
+// the model surface the texel covers (`by_surface`: each triangle's area spread evenly over its texels,
+// since texels that cover more surface cover more of the screen) or 1 each; scaled so the weights of
+// the reached texels average 1.
+std::vector<float> texel_weights(int width, int height, std::span<const float> texcoords, std::span<const float> positions,
+                                 std::span<const std::uint32_t> triangles, bool by_surface);
+
 }  // namespace texmesh

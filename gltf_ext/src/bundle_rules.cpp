@@ -1,11 +1,13 @@
 #include "bundle_rules.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "texmesh/accessor_data.h"
 #include "texmesh/jpeg_codec.h"
 #include "texmesh/level_reader.h"
+#include "texmesh/rate_distortion.h"
 #include "texmesh/tile_addressing.h"
 #include "texmesh/tile_tables.h"
 #include "texmesh/user_error.h"
@@ -173,6 +175,58 @@ std::size_t ladder_index(const TiledTexture& tex, int quality) {
   return std::size_t(std::find(tex.qualities.begin(), tex.qualities.end(), quality) - tex.qualities.begin());
 }
 
+// Rule 10, rateDistortion: distortions finite and not negative (0 for unused tiles), the slopes strictly
+// ascending, every row the equal-slope choice of every used tile, and its total the sum of its sizes.
+void check_rate_distortion(const TiledTexture& tex, const TileTables& tables, std::size_t t, RuleSink& sink) {
+  const std::string rp = texture_ptr(t) + "/rateDistortion";
+  const RateDistortionTables& rd = *tables.rd;
+  const std::size_t tiles = tex.tileCount(), qualities = tex.qualities.size();
+  auto bad = [](float d) { return !std::isfinite(d) || d < 0; };
+  for (std::size_t i = 0; i < rd.distortions.size(); ++i)
+    if (bad(rd.distortions[i]) || (!tables.used[i % tiles] && rd.distortions[i] != 0)) {
+      sink.add(10, rp + "/distortions", "quality index " + std::to_string(i / tiles) + ", tile " + std::to_string(i % tiles) +
+                                            ": must be finite and >= 0, and 0 for an unused tile");
+      return;
+    }
+  for (std::size_t i = 0; i < tiles; ++i)
+    if (bad(rd.fallbackDistortions[i]) || (!tables.used[i] && rd.fallbackDistortions[i] != 0)) {
+      sink.add(10, rp + "/fallbackDistortions", "tile " + std::to_string(i) + ": must be finite and >= 0, and 0 for an unused tile");
+      return;
+    }
+  for (std::size_t g = 0; g < rd.lambdas.size(); ++g)
+    if (!std::isfinite(rd.lambdas[g]) || !(rd.lambdas[g] > 0) || (g > 0 && !(rd.lambdas[g] > rd.lambdas[g - 1]))) {
+      sink.add(10, rp + "/lambda/values", "value " + std::to_string(g) + ": the slopes must be finite, positive and strictly ascending");
+      return;
+    }
+  for (std::size_t g = 0; g < rd.lambdas.size(); ++g) {
+    std::uint64_t total = 0;
+    for (std::size_t i = 0; i < tiles; ++i) {
+      const std::size_t k = rd.qualities[g * tiles + i];
+      const std::string where = "row " + std::to_string(g) + ", tile " + std::to_string(i) + ": ladder index " + std::to_string(k);
+      if ((k >= qualities && k != kKeepFallback) || (!tables.used[i] && k != 0)) {
+        sink.add(10, rp + "/lambda/qualities", where + " is neither a ladder index nor 255 (keep the fallback), or an unused tile's is not 0");
+        return;
+      }
+      if (!tables.used[i]) continue;
+      if (k != kKeepFallback) total += tables.size(k, i, tiles);
+      // The choice must be the equal-slope one; a tie within rounding is accepted.
+      const TileRateDistortion table{rd.distortions.data(), tables.sizes.data(), rd.fallbackDistortions.data(), qualities, tiles};
+      const std::size_t best = equal_slope_index(table, i, rd.lambdas[g]);
+      const double chosen = equal_slope_cost(table, i, k, rd.lambdas[g]);
+      const double least = equal_slope_cost(table, i, best, rd.lambdas[g]);
+      if (chosen > least + 1e-9 * std::max(1.0, std::fabs(least))) {
+        sink.add(10, rp + "/lambda/qualities", where + " is not the equal-slope choice (" + std::to_string(best) + " costs less)");
+        return;
+      }
+    }
+    if (total != rd.totalSizes[g]) {
+      sink.add(10, rp + "/lambda/totalSizes", "row " + std::to_string(g) + ": " + std::to_string(rd.totalSizes[g]) + " bytes, but its tiles' sizes sum to " +
+                                                  std::to_string(total));
+      return;
+    }
+  }
+}
+
 // Rule 10: the tables against their definitions and against the stored files; rule 12 with `deep`.
 void check_tables(const tinygltf::Model& m, const TiledTexture& tex, std::size_t t, const fs::path& folder, const ValidationOptions& options, RuleSink& sink) {
   const std::string at = texture_ptr(t);
@@ -220,6 +274,7 @@ void check_tables(const tinygltf::Model& m, const TiledTexture& tex, std::size_t
       }
     }
   }
+  if (tables.rd) check_rate_distortion(tex, tables, t, sink);
   // Stored files: tables per quality, every tile file, every pack; sizes as the table says.
   for (std::size_t k = 0; k < tex.qualities.size(); ++k) {
     const int quality = tex.qualities[k];

@@ -55,6 +55,19 @@ Value scale_value(const TileScale& s) {
   return Value(std::move(o));
 }
 
+Value rate_distortion_value(const RateDistortion& r) {
+  Value::Object o;
+  o["weighting"] = string(r.weighting);
+  o["coveredTexels"] = integer(std::int64_t(r.coveredTexels));
+  o["distortions"] = integer(r.distortions);
+  o["fallbackDistortions"] = integer(r.fallbackDistortions);
+  o["lambda"] = Value(Value::Object{{"count", integer(r.lambda.count)},
+                                    {"values", integer(r.lambda.values)},
+                                    {"totalSizes", integer(r.lambda.totalSizes)},
+                                    {"qualities", integer(r.lambda.qualities)}});
+  return Value(std::move(o));
+}
+
 Value texture_value(const TiledTexture& t) {
   Value::Object o;
   o["texture"] = integer(t.texture);
@@ -75,6 +88,7 @@ Value texture_value(const TiledTexture& t) {
   Value::Array scales;
   for (const auto& s : t.scales) scales.push_back(scale_value(s));
   o["scales"] = Value(std::move(scales));
+  if (t.rateDistortion) o["rateDistortion"] = rate_distortion_value(*t.rateDistortion);
   return Value(std::move(o));
 }
 
@@ -187,6 +201,22 @@ TileScale read_scale(const Value& v, const std::string& at) {
   return s;
 }
 
+RateDistortion read_rate_distortion(const Value& v, const std::string& at) {
+  RateDistortion r;
+  r.weighting = Reader::get_string(v, "weighting", at);
+  if (r.weighting != "surface" && r.weighting != "texel") Reader::fail(at + "/weighting", "must be \"surface\" or \"texel\"");
+  r.coveredTexels = static_cast<std::uint64_t>(Reader::get_integer(v, "coveredTexels", at, 0, std::int64_t(1) << 32));
+  r.distortions = Reader::get_index(v, "distortions", at);
+  r.fallbackDistortions = Reader::get_index(v, "fallbackDistortions", at);
+  const Value& l = Reader::member(v, "lambda", at);
+  const std::string lp = at + "/lambda";
+  r.lambda.count = static_cast<std::uint32_t>(Reader::get_integer(l, "count", lp, 1, 10001));
+  r.lambda.values = Reader::get_index(l, "values", lp);
+  r.lambda.totalSizes = Reader::get_index(l, "totalSizes", lp);
+  r.lambda.qualities = Reader::get_index(l, "qualities", lp);
+  return r;
+}
+
 TiledTexture read_texture(const Value& v, const std::string& at) {
   TiledTexture t;
   t.texture = Reader::get_index(v, "texture", at);
@@ -212,6 +242,7 @@ TiledTexture read_texture(const Value& v, const std::string& at) {
   t.usedTiles = Reader::get_index(v, "usedTiles", at);
   const auto& scales = Reader::get_array(v, "scales", at, 1, 64);
   for (std::size_t i = 0; i < scales.size(); ++i) t.scales.push_back(read_scale(scales[i], at + "/scales/" + std::to_string(i)));
+  if (v.Has("rateDistortion")) t.rateDistortion = read_rate_distortion(v.Get("rateDistortion"), at + "/rateDistortion");
   return t;
 }
 

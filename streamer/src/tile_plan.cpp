@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "texmesh/rate_distortion.h"
 #include "texmesh/user_error.h"
 
 namespace texmesh {
@@ -14,6 +15,37 @@ std::size_t TilePlan::fit(std::size_t item, double bytes) const {
     if (it.sizes[q] <= bytes) best = q;
   return best;
 }
+
+double TilePlan::distortion(std::size_t item, std::size_t q) const {
+  const TileItem& it = items[item];
+  return q == kKeepFallback ? it.fallbackDistortion : it.distortions[q];
+}
+
+namespace {
+
+// The union of the textures' lambda grids, and for each item its texture's row at each union slope.
+void merge_lambda_grids(TilePlan& plan, const StreamingExtension& ext, const std::vector<TileTables>& tables) {
+  std::vector<double> grid;
+  for (std::size_t t = 0; t < ext.textures.size(); ++t) {
+    if (!tables[t].rd) return;
+    grid.insert(grid.end(), tables[t].rd->lambdas.begin(), tables[t].rd->lambdas.end());
+    plan.coveredTexels += ext.textures[t].rateDistortion->coveredTexels;
+  }
+  std::sort(grid.begin(), grid.end());
+  grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
+  for (TileItem& it : plan.items) {
+    const RateDistortionTables& rd = *tables[std::size_t(it.texture)].rd;
+    const std::size_t tiles = ext.textures[std::size_t(it.texture)].tileCount();
+    std::size_t row = 0;
+    for (double lambda : grid) {
+      while (row + 1 < rd.lambdas.size() && rd.lambdas[row + 1] <= lambda) ++row;
+      it.atLambda.push_back(rd.qualities[row * tiles + it.tile]);
+    }
+  }
+  plan.lambdaCount = grid.size();
+}
+
+}  // namespace
 
 TilePlan plan_tiles(const StreamingExtension& ext, const std::vector<TileTables>& tables, std::size_t level, double T0, double beta0) {
   if (!(T0 > 0)) throw UserError("the texture's time budget must be positive (is the time limit shorter than the mesh took?)");
@@ -48,6 +80,10 @@ TilePlan plan_tiles(const StreamingExtension& ext, const std::vector<TileTables>
       item.high = index_of(s.qualityRange[1]);
       item.defaultIndex = index_of(s.defaultQuality);
       for (std::size_t g = 0; g < s.gamma.count; ++g) item.atGamma.push_back(st.qualities[g * tiles + k]);
+      if (tab.rd) {
+        for (std::size_t q = 0; q < tex.qualities.size(); ++q) item.distortions.push_back(tab.rd->distortions[q * tiles + k]);
+        item.fallbackDistortion = tab.rd->fallbackDistortions[k];
+      }
       plan.defaultBytes += item.sizes[item.defaultIndex];
       plan.lowestBytes += item.sizes[item.low];
       plan.items.push_back(std::move(item));
@@ -69,6 +105,7 @@ TilePlan plan_tiles(const StreamingExtension& ext, const std::vector<TileTables>
   plan.gamma = best;
   plan.gammaValue = ext.textures[0].scales[level].gamma.first + ext.textures[0].scales[level].gamma.step * double(best);
   for (const TileItem& it : plan.items) plan.plannedBytes += it.sizes[it.atGamma[best]];
+  merge_lambda_grids(plan, ext, tables);
   return plan;
 }
 

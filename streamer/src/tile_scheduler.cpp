@@ -4,6 +4,8 @@
 #include <cmath>
 #include <deque>
 
+#include "rate_distortion_scheduler.h"
+
 namespace texmesh {
 
 const char* policy_name(SchedulePolicy p) {
@@ -13,12 +15,14 @@ const char* policy_name(SchedulePolicy p) {
     case SchedulePolicy::Equal: return "equal";
     case SchedulePolicy::Static: return "static";
     case SchedulePolicy::Deadline: return "deadline";
+    case SchedulePolicy::RateDistortion: return "rd";
   }
   return "?";
 }
 
 std::optional<SchedulePolicy> parse_policy(const std::string& name) {
-  for (SchedulePolicy p : {SchedulePolicy::Paper, SchedulePolicy::Smoothed, SchedulePolicy::Equal, SchedulePolicy::Static, SchedulePolicy::Deadline})
+  for (SchedulePolicy p : {SchedulePolicy::Paper, SchedulePolicy::Smoothed, SchedulePolicy::Equal, SchedulePolicy::Static, SchedulePolicy::Deadline,
+                          SchedulePolicy::RateDistortion})
     if (name == policy_name(p)) return p;
   return std::nullopt;
 }
@@ -319,13 +323,16 @@ class DeadlineScheduler final : public TileScheduler {
 
 }  // namespace
 
-std::unique_ptr<TileScheduler> make_scheduler(SchedulePolicy p, const TilePlan& plan) {
+std::unique_ptr<TileScheduler> make_scheduler(SchedulePolicy p, const TilePlan& plan, double base_share) {
   switch (p) {
     case SchedulePolicy::Paper: return std::make_unique<HarmonicScheduler>(plan, HarmonicScheduler::Share::Harmonic, 1);
     case SchedulePolicy::Smoothed: return std::make_unique<HarmonicScheduler>(plan, HarmonicScheduler::Share::Harmonic, 5);
     case SchedulePolicy::Equal: return std::make_unique<HarmonicScheduler>(plan, HarmonicScheduler::Share::Equal, 1);
     case SchedulePolicy::Static: return std::make_unique<StaticScheduler>(plan);
     case SchedulePolicy::Deadline: return std::make_unique<DeadlineScheduler>(plan);
+    case SchedulePolicy::RateDistortion:
+      if (plan.lambdaCount == 0) return std::make_unique<DeadlineScheduler>(plan);
+      return make_rate_distortion_scheduler(plan, base_share);
   }
   return nullptr;
 }

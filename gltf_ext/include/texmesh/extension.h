@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,23 @@ struct TileScale {
   GammaTable gamma;
 };
 
+// How much each tile at each ladder quality costs the picture, and the equal-slope (rate-distortion)
+// allocation at each slope lambda of a grid: the client's alternative to the Gamma tables.
+struct LambdaTable {
+  std::uint32_t count = 0;
+  int values = -1;      // buffer view: float64[count], lambda_g, strictly increasing
+  int totalSizes = -1;  // buffer view: uint64[count], bytes of the used tiles at row g's qualities
+  int qualities = -1;   // buffer view: uint8[count][tiles], ladder index of each tile at lambda_g
+};
+
+struct RateDistortion {
+  std::string weighting = "surface";  // "surface": texels weighted by the model surface they cover; "texel": 1 each
+  std::uint64_t coveredTexels = 0;    // texels the UVs reach; the weights sum to it
+  int distortions = -1;               // buffer view: float32[qualities][tiles], weighted squared error
+  int fallbackDistortions = -1;       // buffer view: float32[tiles], the same for the fallback image scaled up
+  LambdaTable lambda;
+};
+
 struct TiledTexture {
   int texture = -1;  // the glTF texture whose image is the fallback
   std::uint32_t width = 0, height = 0;          // full-resolution size in texels
@@ -68,6 +86,7 @@ struct TiledTexture {
   int sizes = -1;             // buffer view: uint32[qualities][tiles], bytes as transferred
   int usedTiles = -1;         // buffer view: uint8[tiles], 1 when some triangle's UVs reach the tile
   std::vector<TileScale> scales;  // one per level, same order
+  std::optional<RateDistortion> rateDistortion;
 
   std::uint32_t tileCount() const { return columns * rows; }
 };

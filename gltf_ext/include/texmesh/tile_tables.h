@@ -5,11 +5,18 @@
 //   featureCounts uint32[tiles]             per scale: f_i(x, y)
 //   totalSizes    uint64[count]             per scale: D_i(Gamma) over the used tiles
 //   qualities     uint8[count][tiles]       per scale: ladder index of each tile's quality at each Gamma
+// and, when the texture has rateDistortion:
+//   distortions          float32[qualities][tiles]  weighted squared error of each tile at each quality
+//   fallbackDistortions  float32[tiles]             the same for the fallback image scaled up
+//   lambda.values        float64[count]             the slopes of the grid, ascending
+//   lambda.totalSizes    uint64[count]              bytes of the used tiles at each lambda
+//   lambda.qualities     uint8[count][tiles]        ladder index of each tile at each lambda
 #pragma once
 
 #include <tiny_gltf.h>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "texmesh/extension.h"
@@ -22,10 +29,19 @@ struct ScaleTables {
   std::vector<std::uint8_t> qualities;       // [gamma][tiles]
 };
 
+struct RateDistortionTables {
+  std::vector<float> distortions;          // [quality][tiles]
+  std::vector<float> fallbackDistortions;  // [tiles]
+  std::vector<double> lambdas;             // [lambda]
+  std::vector<std::uint64_t> totalSizes;   // [lambda]
+  std::vector<std::uint8_t> qualities;     // [lambda][tiles]
+};
+
 struct TileTables {
   std::vector<std::uint32_t> sizes;  // [quality][tiles]
   std::vector<std::uint8_t> used;    // [tiles]
   std::vector<ScaleTables> scales;   // one per level
+  std::optional<RateDistortionTables> rd;  // when the texture has rateDistortion
 
   std::uint32_t size(std::size_t quality_index, std::size_t tile, std::size_t tiles) const { return sizes[quality_index * tiles + tile]; }
 };
@@ -33,6 +49,8 @@ struct TileTables {
 // Little-endian bytes of each table, for writing into a buffer view.
 std::vector<std::uint8_t> table_bytes(const std::vector<std::uint32_t>& values);
 std::vector<std::uint8_t> table_bytes(const std::vector<std::uint64_t>& values);
+std::vector<std::uint8_t> table_bytes(const std::vector<float>& values);
+std::vector<std::uint8_t> table_bytes(const std::vector<double>& values);
 
 // Reads and size-checks every table of `texture` (throws UserError "<json pointer>: reason").
 TileTables read_tile_tables(const tinygltf::Model& model, const TiledTexture& texture, std::size_t texture_index);

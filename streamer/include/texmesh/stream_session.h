@@ -42,7 +42,7 @@ struct StreamOptions {
   std::optional<double> distance;  // viewing distance, model units; default: the model fills the view
   ViewSetup view;
   std::optional<std::size_t> level;  // the level the view asks for, instead of choosing it by distance
-  SchedulePolicy policy = SchedulePolicy::Deadline;
+  SchedulePolicy policy = SchedulePolicy::RateDistortion;
   std::function<bool()> cancelled;   // polled throughout: true ends the transfer, and what arrived is kept
 };
 

@@ -22,7 +22,8 @@ namespace texmesh {
 class TextureCanvas;
 
 struct TextureTransferOptions {
-  SchedulePolicy policy = SchedulePolicy::Deadline;
+  SchedulePolicy policy = SchedulePolicy::RateDistortion;
+  double baseShare = kAnytimeBaseShare;  // the rd policy's base phase
   double T0 = 0;      // seconds the plan budgets for the texture, from the loop's start
   double beta0 = 0;   // bytes per second, the estimate the plan starts from
   // Transport-clock time after which no byte is fetched under any policy (infinity: the policies' own

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "texmesh/extension.h"
+#include "texmesh/rate_distortion.h"
 #include "texmesh/tile_tables.h"
 
 namespace texmesh {
@@ -21,6 +22,11 @@ struct TileItem {
   std::size_t low = 0, high = 0;      // ladder indices of the scale's bounds
   std::size_t defaultIndex = 0;       // ladder index of Q_i
   std::vector<std::uint8_t> atGamma;  // ladder index at each Gamma of the grid
+  // With rate-distortion tables (else empty): distortion per ladder index, the fallback's, and the
+  // choice at each lambda of the plan's grid (a ladder index or kKeepFallback).
+  std::vector<double> distortions;
+  double fallbackDistortion = 0;
+  std::vector<std::uint8_t> atLambda;
 };
 
 struct TilePlan {
@@ -34,12 +40,18 @@ struct TilePlan {
   std::uint64_t defaultBytes = 0;  // every tile at Q_i
   std::uint64_t lowestBytes = 0;   // every tile at its lower bound
   std::size_t gammaCount = 0;
+  // The lambda grid every item's atLambda follows: the ascending union of the textures' slopes, each
+  // texture at its own row of the greatest slope not above it. 0 when some texture lacks the tables.
+  std::size_t lambdaCount = 0;
+  std::uint64_t coveredTexels = 0;  // over all textures: the weighted-MSE denominator
 
   // Bytes of `item` at ladder index `q`.
   std::uint32_t size(std::size_t item, std::size_t q) const { return items[item].sizes[q]; }
   // The largest ladder index within the item's bounds whose size is at most `bytes` (the lower bound
   // when none fits).
   std::size_t fit(std::size_t item, double bytes) const;
+  // Distortion of `item` at ladder index `q`, or at the fallback for kKeepFallback (rate-distortion plans).
+  double distortion(std::size_t item, std::size_t q) const;
 };
 
 // `tables[t]` belongs to ext.textures[t]; `level` picks the TileScale. Gamma: the grid point whose total

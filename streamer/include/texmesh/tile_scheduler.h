@@ -16,6 +16,13 @@
 //              dense tiles when even their lowest quality cannot make it, cancels a transfer still running
 //              at the deadline, and spends time left at the end on re-fetching the densest tiles at a
 //              higher quality.
+//  - rd:       the default: the deadline policy's re-planning over the bundle's rate-distortion tables
+//              (lambda instead of Gamma: equal-slope qualities, least total distortion for the bytes).
+//              The order is anytime: every tile first gets a base quality (the equal-slope choice for
+//              kAnytimeBaseShare of what the time left carries), best distortion gain per byte first,
+//              then upgrades to the target row, again by gain per byte; no tile is fetched at a quality
+//              the plan would lower, and a tile whose fallback is as good as its bytes would buy is not
+//              fetched. A bundle without the tables falls back to `deadline`.
 #pragma once
 
 #include <algorithm>
@@ -35,7 +42,12 @@ inline constexpr int kMaxTileAttempts = 3;
 // The deadline policy plans to finish this fraction of T0 early: slack for the last tile's estimate.
 inline constexpr double kDeadlineReserve = 0.003;
 
-enum class SchedulePolicy { Paper, Smoothed, Equal, Static, Deadline };
+// The rd policy's base phase: the share of what the time left can carry that goes to every tile's base
+// first (docs/streaming.md measures 0 to 0.3: more helps the picture early, and costs it at the end,
+// since an upgrade fetches the whole tile again).
+inline constexpr double kAnytimeBaseShare = 0.3;
+
+enum class SchedulePolicy { Paper, Smoothed, Equal, Static, Deadline, RateDistortion };
 
 const char* policy_name(SchedulePolicy policy);
 std::optional<SchedulePolicy> parse_policy(const std::string& name);
@@ -63,7 +75,8 @@ class TileScheduler {
   virtual std::vector<std::size_t> dropped() const { return {}; }
 };
 
-std::unique_ptr<TileScheduler> make_scheduler(SchedulePolicy policy, const TilePlan& plan);
+// `base_share`: the rd policy's (0: no base phase), for the experiments that choose it.
+std::unique_ptr<TileScheduler> make_scheduler(SchedulePolicy policy, const TilePlan& plan, double base_share = kAnytimeBaseShare);
 
 // The harmonic weights of Algorithm 1 for `remaining` slots: weight j (0-based) = 1 / ((j + 2) sigma),
 // sigma = sum over j of 1 / (j + 2). They sum to 1.

@@ -1,0 +1,278 @@
+// Quality per byte in texture space (issue 11): what the client's own texture loop delivers over real
+// traces, against the naive choices at the same bytes.
+//  - the delivered texture: replayed with the client's loop (texture_transfer.h) over a trace transport,
+//    per policy; its state at 25%, 50%, 75% and 100% of the time limit, rebuilt from the tile events
+//    (bytes: every request's share of its transfer time by then, failed and superseded ones included);
+//  - uniform: every used tile at one ladder quality, PSNR linear in bytes between neighbouring steps
+//    (the fallback at 0 bytes);
+//  - one whole-image JPEG of the texture at each ladder quality, the same way.
+// Errors are measured on decoded pixels (the bundle's tile files, spliced and decoded; the fallback
+// scaled up as the client shows it) against the original texture, over the texels the finest level's
+// UVs reach: plain PSNR and PSNR with texels weighted by the surface they cover. The first texture only.
+// Usage: bench_texture_quality BUNDLE.gltf TEXTURE TRACE... [--rate 50000] [--limit 20] [--offsets 3]
+//        [--base-shares 0.3,0] [--seed 11] [--json FILE]
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "jpeg_ladder.h"
+#include "texmesh/bandwidth_trace.h"
+#include "texmesh/gltf_file.h"
+#include "texmesh/image_io.h"
+#include "texmesh/image_scale.h"
+#include "texmesh/jpeg_codec.h"
+#include "texmesh/level_reader.h"
+#include "texmesh/streaming_bundle_file.h"
+#include "texmesh/texture_transfer.h"
+#include "texmesh/tile_addressing.h"
+#include "texmesh/transport.h"
+#include "tile_grid.h"
+
+namespace {
+
+using namespace texmesh;
+
+std::vector<std::uint8_t> read_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::runtime_error(p.string() + ": cannot read");
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// Squared error (plain and surface-weighted) of every used tile at every quality and at the fallback.
+struct ErrorTables {
+  std::vector<float> plainWeights, surfaceWeights;  // per texel
+  double plainTotal = 0, surfaceTotal = 0;          // sums of the weights
+  std::vector<double> plain, surface;               // [quality][tiles]
+  std::vector<double> plainFallback, surfaceFallback;  // [tiles]
+};
+
+struct Point {
+  double bytes = 0, plain = 0, surface = 0;  // PSNRs in dB
+};
+
+double psnr(double se, double weight_total) { return se > 0 ? 10 * std::log10(255.0 * 255.0 * weight_total / se) : 99; }
+
+// PSNR of a curve of (bytes, PSNR) points at `bytes`, linear between neighbours, flat past the ends.
+Point at_bytes(const std::vector<Point>& curve, double bytes) {
+  Point p{bytes, curve.back().plain, curve.back().surface};
+  if (bytes <= curve.front().bytes) return {bytes, curve.front().plain, curve.front().surface};
+  for (std::size_t k = 1; k < curve.size(); ++k)
+    if (bytes <= curve[k].bytes) {
+      const double f = (bytes - curve[k - 1].bytes) / std::max(1.0, curve[k].bytes - curve[k - 1].bytes);
+      return {bytes, curve[k - 1].plain + f * (curve[k].plain - curve[k - 1].plain), curve[k - 1].surface + f * (curve[k].surface - curve[k - 1].surface)};
+    }
+  return p;
+}
+
+std::vector<double> parse_list(const std::string& s) {
+  std::vector<double> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) out.push_back(std::stod(item));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> positional;
+  double rate = 50000, limit = 20;
+  int offsets = 3;
+  unsigned seed = 11;
+  std::vector<double> shares{kAnytimeBaseShare};
+  std::string json_path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--rate") rate = std::stod(value());
+    else if (a == "--limit") limit = std::stod(value());
+    else if (a == "--offsets") offsets = std::stoi(value());
+    else if (a == "--seed") seed = unsigned(std::stoul(value()));
+    else if (a == "--base-shares") shares = parse_list(value());
+    else if (a == "--json") json_path = value();
+    else positional.push_back(a);
+  }
+  if (positional.size() < 3) {
+    std::fprintf(stderr, "usage: bench_texture_quality BUNDLE.gltf TEXTURE TRACE... [--rate B/s] [--limit s] [--offsets N] [--base-shares a,b] [--json FILE]\n");
+    return 2;
+  }
+  try {
+    const std::filesystem::path bundle_path = positional[0];
+    const StreamingBundle bundle = load_streaming_bundle(bundle_path);
+    const tinygltf::Model model = load_gltf(bundle_path);
+    const TiledTexture& tex = bundle.ext.textures[0];
+    const TileTables& tables = bundle.tables[0];
+    const std::size_t tiles = tex.tileCount(), qualities = tex.qualities.size();
+
+    // The reference: the original texture as the converter tiled it (alpha dropped, grey kept grey).
+    Pixels ref = load_pixels(probe_image(positional[1], positional[1], 0));
+    if (ref.channels == 2 || ref.channels == 4) {
+      Pixels opaque{ref.width, ref.height, ref.channels - 1, {}};
+      for (std::size_t i = 0; i < std::size_t(ref.width) * std::size_t(ref.height); ++i)
+        for (int k = 0; k < opaque.channels; ++k) opaque.data.push_back(ref.data[i * std::size_t(ref.channels) + std::size_t(k)]);
+      ref = std::move(opaque);
+    }
+    if (std::uint32_t(ref.width) != tex.width || std::uint32_t(ref.height) != tex.height) throw std::runtime_error("the texture's size is not the bundle's");
+
+    const LevelGeometry finest = read_level_geometry(model, bundle.ext, bundle.ext.levels.size() - 1);
+    std::vector<std::uint32_t> triangles;
+    for (const auto& part : finest.primitives) triangles.insert(triangles.end(), part.indices.begin(), part.indices.end());
+    ErrorTables e;
+    e.plainWeights = texel_weights(ref.width, ref.height, finest.texcoords, finest.positions, triangles, false);
+    e.surfaceWeights = texel_weights(ref.width, ref.height, finest.texcoords, finest.positions, triangles, true);
+    for (float w : e.plainWeights) e.plainTotal += w;
+    for (float w : e.surfaceWeights) e.surfaceTotal += w;
+
+    // Every tile at every quality, decoded from the bundle's own files.
+    e.plain.assign(qualities * tiles, 0);
+    e.surface.assign(qualities * tiles, 0);
+    for (std::size_t k = 0; k < qualities; ++k) {
+      const std::vector<std::uint8_t> shared = read_file(bundle.folder / expand_uri_template(tex.jpegTablesUri, tex.qualities[k]));
+      for (std::uint32_t t = 0; t < tiles; ++t) {
+        if (!tables.used[t]) continue;
+        const TileRect r = tile_rect(tex, t);
+        const std::vector<std::uint8_t> tile = read_file(bundle.folder / expand_uri_template(tex.tileUri, tex.qualities[k], r.column, r.row));
+        int w = 0, h = 0;
+        const std::vector<std::uint8_t> px = decode_jpeg(splice_jpeg_tables(shared, tile), ref.channels, w, h);
+        e.plain[k * tiles + t] = weighted_squared_error(px.data(), ref, e.plainWeights, int(r.x0), int(r.y0), w, h);
+        e.surface[k * tiles + t] = weighted_squared_error(px.data(), ref, e.surfaceWeights, int(r.x0), int(r.y0), w, h);
+      }
+    }
+    // The fallback, scaled up as the client shows it; every tile starts there.
+    const tinygltf::Image& image = model.images[std::size_t(model.textures[std::size_t(tex.texture)].source)];
+    int fw = 0, fh = 0;
+    const std::vector<std::uint8_t> small = decode_jpeg(read_file(bundle.folder / image.uri), ref.channels, fw, fh);
+    const std::vector<std::uint8_t> shown = scale_bilinear(small, fw, fh, ref.channels, ref.width, ref.height);
+    e.plainFallback.assign(tiles, 0);
+    e.surfaceFallback.assign(tiles, 0);
+    for (std::uint32_t t = 0; t < tiles; ++t) {
+      const TileRect r = tile_rect(tex, t);
+      std::vector<std::uint8_t> block;
+      for (std::uint32_t y = 0; y < r.height; ++y)
+        block.insert(block.end(), shown.begin() + std::ptrdiff_t(((r.y0 + y) * tex.width + r.x0) * std::uint32_t(ref.channels)),
+                     shown.begin() + std::ptrdiff_t(((r.y0 + y) * tex.width + r.x0 + r.width) * std::uint32_t(ref.channels)));
+      e.plainFallback[t] = weighted_squared_error(block.data(), ref, e.plainWeights, int(r.x0), int(r.y0), int(r.width), int(r.height));
+      e.surfaceFallback[t] = weighted_squared_error(block.data(), ref, e.surfaceWeights, int(r.x0), int(r.y0), int(r.width), int(r.height));
+    }
+    double fallback_plain = 0, fallback_surface = 0;
+    for (std::size_t t = 0; t < tiles; ++t) fallback_plain += e.plainFallback[t], fallback_surface += e.surfaceFallback[t];
+
+    // Uniform quality, and one whole-image JPEG, at every ladder step.
+    std::vector<Point> uniform{{0, psnr(fallback_plain, e.plainTotal), psnr(fallback_surface, e.surfaceTotal)}};
+    std::vector<Point> whole = uniform;
+    JpegEncoder encoder;
+    for (std::size_t k = 0; k < qualities; ++k) {
+      double bytes = 0, plain = 0, surface = 0;
+      for (std::size_t t = 0; t < tiles; ++t) {
+        if (tables.used[t]) bytes += tables.size(k, t, tiles), plain += e.plain[k * tiles + t], surface += e.surface[k * tiles + t];
+        else plain += e.plainFallback[t], surface += e.surfaceFallback[t];
+      }
+      uniform.push_back({bytes, psnr(plain, e.plainTotal), psnr(surface, e.surfaceTotal)});
+      const std::vector<std::uint8_t> jpeg = encoder.encode({ref.data.data(), ref.width, ref.height, ref.width * ref.channels, ref.channels}, tex.qualities[k]);
+      int w = 0, h = 0;
+      const std::vector<std::uint8_t> px = decode_jpeg(jpeg, ref.channels, w, h);
+      whole.push_back({double(jpeg.size()), psnr(weighted_squared_error(px.data(), ref, e.plainWeights, 0, 0, w, h), e.plainTotal),
+                       psnr(weighted_squared_error(px.data(), ref, e.surfaceWeights, 0, 0, w, h), e.surfaceTotal)});
+    }
+    std::sort(whole.begin(), whole.end(), [](const Point& a, const Point& b) { return a.bytes < b.bytes; });
+
+    struct Config {
+      std::string name;
+      SchedulePolicy policy;
+      double baseShare;
+    };
+    std::vector<Config> configs;
+    for (double share : shares) configs.push_back({"rd(base " + std::to_string(int(std::lround(share * 100))) + "%)", SchedulePolicy::RateDistortion, share});
+    configs.push_back({"deadline(eq.5)", SchedulePolicy::Deadline, 0});
+    const std::vector<double> cuts{0.25, 0.5, 0.75, 1.0};
+
+    nlohmann::json report;
+    report["bundle"] = bundle_path.string();
+    report["rateBytesPerSecond"] = rate;
+    report["limitSeconds"] = limit;
+    std::map<std::pair<std::string, double>, std::vector<double>> gain_plain, gain_surface, gain_whole;
+    std::mt19937 rng(seed);
+    const double history = 30;
+    std::printf("%-34s %7s %-16s %5s %9s %8s %8s %8s %8s %8s\n", "trace", "offset", "policy", "cut", "KB", "dB", "uniform", "gain", "surf.gain", "whole");
+    for (std::size_t p = 2; p < positional.size(); ++p) {
+      const BandwidthTrace raw = BandwidthTrace::load(positional[p]);
+      const BandwidthTrace trace = raw.scaled(rate / raw.mean_rate(0, raw.duration()));
+      std::uniform_real_distribution<double> start(history, history + trace.duration());
+      for (int k = 0; k < offsets; ++k) {
+        const double offset = start(rng);
+        const double beta0 = trace.mean_rate(offset - history, offset);
+        for (const Config& c : configs) {
+          auto transport = make_trace_transport(bundle.folder, trace, offset, 0);
+          TextureTransferOptions o;
+          o.policy = c.policy;
+          o.baseShare = c.baseShare;
+          o.T0 = limit;
+          o.beta0 = beta0;
+          o.hardDeadline = transport->now() + limit;
+          SilentProgress quiet;
+          const TextureTransfer tt = transfer_texture(*transport, bundle.ext, bundle.tables, bundle.ext.levels.size() - 1, o, nullptr, quiet);
+          if (std::getenv("TEXMESH_BENCH_EVENTS"))
+            for (const TileEvent& ev : tt.outcome.events)
+              std::fprintf(stderr, "%s %.1f %s: tile %u q%d %llu B at %.2f s, %.2f s%s%s\n", trace.name().c_str(), offset, c.name.c_str(), ev.tile, ev.quality,
+                           (unsigned long long)ev.bytes, ev.start, ev.act, ev.upgrade ? " upgrade" : "", ev.fault.c_str());
+          for (double cut : cuts) {
+            const double at = cut * limit;
+            std::vector<int> have(tiles, -1);
+            double bytes = 0;
+            for (const TileEvent& ev : tt.outcome.events) {
+              bytes += double(ev.bytes) * std::clamp((at - ev.start) / std::max(ev.act, 1e-9), 0.0, 1.0);
+              if (ev.fault.empty() && ev.start + ev.act <= at + 1e-9) {
+                const std::size_t q = std::size_t(std::find(tex.qualities.begin(), tex.qualities.end(), ev.quality) - tex.qualities.begin());
+                have[ev.tile] = std::max(have[ev.tile], int(q));
+              }
+            }
+            double plain = 0, surface = 0;
+            for (std::size_t t = 0; t < tiles; ++t) {
+              plain += have[t] < 0 ? e.plainFallback[t] : e.plain[std::size_t(have[t]) * tiles + t];
+              surface += have[t] < 0 ? e.surfaceFallback[t] : e.surface[std::size_t(have[t]) * tiles + t];
+            }
+            const Point got{bytes, psnr(plain, e.plainTotal), psnr(surface, e.surfaceTotal)};
+            const Point uni = at_bytes(uniform, bytes), jpg = at_bytes(whole, bytes);
+            gain_plain[{c.name, cut}].push_back(got.plain - uni.plain);
+            gain_surface[{c.name, cut}].push_back(got.surface - uni.surface);
+            gain_whole[{c.name, cut}].push_back(got.plain - jpg.plain);
+            std::printf("%-34s %7.1f %-16s %4.0f%% %9.1f %8.2f %8.2f %+8.2f %+8.2f %8.2f\n", trace.name().c_str(), offset, c.name.c_str(), cut * 100, bytes / 1000,
+                        got.plain, uni.plain, got.plain - uni.plain, got.surface - uni.surface, jpg.plain);
+            report["runs"].push_back({{"trace", trace.name()}, {"offsetS", offset}, {"policy", c.name}, {"cut", cut}, {"bytes", bytes},
+                                      {"psnr", got.plain}, {"psnrSurface", got.surface}, {"uniformPsnr", uni.plain}, {"uniformPsnrSurface", uni.surface},
+                                      {"wholeJpegPsnr", jpg.plain}});
+          }
+        }
+      }
+    }
+    std::printf("\nGain in dB over uniform quality at equal bytes (plain covered texels; surface-weighted), and over one whole-image JPEG\n");
+    std::printf("%-16s %5s %5s %22s %22s %22s\n", "policy", "cut", "runs", "plain min/median", "surface min/median", "vs whole min/median");
+    for (const auto& [key, v] : gain_plain) {
+      auto stats = [](std::vector<double> x) {
+        std::sort(x.begin(), x.end());
+        return std::pair{x.front(), x[x.size() / 2]};
+      };
+      const auto a = stats(v), b = stats(gain_surface[key]), w = stats(gain_whole[key]);
+      std::printf("%-16s %4.0f%% %5zu %10.2f / %9.2f %10.2f / %9.2f %10.2f / %9.2f\n", key.first.c_str(), key.second * 100, v.size(), a.first, a.second, b.first,
+                  b.second, w.first, w.second);
+      report["summary"].push_back({{"policy", key.first}, {"cut", key.second}, {"runs", v.size()}, {"minGainDb", a.first}, {"medianGainDb", a.second},
+                                   {"minSurfaceGainDb", b.first}, {"medianSurfaceGainDb", b.second}, {"minGainOverWholeJpegDb", w.first},
+                                   {"medianGainOverWholeJpegDb", w.second}});
+    }
+    if (!json_path.empty()) std::ofstream(json_path) << report.dump(1) << "\n";
+  } catch (const std::exception& ex) {
+    std::fprintf(stderr, "bench_texture_quality: %s\n", ex.what());
+    return 1;
+  }
+  return 0;
+}
