@@ -42,3 +42,11 @@ texmesh_target_defaults(bench_texture_quality)
 texmesh_tinygltf_first(bench_texture_quality)
 target_link_libraries(bench_texture_quality PRIVATE texmesh::streamer texmesh::converter)
 target_include_directories(bench_texture_quality PRIVATE ${PROJECT_SOURCE_DIR}/converter/src)
+
+# Progressive JPEG tiles against the baseline ladder (bench/progressive_tiles.cpp, docs/streaming.md).
+find_package(JPEG REQUIRED)
+add_executable(bench_progressive_tiles progressive_tiles.cpp)
+texmesh_target_defaults(bench_progressive_tiles)
+texmesh_tinygltf_first(bench_progressive_tiles)
+target_link_libraries(bench_progressive_tiles PRIVATE texmesh::streamer texmesh::converter JPEG::JPEG)
+target_include_directories(bench_progressive_tiles PRIVATE ${PROJECT_SOURCE_DIR}/converter/src)

@@ -110,10 +110,11 @@ Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
               const TransferOutcome& t = r.texture;
               const auto faults = r.report["texture"].value("faults", nlohmann::json::array());
               std::string first_fault = faults.empty() ? "" : ", first: " + faults.front().value("fault", std::string());
+              const std::string kept = t.keptFallback ? " (" + std::to_string(t.keptFallback) + " more keep the fallback, as good as any of their tiles)" : "";
               std::fprintf(stderr,
-                           "texmesh-gltf: wrote %s (%s): level %zu of %zu wanted; %zu of %zu tiles, mean quality %.1f; done at %.2f s of the %.2f s limit (%+.1f%%)%s; "
+                           "texmesh-gltf: wrote %s (%s): level %zu of %zu wanted; %zu of %zu tiles%s, mean quality %.1f; done at %.2f s of the %.2f s limit (%+.1f%%)%s; "
                            "%zu tile faults%s\n",
-                           o->output.c_str(), status_name(r.status), r.level, r.wantedLevel, t.delivered, t.delivered + t.dropped, t.meanQuality, done,
+                           o->output.c_str(), status_name(r.status), r.level, r.wantedLevel, t.delivered, t.delivered + t.dropped, kept.c_str(), t.meanQuality, done,
                            so.timeLimit, (done - so.timeLimit) / so.timeLimit * 100, replay ? " on the trace's clock" : "", faults.size(), first_fault.c_str());
               for (const std::string& p : r.problems) std::fprintf(stderr, "texmesh-gltf: missing: %s\n", p.c_str());
             }

@@ -115,7 +115,7 @@ std::vector<int> level_buffers(const CoreDocument& core, std::size_t level) {
   return out;
 }
 
-std::vector<ByteRange> table_ranges(const CoreDocument& core, std::size_t level) {
+std::vector<ByteRange> table_ranges(const CoreDocument& core, std::size_t level, bool rate_distortion) {
   constexpr std::uint64_t kMergeGap = 4096;  // cheaper to fetch than a request of its own
   std::vector<ByteRange> views;
   auto add = [&](int view) {
@@ -124,11 +124,16 @@ std::vector<ByteRange> table_ranges(const CoreDocument& core, std::size_t level)
     if (v.at("buffer").get<int>() != core.ext.tables) throw UserError("a tile table's buffer view is not in the tables buffer");
     views.push_back({v.value("byteOffset", std::uint64_t(0)), v.at("byteLength").get<std::uint64_t>()});
   };
+  // The rd policy plans over the rate-distortion tables only when every texture has them.
+  for (const TiledTexture& t : core.ext.textures) rate_distortion = rate_distortion && t.rateDistortion;
   try {
     for (const TiledTexture& t : core.ext.textures) {
       add(t.sizes);
       add(t.usedTiles);
-      if (level < t.scales.size()) {
+      if (rate_distortion) {
+        const RateDistortion& rd = *t.rateDistortion;
+        for (int view : {rd.distortions, rd.fallbackDistortions, rd.lambda.values, rd.lambda.totalSizes, rd.lambda.qualities}) add(view);
+      } else if (level < t.scales.size()) {
         add(t.scales[level].featureCounts);
         add(t.scales[level].gamma.totalSizes);
         add(t.scales[level].gamma.qualities);

@@ -37,8 +37,9 @@ CoreDocument read_core(std::vector<std::uint8_t> file, const std::string& name);
 std::vector<int> level_buffers(const CoreDocument& core, std::size_t level);
 
 // Byte ranges of the tables buffer that a client of `level` reads: the size and used-tile tables of
-// every texture and that level's feature counts and Gamma tables; neighbours closer than a few KB merged.
-std::vector<ByteRange> table_ranges(const CoreDocument& core, std::size_t level);
+// every texture, and either that level's feature counts and Gamma tables or (`rate_distortion`, when
+// every texture has them) the rate-distortion tables; neighbours closer than a few KB merged.
+std::vector<ByteRange> table_ranges(const CoreDocument& core, std::size_t level, bool rate_distortion);
 
 // Parses the core with `fetched` (uri -> bytes) for the buffers and images already fetched; every other
 // external buffer reads as zeros of its declared length until the session fills it in.

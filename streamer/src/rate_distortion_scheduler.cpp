@@ -49,6 +49,18 @@ class RateDistortionScheduler final : public TileScheduler {
           best_gain = gain;
         }
       }
+    // Time to spare, yet not enough to take every tile to the next better row: the upgrades of the nearest
+    // better row that fit, one at a time, by gain per byte.
+    for (std::size_t g = target; !best && g-- > 0;)
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t q = plan_.items[i].atLambda[g];
+        if (!live(i) || !better(i, q, delivered_[i]) || link_.seconds(double(plan_.size(i, q)), 1) > left) continue;
+        const double gain = (plan_.distortion(i, delivered_[i]) - plan_.distortion(i, q)) / double(plan_.size(i, q));
+        if (!best || gain > best_gain) {
+          best = request(i, q);
+          best_gain = gain;
+        }
+      }
     return best;
   }
 

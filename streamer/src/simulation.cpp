@@ -28,6 +28,11 @@ TransferOutcome summarize_transfer(const TilePlan& plan, std::vector<TileEvent> 
   o.minQuality = 101;
   for (std::size_t i = 0; i < plan.items.size(); ++i) {
     const TileItem& it = plan.items[i];
+    // A tile no quality improves on its fallback (its choice even at the smallest slope) is complete as it is.
+    if (final_quality[i] < 0 && plan.lambdaCount && it.atLambda[0] == kKeepFallback) {
+      ++o.keptFallback;
+      continue;
+    }
     if (final_quality[i] < 0) {
       ++o.dropped;
       below_top = true;

@@ -42,6 +42,7 @@ nlohmann::json texture_outcome_json(const TransferOutcome& o, const TilePlan& pl
       {"minQuality", o.minQuality},
       {"delivered", o.delivered},
       {"dropped", o.dropped},
+      {"keptFallback", o.keptFallback},
       {"upgrades", o.upgrades},
       {"cancelled", o.cancelled},
       {"faults", faults},

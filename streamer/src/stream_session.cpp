@@ -277,7 +277,7 @@ bool Session::fetch_tables() {
     auto& data = model_.buffers[std::size_t(b)].data;
     std::uint64_t got = 0;
     bool whole = false;
-    for (const ByteRange& range : table_ranges(core_, result_.level)) {
+    for (const ByteRange& range : table_ranges(core_, result_.level, o_.policy == SchedulePolicy::RateDistortion)) {
       FetchResult r = fetch_with_retries(t_, uri, range, deadline_, 0, mesh_, o_.cancelled);
       if (!r.ok && !r.rangeHonoured) {
         whole = true;  // a host without Range support: the whole buffer it is

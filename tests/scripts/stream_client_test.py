@@ -30,7 +30,7 @@ def path(name):
 
 def all_tiles_at_top(r):
     t = r["texture"]
-    return t["delivered"] == t["tilesInPlan"] and t["dropped"] == 0
+    return t["delivered"] + t["keptFallback"] == t["tilesInPlan"] and t["dropped"] == 0
 
 
 # Local files: every scan, both forms; a fast link delivers every tile and leaves time unused.

@@ -65,7 +65,7 @@ def check_report(c, r, label, time_limit):
     for e in ok:
         key = (e["texture"], e["tile"])
         best[key] = max(best.get(key, 0), e["quality"])
-    c.expect(t["delivered"] == len(best) and t["delivered"] + t["dropped"] == t["tilesInPlan"], f"{label}: delivered + dropped = tiles in plan")
+    c.expect(t["delivered"] == len(best) and t["delivered"] + t["dropped"] + t.get("keptFallback", 0) == t["tilesInPlan"], f"{label}: delivered + dropped = tiles in plan")
     if best:
         c.expect(close(t["meanQuality"], sum(best.values()) / len(best)), f"{label}: mean quality of the delivered tiles")
         c.expect(t["minQuality"] == min(best.values()), f"{label}: minimum quality")

@@ -37,6 +37,7 @@ struct TransferOutcome {
   double meanQuality = 0;     // of the tiles delivered, their final quality
   int minQuality = 0;
   std::size_t delivered = 0, dropped = 0, upgrades = 0, cancelled = 0;
+  std::size_t keptFallback = 0;  // not fetched: the fallback is as good as the tile at any quality
   std::vector<TileEvent> events;
 };
 
