@@ -6,6 +6,9 @@
 #include "texmesh/rate_distortion.h"
 
 namespace texmesh {
+namespace {
+constexpr double kSmallestShare = 500;
+}  // namespace
 
 RateDistortionTables rate_distortion_tables(const std::vector<std::uint32_t>& sizes, const std::vector<double>& distortions,
                                             const std::vector<double>& fallback, const std::vector<std::uint8_t>& used, std::size_t qualities,
@@ -44,7 +47,8 @@ RateDistortionTables rate_distortion_tables(const std::vector<std::uint32_t>& si
     r.lambdas = {1.0};
   } else {
     lo /= 2, hi *= 2;  // beyond the extremes every tile sits at its end point
-    const double most = double(total_at(lo)), least = std::max(1.0, std::min(most, double(total_at(hi))));
+    // Rows below a 500th of the whole add nothing a client would choose between.
+    const double most = double(total_at(lo)), least = std::max(most / kSmallestShare, std::min(most, double(total_at(hi))));
     for (std::uint32_t g = 0; g < count; ++g) {
       // The smallest slope whose total fits this row's target: bisection in log lambda.
       const double target = most * std::pow(least / most, double(g) / double(count - 1));

@@ -1,7 +1,7 @@
 // The rateDistortion tables of a tiled texture: the measured distortions, rounded to the float32 the
 // bundle stores, and the lambda grid whose rows give every tile's equal-slope quality and their total
 // bytes. The grid's slopes are chosen so that its totals step evenly (in log bytes) from every tile at its
-// least distortion down to the fewest bytes: the client's resolution is the same at every
+// least distortion down to a 500th of those bytes: the client's resolution is the same at every
 // budget.
 #pragma once
 

@@ -10,6 +10,7 @@
 #include "texmesh/extension.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/image_header.h"
+#include "texmesh/rate_distortion.h"
 #include "texmesh/tile_tables.h"
 
 namespace texmesh {
@@ -140,6 +141,34 @@ BundleSummary summarize_bundle(const fs::path& path) {
         if (g >= 0 && g < x.gamma.count) out.bytesAtMeanEta = tables.scales[sc].totalSizes[std::size_t(g)];
         row.scales.push_back(out);
       }
+      if (t.rateDistortion && tables.rd) {
+        const RateDistortionTables& rd = *tables.rd;
+        row.hasRateDistortion = true;
+        row.weighting = t.rateDistortion->weighting;
+        row.coveredTexels = t.rateDistortion->coveredTexels;
+        // PSNR of a total squared error over the covered texels (99 dB for none).
+        auto psnr = [&](double se) { return se > 0 ? 10 * std::log10(255.0 * 255.0 * double(row.coveredTexels) / se) : 99.0; };
+        double fallback = 0;
+        for (std::size_t k = 0; k < tiles; ++k) fallback += tables.used[k] ? rd.fallbackDistortions[k] : 0.0f;
+        row.fallbackPsnr = psnr(fallback);
+        for (std::size_t q = 0; q < t.qualities.size(); ++q) {
+          double se = 0;
+          for (std::size_t k = 0; k < tiles; ++k) se += tables.used[k] ? rd.distortions[q * tiles + k] : 0.0f;
+          row.psnrPerQuality.push_back(psnr(se));
+        }
+        for (std::size_t g = 0; g < rd.lambdas.size(); ++g) {
+          BundleSummary::TiledTextureRow::RateDistortionRow r{rd.lambdas[g], rd.totalSizes[g], 0, 0};
+          double se = 0;
+          for (std::size_t k = 0; k < tiles; ++k) {
+            if (!tables.used[k]) continue;
+            const std::size_t q = rd.qualities[g * tiles + k];
+            r.keptFallback += q == kKeepFallback;
+            se += q == kKeepFallback ? rd.fallbackDistortions[k] : rd.distortions[q * tiles + k];
+          }
+          r.psnr = psnr(se);
+          row.rateDistortion.push_back(r);
+        }
+      }
       s.tiledTextures.push_back(row);
     }
   }
@@ -180,9 +209,16 @@ nlohmann::json to_json(const BundleSummary& s) {
       for (const auto& x : t.scales)
         scales.push_back({{"defaultQuality", x.defaultQuality}, {"qualityRange", {x.low, x.high}}, {"deltaQ", x.deltaQ}, {"meanEta", x.meanEta},
                           {"featurePoints", x.featurePoints}, {"bytesAtMeanEta", x.bytesAtMeanEta}});
-      textures.push_back({{"texture", t.texture}, {"width", t.width}, {"height", t.height}, {"tileWidth", t.tileWidth}, {"tileHeight", t.tileHeight},
-                          {"columns", t.columns}, {"rows", t.rows}, {"usedTiles", t.usedTiles}, {"qualities", t.qualities},
-                          {"bytesPerQuality", t.bytesPerQuality}, {"scales", scales}});
+      json row = {{"texture", t.texture}, {"width", t.width}, {"height", t.height}, {"tileWidth", t.tileWidth}, {"tileHeight", t.tileHeight},
+                  {"columns", t.columns}, {"rows", t.rows}, {"usedTiles", t.usedTiles}, {"qualities", t.qualities},
+                  {"bytesPerQuality", t.bytesPerQuality}, {"scales", scales}};
+      if (t.hasRateDistortion) {
+        json rows = json::array();
+        for (const auto& r : t.rateDistortion) rows.push_back({{"lambda", r.lambda}, {"bytes", r.bytes}, {"psnr", r.psnr}, {"keptFallback", r.keptFallback}});
+        row["rateDistortion"] = {{"weighting", t.weighting}, {"coveredTexels", t.coveredTexels}, {"fallbackPsnr", t.fallbackPsnr},
+                                 {"psnrPerQuality", t.psnrPerQuality}, {"rows", rows}};
+      }
+      textures.push_back(row);
     }
     j["streaming"] = {{"fallbackLevel", s.fallbackLevel}, {"levels", levels}, {"textures", textures}};
   }
@@ -245,6 +281,22 @@ std::string to_text(const BundleSummary& s) {
       const auto& x = t.scales[k];
       std::snprintf(line, sizeof line, "  %5zu %8d %6d..%-3d %7.1f %9u %9.3f %14s\n", k, x.defaultQuality, x.low, x.high, x.deltaQ, x.featurePoints,
                     x.meanEta, human_bytes(x.bytesAtMeanEta).c_str());
+      o << line;
+    }
+    if (!t.hasRateDistortion || t.rateDistortion.empty()) continue;
+    // Equal bytes, two choices: the equal-slope row against every tile at one quality.
+    std::snprintf(line, sizeof line, "  rate-distortion (%s-weighted PSNR over %llu texels): fallback %.2f dB; %zu slopes\n", t.weighting.c_str(),
+                  static_cast<unsigned long long>(t.coveredTexels), t.fallbackPsnr, t.rateDistortion.size());
+    o << line;
+    std::snprintf(line, sizeof line, "  %8s %10s %9s %9s %8s\n", "quality", "bytes", "uniform", "equal-slope", "kept");
+    o << line;
+    for (std::size_t q = 0; q < t.qualities.size(); ++q) {
+      // The best equal-slope row within the bytes of quality q.
+      const BundleSummary::TiledTextureRow::RateDistortionRow* best = nullptr;
+      for (const auto& r : t.rateDistortion)
+        if (r.bytes <= t.bytesPerQuality[q] && (!best || r.psnr > best->psnr)) best = &r;
+      std::snprintf(line, sizeof line, "  %8d %10s %8.2f dB %8.2f dB %8u\n", t.qualities[q], human_bytes(t.bytesPerQuality[q]).c_str(), t.psnrPerQuality[q],
+                    best ? best->psnr : 0.0, best ? best->keptFallback : 0u);
       o << line;
     }
   }

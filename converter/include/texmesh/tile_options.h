@@ -22,7 +22,7 @@ struct TileOptions {
   double gammaFirst = -1, gammaStep = 0.02;
   std::uint32_t gammaCount = 151;  // Gamma from -1 to 2: every tile at either bound is representable
   bool surfaceWeights = true;       // distortions weight texels by the surface they cover (else 1 each)
-  std::uint32_t lambdaCount = 64;  // rows of the rate-distortion grid, at most
+  std::uint32_t lambdaCount = 96;  // rows of the rate-distortion grid, at most
   int fallbackSize = 1024;   // longer side of the core's JPEG
   int fallbackQuality = 75;
   bool dropAlpha = false;    // drop alpha even where the UVs reach transparent texels

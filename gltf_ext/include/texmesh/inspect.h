@@ -67,6 +67,20 @@ struct BundleSummary {
       std::uint64_t bytesAtMeanEta = 0;  // D_i at Gamma = mean eta, the paper's default
     };
     std::vector<Scale> scales;
+    // The rate-distortion tables, when present: PSNR over the reached texels (weighted as the tables
+    // say) of every used tile at each quality, of the fallback, and at each lambda row.
+    struct RateDistortionRow {
+      double lambda = 0;
+      std::uint64_t bytes = 0;
+      double psnr = 0;
+      std::uint32_t keptFallback = 0;  // used tiles that keep the fallback at this slope
+    };
+    bool hasRateDistortion = false;
+    std::string weighting;
+    std::uint64_t coveredTexels = 0;
+    double fallbackPsnr = 0;
+    std::vector<double> psnrPerQuality;
+    std::vector<RateDistortionRow> rateDistortion;
   };
   std::vector<TiledTextureRow> tiledTextures;
 };
