@@ -26,7 +26,7 @@ target_include_directories(texmesh_streamer PUBLIC include PRIVATE src)
 target_link_libraries(texmesh_streamer PUBLIC texmesh::gltf_ext PRIVATE CURL::libcurl)
 
 if(TEXMESH_BUILD_TESTS)
-  texmesh_unit_test(streamer_tests SOURCES test/scheduler_test.cpp test/bandwidth_trace_test.cpp test/level_choice_test.cpp test/link_model_test.cpp
+  texmesh_unit_test(streamer_tests SOURCES test/scheduler_test.cpp test/rate_distortion_scheduler_test.cpp test/bandwidth_trace_test.cpp test/level_choice_test.cpp test/link_model_test.cpp
     test/texture_canvas_test.cpp LIBS texmesh::streamer)
   target_include_directories(streamer_tests PRIVATE src)
 endif()
