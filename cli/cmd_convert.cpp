@@ -131,6 +131,11 @@ Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--fallback-quality", t.fallbackQuality, "JPEG quality of the core glTF's texture (e.g. --fallback-quality 70)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
+  sub->add_option("--lambda-count", t.lambdaCount, "Rows of the rate-distortion grid the client chooses from, at most (e.g. --lambda-count 64)")
+      ->check(CLI::Range(2, 10001))
+      ->capture_default_str();
+  sub->add_flag("!--texel-weights", t.surfaceWeights,
+                "Weigh every reached texel's error alike in the distortion tables, not by the surface it covers (e.g. --texel-weights)");
   sub->add_flag("--previews", t.previews, "Write PNG previews of feature density and tile quality per level to previews/ (e.g. --previews)");
   sub->add_flag("--drop-alpha", t.dropAlpha, "Drop a texture's alpha even where the UVs reach transparent texels (e.g. --drop-alpha)");
   sub->add_option("--tile-files", *tile_files, "Tile storage: 'both' (a file per tile and a pack per quality), 'separate' or 'packed' (e.g. --tile-files separate)")

@@ -117,7 +117,7 @@ TEST_P(TilesOfScan, UniformQualityReassemblyMatchesTheTextureWithinJpegError) {
                     whole.begin() + std::ptrdiff_t(((std::size_t(y) * tex_.tileHeight + std::size_t(yy)) * std::size_t(W) + x * tex_.tileWidth) * 3));
       }
     // Error against the source, in used tiles, at tile borders and inside them.
-    double border = 0, inside = 0;
+    double border = 0, inside = 0, squared = 0;
     std::size_t nb = 0, ni = 0;
     for (int y = 0; y < H; ++y)
       for (int x = 0; x < W; ++x) {
@@ -126,7 +126,9 @@ TEST_P(TilesOfScan, UniformQualityReassemblyMatchesTheTextureWithinJpegError) {
         double e = 0;
         for (int k = 0; k < 3; ++k) {
           const double s = source.data[(std::size_t(y) * std::size_t(W) + std::size_t(x)) * std::size_t(c) + std::size_t(std::min(k, c - 1))];
-          e += std::fabs(s - whole[(std::size_t(y) * std::size_t(W) + std::size_t(x)) * 3 + std::size_t(k)]);
+          const double diff = s - whole[(std::size_t(y) * std::size_t(W) + std::size_t(x)) * 3 + std::size_t(k)];
+          e += std::fabs(diff);
+          if (k < std::min(c, 3)) squared += diff * diff / std::min(c, 3);
         }
         const bool at_border = x % int(tex_.tileWidth) == 0 || x % int(tex_.tileWidth) == int(tex_.tileWidth) - 1 ||
                                y % int(tex_.tileHeight) == 0 || y % int(tex_.tileHeight) == int(tex_.tileHeight) - 1;
@@ -136,7 +138,24 @@ TEST_P(TilesOfScan, UniformQualityReassemblyMatchesTheTextureWithinJpegError) {
     const double mean_border = border / double(nb), mean_inside = inside / double(ni);
     EXPECT_LT(mean_inside, q == 90 ? 3.0 : 8.0) << "q" << q << ": more than JPEG's own error";
     EXPECT_LT(mean_border, 1.5 * mean_inside + 0.5) << "q" << q << ": a seam at tile borders";
+    // The distortion table says the same within what its weighting (reached texels only, by surface)
+    // can change: its mean squared error and this one over every texel of the used tiles.
+    ASSERT_TRUE(tables_.rd && tex_.rateDistortion);
+    double table_se = 0;
+    for (std::size_t t = 0; t < tex_.tileCount(); ++t) table_se += tables_.rd->distortions[qi * tex_.tileCount() + t];
+    const double table_mse = table_se / double(tex_.rateDistortion->coveredTexels), measured_mse = squared / double(nb + ni);
+    EXPECT_GT(table_mse, measured_mse / 3) << "q" << q;
+    EXPECT_LT(table_mse, measured_mse * 3) << "q" << q;
   }
+  ASSERT_TRUE(tables_.rd);
+  const std::size_t tiles = tex_.tileCount(), top = tex_.qualities.size() - 1;
+  auto total = [&](std::size_t k) {
+    double s = 0;
+    for (std::size_t t = 0; t < tiles; ++t) s += tables_.rd->distortions[k * tiles + t];
+    return s;
+  };
+  EXPECT_LT(total(top), total(top / 2));
+  EXPECT_LT(total(top / 2), total(0));
 }
 
 // f, eta and q recomputed here from the bundle's own level data and the spec's equations.
