@@ -1,5 +1,6 @@
 #include "schema_check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -98,6 +99,11 @@ void check(const json& v, const json& s, const std::string& ptr, std::vector<Sch
   }
   if (v.is_string() && s.contains("minLength") && v.get<std::string>().size() < s["minLength"].get<std::size_t>())
     out.push_back({ptr, "must not be empty"});
+  if (s.contains("enum") && std::find(s["enum"].begin(), s["enum"].end(), v) == s["enum"].end()) {
+    std::string allowed;
+    for (const json& e : s["enum"]) allowed += (allowed.empty() ? "" : ", ") + e.dump();
+    out.push_back({ptr, "must be one of " + allowed});
+  }
   if (v.is_array()) {
     if (s.contains("minItems") && v.size() < s["minItems"].get<std::size_t>())
       out.push_back({ptr, "must have at least " + std::to_string(s["minItems"].get<std::size_t>()) + " item(s)"});
@@ -128,7 +134,7 @@ void check(const json& v, const json& s, const std::string& ptr, std::vector<Sch
 
 const std::set<std::string> kSupported = {"$schema", "$id", "$ref", "anyOf", "dependentRequired", "title", "description", "default", "type", "properties", "required",
                                           "additionalProperties", "items", "minItems", "maxItems", "minProperties", "minimum", "maximum",
-                                          "exclusiveMinimum", "multipleOf", "minLength"};
+                                          "exclusiveMinimum", "multipleOf", "minLength", "enum"};
 
 void collect_unsupported(const json& s, std::vector<std::string>& out) {
   if (!s.is_object()) return;

@@ -1,9 +1,10 @@
 // Checks that the independent reader (texmesh_reader.mjs) agrees with `texmesh-gltf inspect --json` on
 // every bundle given, and recomputes from the raw tables what the spec defines (D_i(Gamma) from sizes and
-// the Gamma qualities; each level's indices inside its prefix; triangle counts from the index data).
+// the Gamma qualities; each level's indices inside its prefix; triangle counts from the index data; each
+// lambda row's choices by the equal-slope rule, its bytes and its weighted PSNR).
 // Usage: node reader_agrees.mjs CLI BUNDLE...   Exit 1 on any disagreement.
 import { execFileSync } from 'node:child_process';
-import { readBundle, readIndices, readTables } from './texmesh_reader.mjs';
+import { KEEP_FALLBACK, readBundle, readIndices, readTables } from './texmesh_reader.mjs';
 
 const [cli, ...files] = process.argv.slice(2);
 if (!cli || files.length === 0) {
@@ -18,6 +19,38 @@ const check = (ok, what) => {
   }
 };
 const near = (a, b) => Math.abs(a - b) <= 1e-9 * Math.max(1, Math.abs(a), Math.abs(b));
+
+// Each row by the spec's rule: per used tile the choice of least E + lambda * bytes (the fallback costs no
+// bytes; ties to the fallback, then the lower index), the row's bytes, and the weighted PSNR inspect shows.
+function checkRateDistortion(file, i, texture, tables, row) {
+  const { rd, tiles } = tables;
+  const psnr = (se) => (se > 0 ? 10 * Math.log10((255 * 255 * texture.rateDistortion.coveredTexels) / se) : 99);
+  check(row.rows.length === rd.lambdas.length, `${file}: texture ${i} lambda count`);
+  for (let g = 0; g < rd.lambdas.length; g++) {
+    const lambda = rd.lambdas[g];
+    if (g > 0 && !(lambda > rd.lambdas[g - 1])) check(false, `${file}: texture ${i} slopes ascend at ${g}`);
+    let bytes = 0, se = 0, kept = 0;
+    for (let t = 0; t < tiles; t++) {
+      if (!tables.used[t]) continue;
+      let best = KEEP_FALLBACK, bestCost = rd.fallback[t];
+      for (let k = 0; k < texture.qualities.length; k++) {
+        const cost = rd.distortions[k * tiles + t] + lambda * tables.size(k, t);
+        if (cost < bestCost) [best, bestCost] = [k, cost];
+      }
+      const chosen = rd.qualities[g * tiles + t];
+      const chosenCost = chosen === KEEP_FALLBACK ? rd.fallback[t] : rd.distortions[chosen * tiles + t] + lambda * tables.size(chosen, t);
+      if (chosenCost > bestCost + 1e-9 * Math.max(1, Math.abs(bestCost))) {
+        check(false, `${file}: texture ${i} row ${g} tile ${t}: choice ${chosen} is not the equal-slope one (${best})`);
+        return;
+      }
+      if (chosen === KEEP_FALLBACK) kept++, (se += rd.fallback[t]);
+      else (bytes += tables.size(chosen, t)), (se += rd.distortions[chosen * tiles + t]);
+    }
+    const r = row.rows[g];
+    check(bytes === rd.totalSizes[g] && r.bytes === bytes && r.keptFallback === kept && Math.abs(r.psnr - psnr(se)) < 1e-6 && near(r.lambda, lambda),
+          `${file}: texture ${i} row ${g}: ${bytes} bytes, ${kept} kept, ${psnr(se).toFixed(3)} dB`);
+  }
+}
 
 for (const file of files) {
   const inspected = JSON.parse(execFileSync(cli, ['inspect', file, '--json'], { encoding: 'utf8', maxBuffer: 64 << 20 })).streaming;
@@ -68,6 +101,12 @@ for (const file of files) {
         }
       }
     });
+  });
+  (ext.textures ?? []).forEach((t, i) => {
+    const rd = readTables(b, t).rd;
+    const row = inspected.textures[i].rateDistortion;
+    check(Boolean(rd) === Boolean(row), `${file}: texture ${i} rate-distortion tables present in both readers or neither`);
+    if (rd && row) checkRateDistortion(file, i, t, readTables(b, t), row);
   });
   console.log(`${failures === before ? 'ok  ' : 'FAIL'} ${file}: ${ext.levels.length} levels, ${(ext.textures ?? []).length} tiled texture(s)`);
 }

@@ -1,7 +1,9 @@
 // An independent reader of TEXMESH_adaptive_streaming, written from spec/README.md alone (not from the C++):
 // the glTF container, buffers and buffer views, the binary tables byte for byte (little-endian; sizes
 // uint32[qualities][tiles], usedTiles uint8[tiles], featureCounts uint32[tiles], gamma.totalSizes
-// uint64[count], gamma.qualities uint8[count][tiles]) and each level's index data.
+// uint64[count], gamma.qualities uint8[count][tiles]; rateDistortion.distortions float32[qualities][tiles],
+// fallbackDistortions float32[tiles], lambda.values float64[count], lambda.totalSizes uint64[count],
+// lambda.qualities uint8[count][tiles]) and each level's index data.
 import fs from 'node:fs';
 import path from 'node:path';
 
@@ -50,6 +52,21 @@ export function uint64Table(bytes, count) {
   return Array.from({ length: count }, (_, i) => Number(d.getBigUint64(i * 8, true)));
 }
 
+export function float32Table(bytes, count) {
+  if (bytes.length !== count * 4) throw new Error(`table of ${bytes.length} bytes, the layout needs ${count * 4}`);
+  const d = le(bytes);
+  return Array.from({ length: count }, (_, i) => d.getFloat32(i * 4, true));
+}
+
+export function float64Table(bytes, count) {
+  if (bytes.length !== count * 8) throw new Error(`table of ${bytes.length} bytes, the layout needs ${count * 8}`);
+  const d = le(bytes);
+  return Array.from({ length: count }, (_, i) => d.getFloat64(i * 8, true));
+}
+
+// The choice "keep the fallback" in rateDistortion.lambda.qualities.
+export const KEEP_FALLBACK = 255;
+
 export function uint8Table(bytes, count) {
   if (bytes.length !== count) throw new Error(`table of ${bytes.length} bytes, the layout needs ${count}`);
   return Array.from(bytes);
@@ -65,7 +82,18 @@ export function readTables(bundle, texture) {
     totalSizes: uint64Table(bundle.viewBytes(s.gamma.totalSizes), s.gamma.count),
     qualities: uint8Table(bundle.viewBytes(s.gamma.qualities), s.gamma.count * tiles),
   }));
-  return { tiles, size: (q, t) => sizes[q * tiles + t], used, scales };
+  let rd = null;
+  if (texture.rateDistortion) {
+    const r = texture.rateDistortion;
+    rd = {
+      distortions: float32Table(bundle.viewBytes(r.distortions), texture.qualities.length * tiles),
+      fallback: float32Table(bundle.viewBytes(r.fallbackDistortions), tiles),
+      lambdas: float64Table(bundle.viewBytes(r.lambda.values), r.lambda.count),
+      totalSizes: uint64Table(bundle.viewBytes(r.lambda.totalSizes), r.lambda.count),
+      qualities: uint8Table(bundle.viewBytes(r.lambda.qualities), r.lambda.count * tiles),
+    };
+  }
+  return { tiles, size: (q, t) => sizes[q * tiles + t], used, scales, rd };
 }
 
 // Triangle indices of an accessor (UNSIGNED_BYTE, SHORT or INT scalars, tightly packed or strided).
