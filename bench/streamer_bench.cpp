@@ -49,7 +49,7 @@ void scheduling(const std::string& bundle_path, int repetitions) {
 
   std::vector<bench::Candidate> candidates;
   std::vector<std::size_t> requests;
-  for (SchedulePolicy p : {SchedulePolicy::Static, SchedulePolicy::Paper, SchedulePolicy::Smoothed, SchedulePolicy::Equal, SchedulePolicy::Deadline}) {
+  for (SchedulePolicy p : {SchedulePolicy::Static, SchedulePolicy::Paper, SchedulePolicy::Smoothed, SchedulePolicy::Equal, SchedulePolicy::Deadline, SchedulePolicy::RateDistortion}) {
     requests.push_back(simulate_transfer(plan, p, link, 0, 0).events.size());
     candidates.push_back({policy_name(p), [&plan, &link, p] { simulate_transfer(plan, p, link, 0, 0); }});
   }

@@ -24,14 +24,10 @@ class RateDistortionScheduler final : public TileScheduler {
     // Base row: the qualities every tile not yet fetched gets first, within base_share of what the time
     // left can carry. Target row: the best qualities whose fetches, bases included, fit the time left.
     const std::size_t base = base_row(left);
-    std::size_t target = plan_.lambdaCount - 1;
-    for (std::size_t g = 0; g < plan_.lambdaCount; ++g) {
+    const std::size_t target = first_row([&](std::size_t g) {
       const auto [bytes, requests] = cost(g, base);
-      if (link_.seconds(double(bytes), requests) <= left) {
-        target = g;
-        break;
-      }
-    }
+      return link_.seconds(double(bytes), requests) <= left;
+    });
     for (std::size_t i = 0; i < n; ++i) wanted_[i] = live(i) && better(i, plan_.items[i].atLambda[target], delivered_[i]);
     // First every tile's base, best gain per byte first; then upgrades to the target, the same way.
     std::optional<TileRequest> best;
@@ -121,16 +117,28 @@ class RateDistortionScheduler final : public TileScheduler {
     if (waiting == 0) return 0;
     // The share shrinks with the tiles still waiting, so the last bases are no richer than the first.
     const double budget = base_share_ * link_.affordable(left) * double(waiting) / double(alive);
-    for (std::size_t g = 0; g < plan_.lambdaCount; ++g) {
+    return first_row([&](std::size_t g) {
       std::uint64_t bytes = 0;
       std::size_t requests = 0;
       for (std::size_t i = 0; i < plan_.items.size(); ++i) {
         const std::size_t q = plan_.items[i].atLambda[g];
         if (live(i) && delivered_[i] == kKeepFallback && q != kKeepFallback) bytes += plan_.size(i, q), ++requests;
       }
-      if (double(bytes) + double(requests) * link_.overhead() * link_.rate() <= budget) return g;
+      return double(bytes) + double(requests) * link_.overhead() * link_.rate() <= budget;
+    });
+  }
+
+  // The first (best) row that fits, by bisection: the rows' bytes fall with the row index, so fitting
+  // is monotone (the last row when none fits).
+  template <typename Fits>
+  std::size_t first_row(Fits&& fits) const {
+    std::size_t lo = 0, hi = plan_.lambdaCount - 1;
+    while (lo < hi) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (fits(mid)) hi = mid;
+      else lo = mid + 1;
     }
-    return plan_.lambdaCount - 1;
+    return lo;
   }
 
   // Quality q of tile i if it arrives in the time left, else its choice at the next cheaper rows that does.

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Quality per byte (docs/streaming.md, "Quality per byte"): converts the shared scans, replays every
+# shared trace scaled to 50 KB/s with a 20 s texture limit through the client's own loop, and compares the
+# delivered texture with uniform quality, the paper's eq. 5 and one whole-image JPEG at equal bytes
+# (bench_texture_quality); then progressive JPEG tiles against the ladder (bench_progressive_tiles).
+# Usage: bench/quality_per_byte.sh BUILD_DIR SHARED_DATA_DIR [BASE_SHARES]
+set -euo pipefail
+build=$1 data=$2 shares=${3:-0.3}
+out="$build/bench-data/quality"
+mkdir -p "$out"
+traces=()
+for f in "$data"/traces/*/*; do
+  case "$(basename "$f")" in COPYING* | README* | LICENSE*) ;; *) traces+=("$f") ;; esac
+done
+scans=(
+  "danish_statue_maria/Maria.obj danish_statue_maria/Maria_occlusion.png"
+  "smithsonian_usnm_1145291/usnm_1145291.obj smithsonian_usnm_1145291/usnm_1145291_diffuse.jpg"
+  "ycb_banana/textured_simple_reoriented.obj ycb_banana/texture_map.png"
+  "spot/spot.obj spot/spot_texture.png"
+)
+for scan in "${scans[@]}"; do
+  read -r obj texture <<<"$scan"
+  name=$(dirname "$obj")
+  core="$out/$name/$(basename "${obj%.obj}").gltf"
+  [ -f "$core" ] || "$build/cli/texmesh-gltf" -q convert "$data/meshes/$obj" -o "$out/$name"
+  echo "### $name"
+  "$build/bench/bench_texture_quality" "$core" "$data/meshes/$texture" "${traces[@]}" --offsets 3 --base-shares "$shares" \
+    --json "$out/$name.quality.json" | sed -n '/^Gain/,$p'
+  echo
+  [ "$name" = spot ] || "$build/bench/bench_progressive_tiles" "$core" "$data/meshes/$texture" --top 90,100
+  echo
+done
