@@ -28,14 +28,14 @@ class RateDistortionScheduler final : public TileScheduler {
       const auto [bytes, requests] = cost(g, base);
       return link_.seconds(double(bytes), requests) <= left;
     });
-    for (std::size_t i = 0; i < n; ++i) wanted_[i] = live(i) && better(i, plan_.items[i].atLambda[target], delivered_[i]);
+    for (std::size_t i = 0; i < n; ++i) wanted_[i] = live(i) && better(i, target_choice(i, target), delivered_[i]);
     // First every tile's base, best gain per byte first; then upgrades to the target, the same way.
     std::optional<TileRequest> best;
     double best_gain = 0;
     for (int phase = 0; phase < 2 && !best; ++phase)
       for (std::size_t i = 0; i < n; ++i) {
         if (!wanted_[i]) continue;
-        std::size_t q = phase == 0 ? base_choice(i, base, target) : plan_.items[i].atLambda[target];
+        std::size_t q = phase == 0 ? base_choice(i, base, target) : target_choice(i, target);
         if (phase == 0 && (delivered_[i] != kKeepFallback || q == kKeepFallback)) continue;
         q = affordable(i, q, target, left);
         if (q == kKeepFallback || !better(i, q, delivered_[i])) continue;
@@ -45,18 +45,21 @@ class RateDistortionScheduler final : public TileScheduler {
           best_gain = gain;
         }
       }
-    // Time to spare, yet not enough to take every tile to the next better row: the upgrades of the nearest
-    // better row that fit, one at a time, by gain per byte.
-    for (std::size_t g = target; !best && g-- > 0;)
-      for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t q = plan_.items[i].atLambda[g];
-        if (!live(i) || !better(i, q, delivered_[i]) || link_.seconds(double(plan_.size(i, q)), 1) > left) continue;
+    // Time to spare, yet not enough to take every tile to a better row: of all upgrades that fit, the one
+    // of the most gain per byte (a jump of several steps included, so a tile is not fetched at every
+    // step on the way).
+    const bool spare = !best && !wanted_any();
+    for (std::size_t i = 0; spare && i < n; ++i) {
+      if (!live(i)) continue;
+      for (std::size_t q = 0; q < plan_.items[i].sizes.size(); ++q) {
+        if (!better(i, q, delivered_[i]) || link_.seconds(double(plan_.size(i, q)), 1) > left) continue;
         const double gain = (plan_.distortion(i, delivered_[i]) - plan_.distortion(i, q)) / double(plan_.size(i, q));
         if (!best || gain > best_gain) {
           best = request(i, q);
           best_gain = gain;
         }
       }
+    }
     return best;
   }
 
@@ -77,6 +80,25 @@ class RateDistortionScheduler final : public TileScheduler {
 
  private:
   bool live(std::size_t i) const { return attempts_[i] < kMaxTileAttempts; }
+  bool wanted_any() const { return std::find(wanted_.begin(), wanted_.end(), true) != wanted_.end(); }
+
+  // Tile i's choice at row g. Still at its fallback: the table's. Fetched already: the equal-slope choice
+  // among what is left, where staying costs nothing and any better quality costs the whole tile again;
+  // the table's choice would price an upgrade as the step between two sizes, which a baseline JPEG
+  // cannot be fetched as.
+  std::size_t target_choice(std::size_t i, std::size_t g) const {
+    const std::size_t have = delivered_[i];
+    if (have == kKeepFallback) return plan_.items[i].atLambda[g];
+    const TileItem& it = plan_.items[i];
+    const double lambda = plan_.lambdas[g];
+    std::size_t best = have;
+    double best_cost = it.distortions[have];
+    for (std::size_t k = 0; k < it.distortions.size(); ++k) {
+      const double c = it.distortions[k] + lambda * double(it.sizes[k]);
+      if (it.distortions[k] < it.distortions[have] && c < best_cost) best = k, best_cost = c;
+    }
+    return best;
+  }
   bool better(std::size_t i, std::size_t q, std::size_t than) const { return q != kKeepFallback && plan_.distortion(i, q) < plan_.distortion(i, than); }
 
   // Bytes and requests that take every live tile to row `target`, through its base (row `base`) when it
@@ -92,7 +114,7 @@ class RateDistortionScheduler final : public TileScheduler {
         bytes += plan_.size(i, b), ++requests;
         have = b;
       }
-      const std::size_t t = plan_.items[i].atLambda[target];
+      const std::size_t t = target_choice(i, target);
       if (better(i, t, have)) bytes += plan_.size(i, t), ++requests;
     }
     return {bytes, requests};
@@ -101,7 +123,7 @@ class RateDistortionScheduler final : public TileScheduler {
   // The base of tile i: its choice at the base row, never above its target (the plan never lowers a tile
   // it has fetched).
   std::size_t base_choice(std::size_t i, std::size_t base, std::size_t target) const {
-    const std::size_t b = plan_.items[i].atLambda[std::max(base, target)], t = plan_.items[i].atLambda[target];
+    const std::size_t b = plan_.items[i].atLambda[std::max(base, target)], t = target_choice(i, target);
     // A base that is not much cheaper than the target would make its upgrade fetch the tile twice for
     // little: the tile goes straight to its target.
     if (b == kKeepFallback || t == kKeepFallback || double(plan_.size(i, b)) > kBaseSizeRatio * double(plan_.size(i, t))) return t;
@@ -145,7 +167,7 @@ class RateDistortionScheduler final : public TileScheduler {
   std::size_t affordable(std::size_t i, std::size_t q, std::size_t row, double left) const {
     for (std::size_t g = row; q != kKeepFallback && link_.seconds(double(plan_.size(i, q)), 1) > left; ++g) {
       if (g + 1 >= plan_.lambdaCount) return kKeepFallback;
-      const std::size_t cheaper = plan_.items[i].atLambda[g + 1];
+      const std::size_t cheaper = target_choice(i, g + 1);
       if (cheaper == kKeepFallback || plan_.size(i, cheaper) < plan_.size(i, q)) q = cheaper;
     }
     return q;

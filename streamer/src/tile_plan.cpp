@@ -43,6 +43,7 @@ void merge_lambda_grids(TilePlan& plan, const StreamingExtension& ext, const std
     }
   }
   plan.lambdaCount = grid.size();
+  plan.lambdas = std::move(grid);
 }
 
 }  // namespace

@@ -45,6 +45,7 @@ TilePlan rd_plan(std::size_t n, double T0, double beta0, std::mt19937& rng) {
   for (int g = 0; g < 80; ++g) {
     const double lambda = std::pow(10.0, -2 + 6.0 * g / 79);
     for (std::size_t i = 0; i < n; ++i) plan.items[i].atLambda.push_back(std::uint8_t(equal_slope_index(table, i, lambda)));
+    plan.lambdas.push_back(lambda);
   }
   plan.lambdaCount = 80;
   plan.gammaCount = 1;

@@ -43,6 +43,7 @@ struct TilePlan {
   // The lambda grid every item's atLambda follows: the ascending union of the textures' slopes, each
   // texture at its own row of the greatest slope not above it. 0 when some texture lacks the tables.
   std::size_t lambdaCount = 0;
+  std::vector<double> lambdas;      // the grid's slopes, ascending
   std::uint64_t coveredTexels = 0;  // over all textures: the weighted-MSE denominator
 
   // Bytes of `item` at ladder index `q`.
