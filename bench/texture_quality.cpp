@@ -9,8 +9,12 @@
 // Errors are measured on decoded pixels (the bundle's tile files, spliced and decoded; the fallback
 // scaled up as the client shows it) against the original texture, over the texels the finest level's
 // UVs reach: plain PSNR and PSNR with texels weighted by the surface they cover. The first texture only.
+// With --glbs DIR, the runs of the first policy whose gain at the limit is the median and the least are
+// written as GLBs of the finest level for tests/js/screen_quality.mjs: the original texture, that policy's,
+// the eq. 5 policy's in the same run, and uniform quality and one whole-image JPEG at the ladder steps
+// just below and just above the run's bytes.
 // Usage: bench_texture_quality BUNDLE.gltf TEXTURE TRACE... [--rate 50000] [--limit 20] [--offsets 3]
-//        [--base-shares 0.3,0] [--seed 11] [--json FILE]
+//        [--base-shares 0.3,0] [--seed 11] [--json FILE] [--glbs DIR]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +33,7 @@
 #include "texmesh/image_io.h"
 #include "texmesh/image_scale.h"
 #include "texmesh/jpeg_codec.h"
+#include "texmesh/level_export.h"
 #include "texmesh/level_reader.h"
 #include "texmesh/streaming_bundle_file.h"
 #include "texmesh/texture_transfer.h"
@@ -72,6 +77,86 @@ Point at_bytes(const std::vector<Point>& curve, double bytes) {
   return p;
 }
 
+struct FinalState {
+  std::string trace;
+  double offset = 0, gain = 0, bytes = 0;
+  std::vector<int> ours, paper;  // ladder index per tile, -1 at the fallback
+};
+
+// The texture a client holds with tile t at ladder index have[t] (-1: the fallback it shows).
+Pixels assemble(const StreamingBundle& bundle, const Pixels& ref, const std::vector<std::uint8_t>& shown, const std::vector<int>& have) {
+  const TiledTexture& tex = bundle.ext.textures[0];
+  Pixels out{ref.width, ref.height, ref.channels, shown};
+  const std::size_t c = std::size_t(ref.channels);
+  for (std::uint32_t t = 0; t < tex.tileCount(); ++t) {
+    if (have[t] < 0) continue;
+    const int q = tex.qualities[std::size_t(have[t])];
+    const TileRect r = tile_rect(tex, t);
+    int w = 0, h = 0;
+    const auto px = decode_jpeg(splice_jpeg_tables(read_file(bundle.folder / expand_uri_template(tex.jpegTablesUri, q)),
+                                                   read_file(bundle.folder / expand_uri_template(tex.tileUri, q, r.column, r.row))),
+                                ref.channels, w, h);
+    for (int y = 0; y < h; ++y)
+      std::copy_n(&px[std::size_t(y) * std::size_t(w) * c], std::size_t(w) * c, &out.data[((r.y0 + std::size_t(y)) * std::size_t(ref.width) + r.x0) * c]);
+  }
+  return out;
+}
+
+// The finest level with `texture` in place of the tiled texture's image, as a self-contained GLB.
+void write_level_glb(const std::filesystem::path& path, const tinygltf::Model& model, const StreamingBundle& bundle, const Pixels& texture) {
+  const std::filesystem::path png = path.string() + ".png";
+  write_png(png, texture);
+  std::vector<ImageBytes> images;
+  const int replaced = model.textures[std::size_t(bundle.ext.textures[0].texture)].source;
+  for (std::size_t i = 0; i < model.images.size(); ++i)
+    images.push_back(int(i) == replaced ? ImageBytes{read_file(png), "image/png"} : ImageBytes{read_file(bundle.folder / model.images[i].uri), "image/jpeg"});
+  std::filesystem::remove(png);
+  save_gltf(standalone_level(model, images, bundle.ext.levels.size() - 1), path, true);
+}
+
+// The median and the worst run of the first policy, each as five GLBs (see the header).
+void write_glbs(const std::filesystem::path& dir, std::vector<FinalState> finals, const tinygltf::Model& model, const StreamingBundle& bundle,
+                const Pixels& ref, const std::vector<std::uint8_t>& shown, const std::vector<std::pair<double, int>>& uniform_steps,
+                const std::vector<std::pair<double, int>>& whole_steps) {
+  std::sort(finals.begin(), finals.end(), [](const FinalState& a, const FinalState& b) { return a.gain < b.gain; });
+  const TiledTexture& tex = bundle.ext.textures[0];
+  for (const auto& [name, run] : {std::pair{"median", finals[finals.size() / 2]}, std::pair{"worst", finals.front()}}) {
+    const std::filesystem::path d = dir / name;
+    std::filesystem::create_directories(d);
+    // The steps around the run's bytes: the largest holding at most as many, the smallest at least as many.
+    auto steps_around = [&](const std::vector<std::pair<double, int>>& steps) {
+      std::pair<int, int> qs{steps.front().second, steps.back().second};
+      for (const auto& [bytes, q] : steps)
+        if (bytes <= run.bytes) qs.first = q;
+      for (auto it = steps.rbegin(); it != steps.rend(); ++it)
+        if (it->first >= run.bytes) qs.second = it->second;
+      return qs;
+    };
+    write_level_glb(d / "reference.glb", model, bundle, ref);
+    write_level_glb(d / "delivered.glb", model, bundle, assemble(bundle, ref, shown, run.ours));
+    write_level_glb(d / "eq5.glb", model, bundle, assemble(bundle, ref, shown, run.paper));
+    nlohmann::json info = {{"trace", run.trace}, {"offsetS", run.offset}, {"bytes", run.bytes}, {"gainDb", run.gain}};
+    const auto [uniform_below, uniform_above] = steps_around(uniform_steps);
+    for (const auto& [q, variant] : {std::pair{uniform_below, "uniform-below"}, std::pair{uniform_above, "uniform-above"}}) {
+      std::vector<int> all(tex.tileCount(), -1);
+      const std::size_t qi = std::size_t(std::find(tex.qualities.begin(), tex.qualities.end(), q) - tex.qualities.begin());
+      for (std::size_t t = 0; t < all.size(); ++t)
+        if (bundle.tables[0].used[t]) all[t] = int(qi);
+      write_level_glb(d / (std::string(variant) + ".glb"), model, bundle, assemble(bundle, ref, shown, all));
+      info[variant] = {{"quality", q}, {"bytes", std::find_if(uniform_steps.begin(), uniform_steps.end(), [&](const auto& s) { return s.second == q; })->first}};
+    }
+    const auto [whole_below, whole_above] = steps_around(whole_steps);
+    for (const auto& [q, variant] : {std::pair{whole_below, "whole-below"}, std::pair{whole_above, "whole-above"}}) {
+      JpegEncoder encoder;
+      int w = 0, h = 0;
+      const auto jpeg = encoder.encode({ref.data.data(), ref.width, ref.height, ref.width * ref.channels, ref.channels}, q);
+      write_level_glb(d / (std::string(variant) + ".glb"), model, bundle, Pixels{ref.width, ref.height, ref.channels, decode_jpeg(jpeg, ref.channels, w, h)});
+      info[variant] = {{"quality", q}, {"bytes", jpeg.size()}};
+    }
+    std::ofstream(d / "run.json") << info.dump(1) << "\n";
+  }
+}
+
 std::vector<double> parse_list(const std::string& s) {
   std::vector<double> out;
   std::stringstream in(s);
@@ -87,7 +172,7 @@ int main(int argc, char** argv) {
   int offsets = 3;
   unsigned seed = 11;
   std::vector<double> shares{kAnytimeBaseShare};
-  std::string json_path;
+  std::string json_path, glb_dir;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -100,6 +185,7 @@ int main(int argc, char** argv) {
     else if (a == "--seed") seed = unsigned(std::stoul(value()));
     else if (a == "--base-shares") shares = parse_list(value());
     else if (a == "--json") json_path = value();
+    else if (a == "--glbs") glb_dir = value();
     else positional.push_back(a);
   }
   if (positional.size() < 3) {
@@ -169,6 +255,7 @@ int main(int argc, char** argv) {
 
     // Uniform quality, and one whole-image JPEG, at every ladder step.
     std::vector<Point> uniform{{0, psnr(fallback_plain, e.plainTotal), psnr(fallback_surface, e.surfaceTotal)}};
+    std::vector<std::pair<double, int>> uniform_steps, whole_steps;  // (bytes, quality) of each ladder step
     std::vector<Point> whole = uniform;
     JpegEncoder encoder;
     for (std::size_t k = 0; k < qualities; ++k) {
@@ -178,9 +265,11 @@ int main(int argc, char** argv) {
         else plain += e.plainFallback[t], surface += e.surfaceFallback[t];
       }
       uniform.push_back({bytes, psnr(plain, e.plainTotal), psnr(surface, e.surfaceTotal)});
+      uniform_steps.push_back({bytes, tex.qualities[k]});
       const std::vector<std::uint8_t> jpeg = encoder.encode({ref.data.data(), ref.width, ref.height, ref.width * ref.channels, ref.channels}, tex.qualities[k]);
       int w = 0, h = 0;
       const std::vector<std::uint8_t> px = decode_jpeg(jpeg, ref.channels, w, h);
+      whole_steps.push_back({double(jpeg.size()), tex.qualities[k]});
       whole.push_back({double(jpeg.size()), psnr(weighted_squared_error(px.data(), ref, e.plainWeights, 0, 0, w, h), e.plainTotal),
                        psnr(weighted_squared_error(px.data(), ref, e.surfaceWeights, 0, 0, w, h), e.surfaceTotal)});
     }
@@ -201,6 +290,8 @@ int main(int argc, char** argv) {
     report["rateBytesPerSecond"] = rate;
     report["limitSeconds"] = limit;
     std::map<std::pair<std::string, double>, std::vector<double>> gain_plain, gain_surface, gain_whole;
+    // Per run, the state at the limit of the first policy and of eq. 5, for the GLBs.
+    std::vector<FinalState> finals;
     std::mt19937 rng(seed);
     const double history = 30;
     std::printf("%-34s %7s %-16s %5s %9s %8s %8s %8s %8s %8s\n", "trace", "offset", "policy", "cut", "KB", "dB", "uniform", "gain", "surf.gain", "whole");
@@ -211,6 +302,7 @@ int main(int argc, char** argv) {
       for (int k = 0; k < offsets; ++k) {
         const double offset = start(rng);
         const double beta0 = trace.mean_rate(offset - history, offset);
+        FinalState final_state;
         for (const Config& c : configs) {
           auto transport = make_trace_transport(bundle.folder, trace, offset, 0);
           TextureTransferOptions o;
@@ -243,6 +335,8 @@ int main(int argc, char** argv) {
             }
             const Point got{bytes, psnr(plain, e.plainTotal), psnr(surface, e.surfaceTotal)};
             const Point uni = at_bytes(uniform, bytes), jpg = at_bytes(whole, bytes);
+            if (cut == 1.0 && &c == &configs.front()) final_state = {trace.name(), offset, got.plain - uni.plain, bytes, have, {}};
+            if (cut == 1.0 && c.policy == SchedulePolicy::Deadline) final_state.paper = have;
             gain_plain[{c.name, cut}].push_back(got.plain - uni.plain);
             gain_surface[{c.name, cut}].push_back(got.surface - uni.surface);
             gain_whole[{c.name, cut}].push_back(got.plain - jpg.plain);
@@ -253,8 +347,10 @@ int main(int argc, char** argv) {
                                       {"wholeJpegPsnr", jpg.plain}});
           }
         }
+        finals.push_back(final_state);
       }
     }
+    if (!glb_dir.empty() && !finals.empty()) write_glbs(glb_dir, finals, model, bundle, ref, shown, uniform_steps, whole_steps);
     std::printf("\nGain in dB over uniform quality at equal bytes (plain covered texels; surface-weighted), and over one whole-image JPEG\n");
     std::printf("%-16s %5s %5s %22s %22s %22s\n", "policy", "cut", "runs", "plain min/median", "surface min/median", "vs whole min/median");
     for (const auto& [key, v] : gain_plain) {
