@@ -15,6 +15,7 @@
 // just below and just above the run's bytes.
 // Usage: bench_texture_quality BUNDLE.gltf TEXTURE TRACE... [--rate 50000] [--limit 20] [--offsets 3]
 //        [--base-shares 0.3,0] [--seed 11] [--json FILE] [--glbs DIR]
+// TEXMESH_BENCH_EVENTS=1 prints every run's tile events to stderr (which tile, quality, bytes, when).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
