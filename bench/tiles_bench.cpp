@@ -5,7 +5,8 @@
 //       whole image at the same quality, as standard JPEG files and with shared tables.
 //   bench_tiles ladder IMAGE SIDE...  The quality ladder (19 qualities x 256 tiles) of the image resized
 //       to SIDE^2, with all cores, against one TurboJPEG encode of the whole image at quality 75 in the
-//       same run: megapixels per second per core, and the ladder's peak RSS.
+//       same run: megapixels per second per core, and the ladder's peak RSS; then the same ladder measuring
+//       every tile's distortion as convert does (each encode decoded and compared), interleaved with it.
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -98,8 +99,9 @@ int fragments(const std::vector<std::string>& files) {
 int ladder(const std::string& file, const std::vector<int>& sides) {
   const Pixels source = load(file);
   const int threads = hardware_threads(0);
-  std::printf("| size | one JPEG q75, MP/s (1 core) | ladder: 19 qualities x tiles, s | ladder MP/s per core (%d cores) | ratio | ladder peak RSS MB |\n", threads);
-  std::printf("|---|---|---|---|---|---|\n");
+  std::printf("| size | one JPEG q75, MP/s (1 core) | ladder: 19 qualities x tiles, s | ladder MP/s per core (%d cores) | ratio | ladder peak RSS MB "
+              "| with distortions, s | over the ladder |\n", threads);
+  std::printf("|---|---|---|---|---|---|---|---|\n");
   for (int side : sides) {
     const Pixels px = square(source, side);
     const double mp = double(side) * side / 1e6;
@@ -125,22 +127,29 @@ int ladder(const std::string& file, const std::vector<int>& sides) {
     job.packUri = "q{q}.pack";
     job.separateFiles = std::getenv("TEXMESH_BENCH_PACKS_ONLY") == nullptr;
     SilentProgress quiet;
-    std::vector<double> ladders;
+    const std::vector<float> weights(std::size_t(side) * std::size_t(side), 1.0f);
+    LadderJob measured = job;
+    measured.weights = &weights;
+    std::vector<double> ladders, with_distortions;
     for (int r = 0; r < 3; ++r) {
-      const auto t1 = Clock::now();
-      encode_ladder(job, quiet);
-      ladders.push_back(std::chrono::duration<double>(Clock::now() - t1).count());
-      std::filesystem::remove_all(dir);
+      for (LadderJob* j : {&job, &measured}) {
+        const auto t1 = Clock::now();
+        encode_ladder(*j, quiet);
+        (j == &job ? ladders : with_distortions).push_back(std::chrono::duration<double>(Clock::now() - t1).count());
+        std::filesystem::remove_all(dir);
+      }
     }
     std::sort(ladders.begin(), ladders.end());
-    const double ladder_s = ladders[1];
+    std::sort(with_distortions.begin(), with_distortions.end());
+    const double ladder_s = ladders[1], measured_s = with_distortions[1];
     const double rss = bench::child_peak_rss_mb([&] {
       SilentProgress q;
       encode_ladder(job, q);
       std::filesystem::remove_all(dir);
     });
     const double per_core = 19 * mp / ladder_s / threads, reference = mp / single;
-    std::printf("| %d^2 | %.1f | %.2f | %.1f | %.2fx | %.0f |\n", side, reference, ladder_s, per_core, per_core / reference, rss);
+    std::printf("| %d^2 | %.1f | %.2f | %.1f | %.2fx | %.0f | %.2f | %.2fx |\n", side, reference, ladder_s, per_core, per_core / reference, rss, measured_s,
+                measured_s / ladder_s);
     std::fflush(stdout);
   }
   return 0;

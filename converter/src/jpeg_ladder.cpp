@@ -52,17 +52,21 @@ double weighted_squared_error(const std::uint8_t* decoded, const Pixels& px, con
   double total = 0;
   for (int y = 0; y < h; ++y) {
     const std::size_t row = std::size_t(y0 + y) * std::size_t(px.width) + std::size_t(x0);
-    for (int x = 0; x < w; ++x) {
-      const float weight = weights[row + std::size_t(x)];
-      if (weight == 0) continue;
-      const std::uint8_t* a = &px.data[(row + std::size_t(x)) * c];
-      const std::uint8_t* b = &decoded[(std::size_t(y) * std::size_t(w) + std::size_t(x)) * c];
-      double e = 0;
-      for (std::size_t k = 0; k < c; ++k) e += (double(a[k]) - b[k]) * (double(a[k]) - b[k]);
-      total += double(weight) * e / double(c);
+    const std::uint8_t* a = &px.data[row * c];
+    const std::uint8_t* b = &decoded[std::size_t(y) * std::size_t(w) * c];
+    const float* weight = &weights[row];
+    float row_total = 0;  // a row's sum stays well within float's precision; rows add up in double
+    for (std::size_t x = 0; x < std::size_t(w); ++x) {
+      int e = 0;
+      for (std::size_t k = 0; k < c; ++k) {
+        const int d = int(a[x * c + k]) - int(b[x * c + k]);
+        e += d * d;
+      }
+      row_total += weight[x] * float(e);
     }
+    total += double(row_total);
   }
-  return total;
+  return total / double(c);
 }
 
 LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
@@ -112,6 +116,7 @@ LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
   auto worker = [&]() {
     try {
       JpegEncoder encoder;
+      JpegDecoder decoder;
       std::vector<std::vector<std::uint8_t>> row_bytes(qualities);
       for (int y = next_row++; y < g.rows && !stop; y = next_row++) {
         for (auto& r : row_bytes) r.clear();
@@ -134,7 +139,7 @@ LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
             // What this quality costs the picture: the tile as a client decodes it, against the source.
             if (job.weights && job.used[t]) {
               int dw = 0, dh = 0;
-              const std::vector<std::uint8_t> decoded = decode_jpeg(jpeg, px.channels, dw, dh);
+              const std::vector<std::uint8_t>& decoded = decoder.decode(jpeg, px.channels, dw, dh);
               result.distortions[qi * tiles + t] = weighted_squared_error(decoded.data(), px, *job.weights, g.x0(x), g.y0(y), dw, dh);
             }
             const JpegParts parts = split_jpeg_tables(jpeg);

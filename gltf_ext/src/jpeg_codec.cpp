@@ -62,29 +62,29 @@ std::vector<std::uint8_t> splice_jpeg_tables(std::span<const std::uint8_t> table
   return out;
 }
 
-std::vector<std::uint8_t> decode_jpeg(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height, std::uint64_t max_pixels) {
-  tjhandle h = tjInitDecompress();
-  if (!h) throw std::runtime_error("TurboJPEG: cannot create a decoder");
+JpegDecoder::JpegDecoder() : handle_(tjInitDecompress()) {
+  if (!handle_) throw std::runtime_error("TurboJPEG: cannot create a decoder");
+}
+
+JpegDecoder::~JpegDecoder() { tjDestroy(handle_); }
+
+const std::vector<std::uint8_t>& JpegDecoder::decode(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height, std::uint64_t max_pixels) {
   int subsamp = 0, colorspace = 0;
-  if (tjDecompressHeader3(h, jpeg.data(), static_cast<unsigned long>(jpeg.size()), &width, &height, &subsamp, &colorspace) != 0) {
-    const std::string why = tjGetErrorStr2(h);
-    tjDestroy(h);
-    throw std::runtime_error("TurboJPEG: " + why);
-  }
-  if (std::uint64_t(width) * std::uint64_t(height) > max_pixels) {
-    tjDestroy(h);
+  if (tjDecompressHeader3(handle_, jpeg.data(), static_cast<unsigned long>(jpeg.size()), &width, &height, &subsamp, &colorspace) != 0)
+    throw std::runtime_error(std::string("TurboJPEG: ") + tjGetErrorStr2(handle_));
+  if (std::uint64_t(width) * std::uint64_t(height) > max_pixels)
     throw std::runtime_error("JPEG claims " + std::to_string(width) + "x" + std::to_string(height) + " texels, more than expected");
-  }
-  std::vector<std::uint8_t> px(std::size_t(width) * std::size_t(height) * std::size_t(channels));
+  pixels_.resize(std::size_t(width) * std::size_t(height) * std::size_t(channels));
   const int format = channels == 1 ? TJPF_GRAY : TJPF_RGB;
-  if (tjDecompress2(h, jpeg.data(), static_cast<unsigned long>(jpeg.size()), px.data(), width, width * channels, height, format,
-                    TJFLAG_ACCURATEDCT | TJFLAG_STOPONWARNING) != 0) {
-    const std::string why = tjGetErrorStr2(h);
-    tjDestroy(h);
-    throw std::runtime_error("TurboJPEG: " + why);
-  }
-  tjDestroy(h);
-  return px;
+  if (tjDecompress2(handle_, jpeg.data(), static_cast<unsigned long>(jpeg.size()), pixels_.data(), width, width * channels, height, format,
+                    TJFLAG_ACCURATEDCT | TJFLAG_STOPONWARNING) != 0)
+    throw std::runtime_error(std::string("TurboJPEG: ") + tjGetErrorStr2(handle_));
+  return pixels_;
+}
+
+std::vector<std::uint8_t> decode_jpeg(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height, std::uint64_t max_pixels) {
+  JpegDecoder decoder;
+  return decoder.decode(jpeg, channels, width, height, max_pixels);
 }
 
 }  // namespace texmesh

@@ -46,4 +46,20 @@ std::vector<std::uint8_t> splice_jpeg_tables(std::span<const std::uint8_t> table
 std::vector<std::uint8_t> decode_jpeg(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height,
                                       std::uint64_t max_pixels = std::uint64_t(1) << 28);
 
+// The same with one TurboJPEG handle and one pixel buffer kept across calls, for loops over many tiles.
+class JpegDecoder {
+ public:
+  JpegDecoder();
+  ~JpegDecoder();
+  JpegDecoder(const JpegDecoder&) = delete;
+  JpegDecoder& operator=(const JpegDecoder&) = delete;
+  // The pixels stay valid until the next call.
+  const std::vector<std::uint8_t>& decode(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height,
+                                          std::uint64_t max_pixels = std::uint64_t(1) << 28);
+
+ private:
+  void* handle_;
+  std::vector<std::uint8_t> pixels_;
+};
+
 }  // namespace texmesh
