@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "bundle_texture.h"
 #include "jpeg_ladder.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/image_io.h"
@@ -32,12 +33,6 @@
 namespace {
 
 using namespace texmesh;
-
-std::vector<std::uint8_t> read_file(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::runtime_error(p.string() + ": cannot read");
-  return {std::istreambuf_iterator<char>(in), {}};
-}
 
 // A scan script of successive approximation alone: DC in full, then every component's AC coefficients a bit
 // plane at a time from bit `top` down, luma first at each plane (the chroma planes a step behind).
@@ -192,16 +187,9 @@ int main(int argc, char** argv) {
     const TiledTexture& tex = bundle.ext.textures[0];
     const TileTables& tables = bundle.tables[0];
     const std::size_t tiles = tex.tileCount(), qualities = tex.qualities.size();
-    Pixels ref = load_pixels(probe_image(positional[1], positional[1], 0));
-    if (ref.channels == 2 || ref.channels == 4) {
-      Pixels opaque{ref.width, ref.height, ref.channels - 1, {}};
-      for (std::size_t i = 0; i < std::size_t(ref.width) * std::size_t(ref.height); ++i)
-        for (int k = 0; k < opaque.channels; ++k) opaque.data.push_back(ref.data[i * std::size_t(ref.channels) + std::size_t(k)]);
-      ref = std::move(opaque);
-    }
+    const Pixels ref = bench::reference_texture(positional[1]);
     const LevelGeometry finest = read_level_geometry(model, bundle.ext, bundle.ext.levels.size() - 1);
-    std::vector<std::uint32_t> triangles;
-    for (const auto& part : finest.primitives) triangles.insert(triangles.end(), part.indices.begin(), part.indices.end());
+    const std::vector<std::uint32_t> triangles = bench::all_triangles(finest);
     const std::vector<float> weights = texel_weights(ref.width, ref.height, finest.texcoords, finest.positions, triangles, false);
     double covered = 0;
     for (float w : weights) covered += w;
@@ -210,13 +198,11 @@ int main(int argc, char** argv) {
     // The baseline ladder as stored.
     std::vector<float> base_d(qualities * tiles, 0);
     for (std::size_t k = 0; k < qualities; ++k) {
-      const std::vector<std::uint8_t> shared = read_file(bundle.folder / expand_uri_template(tex.jpegTablesUri, tex.qualities[k]));
       for (std::uint32_t t = 0; t < tiles; ++t) {
         if (!tables.used[t]) continue;
         const TileRect r = tile_rect(tex, t);
         int w = 0, h = 0;
-        const auto px = decode_jpeg(splice_jpeg_tables(shared, read_file(bundle.folder / expand_uri_template(tex.tileUri, tex.qualities[k], r.column, r.row))),
-                                    ref.channels, w, h);
+        const auto px = bench::decode_stored_tile(bundle, k, t, ref.channels, w, h);
         base_d[k * tiles + t] = float(weighted_squared_error(px.data(), ref, weights, int(r.x0), int(r.y0), w, h));
       }
     }

@@ -28,6 +28,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bundle_texture.h"
 #include "jpeg_ladder.h"
 #include "texmesh/bandwidth_trace.h"
 #include "texmesh/gltf_file.h"
@@ -45,12 +46,6 @@
 namespace {
 
 using namespace texmesh;
-
-std::vector<std::uint8_t> read_file(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::runtime_error(p.string() + ": cannot read");
-  return {std::istreambuf_iterator<char>(in), {}};
-}
 
 // Squared error (plain and surface-weighted) of every used tile at every quality and at the fallback.
 struct ErrorTables {
@@ -91,12 +86,9 @@ Pixels assemble(const StreamingBundle& bundle, const Pixels& ref, const std::vec
   const std::size_t c = std::size_t(ref.channels);
   for (std::uint32_t t = 0; t < tex.tileCount(); ++t) {
     if (have[t] < 0) continue;
-    const int q = tex.qualities[std::size_t(have[t])];
     const TileRect r = tile_rect(tex, t);
     int w = 0, h = 0;
-    const auto px = decode_jpeg(splice_jpeg_tables(read_file(bundle.folder / expand_uri_template(tex.jpegTablesUri, q)),
-                                                   read_file(bundle.folder / expand_uri_template(tex.tileUri, q, r.column, r.row))),
-                                ref.channels, w, h);
+    const auto px = bench::decode_stored_tile(bundle, std::size_t(have[t]), t, ref.channels, w, h);
     for (int y = 0; y < h; ++y)
       std::copy_n(&px[std::size_t(y) * std::size_t(w) * c], std::size_t(w) * c, &out.data[((r.y0 + std::size_t(y)) * std::size_t(ref.width) + r.x0) * c]);
   }
@@ -110,7 +102,7 @@ void write_level_glb(const std::filesystem::path& path, const tinygltf::Model& m
   std::vector<ImageBytes> images;
   const int replaced = model.textures[std::size_t(bundle.ext.textures[0].texture)].source;
   for (std::size_t i = 0; i < model.images.size(); ++i)
-    images.push_back(int(i) == replaced ? ImageBytes{read_file(png), "image/png"} : ImageBytes{read_file(bundle.folder / model.images[i].uri), "image/jpeg"});
+    images.push_back(int(i) == replaced ? ImageBytes{bench::read_file(png), "image/png"} : ImageBytes{bench::read_file(bundle.folder / model.images[i].uri), "image/jpeg"});
   std::filesystem::remove(png);
   save_gltf(standalone_level(model, images, bundle.ext.levels.size() - 1), path, true);
 }
@@ -202,18 +194,11 @@ int main(int argc, char** argv) {
     const std::size_t tiles = tex.tileCount(), qualities = tex.qualities.size();
 
     // The reference: the original texture as the converter tiled it (alpha dropped, grey kept grey).
-    Pixels ref = load_pixels(probe_image(positional[1], positional[1], 0));
-    if (ref.channels == 2 || ref.channels == 4) {
-      Pixels opaque{ref.width, ref.height, ref.channels - 1, {}};
-      for (std::size_t i = 0; i < std::size_t(ref.width) * std::size_t(ref.height); ++i)
-        for (int k = 0; k < opaque.channels; ++k) opaque.data.push_back(ref.data[i * std::size_t(ref.channels) + std::size_t(k)]);
-      ref = std::move(opaque);
-    }
+    const Pixels ref = bench::reference_texture(positional[1]);
     if (std::uint32_t(ref.width) != tex.width || std::uint32_t(ref.height) != tex.height) throw std::runtime_error("the texture's size is not the bundle's");
 
     const LevelGeometry finest = read_level_geometry(model, bundle.ext, bundle.ext.levels.size() - 1);
-    std::vector<std::uint32_t> triangles;
-    for (const auto& part : finest.primitives) triangles.insert(triangles.end(), part.indices.begin(), part.indices.end());
+    const std::vector<std::uint32_t> triangles = bench::all_triangles(finest);
     ErrorTables e;
     e.plainWeights = texel_weights(ref.width, ref.height, finest.texcoords, finest.positions, triangles, false);
     e.surfaceWeights = texel_weights(ref.width, ref.height, finest.texcoords, finest.positions, triangles, true);
@@ -224,13 +209,11 @@ int main(int argc, char** argv) {
     e.plain.assign(qualities * tiles, 0);
     e.surface.assign(qualities * tiles, 0);
     for (std::size_t k = 0; k < qualities; ++k) {
-      const std::vector<std::uint8_t> shared = read_file(bundle.folder / expand_uri_template(tex.jpegTablesUri, tex.qualities[k]));
       for (std::uint32_t t = 0; t < tiles; ++t) {
         if (!tables.used[t]) continue;
         const TileRect r = tile_rect(tex, t);
-        const std::vector<std::uint8_t> tile = read_file(bundle.folder / expand_uri_template(tex.tileUri, tex.qualities[k], r.column, r.row));
         int w = 0, h = 0;
-        const std::vector<std::uint8_t> px = decode_jpeg(splice_jpeg_tables(shared, tile), ref.channels, w, h);
+        const std::vector<std::uint8_t> px = bench::decode_stored_tile(bundle, k, t, ref.channels, w, h);
         e.plain[k * tiles + t] = weighted_squared_error(px.data(), ref, e.plainWeights, int(r.x0), int(r.y0), w, h);
         e.surface[k * tiles + t] = weighted_squared_error(px.data(), ref, e.surfaceWeights, int(r.x0), int(r.y0), w, h);
       }
@@ -238,18 +221,15 @@ int main(int argc, char** argv) {
     // The fallback, scaled up as the client shows it; every tile starts there.
     const tinygltf::Image& image = model.images[std::size_t(model.textures[std::size_t(tex.texture)].source)];
     int fw = 0, fh = 0;
-    const std::vector<std::uint8_t> small = decode_jpeg(read_file(bundle.folder / image.uri), ref.channels, fw, fh);
+    const std::vector<std::uint8_t> small = decode_jpeg(bench::read_file(bundle.folder / image.uri), ref.channels, fw, fh);
     const std::vector<std::uint8_t> shown = scale_bilinear(small, fw, fh, ref.channels, ref.width, ref.height);
     e.plainFallback.assign(tiles, 0);
     e.surfaceFallback.assign(tiles, 0);
     for (std::uint32_t t = 0; t < tiles; ++t) {
       const TileRect r = tile_rect(tex, t);
-      std::vector<std::uint8_t> block;
-      for (std::uint32_t y = 0; y < r.height; ++y)
-        block.insert(block.end(), shown.begin() + std::ptrdiff_t(((r.y0 + y) * tex.width + r.x0) * std::uint32_t(ref.channels)),
-                     shown.begin() + std::ptrdiff_t(((r.y0 + y) * tex.width + r.x0 + r.width) * std::uint32_t(ref.channels)));
-      e.plainFallback[t] = weighted_squared_error(block.data(), ref, e.plainWeights, int(r.x0), int(r.y0), int(r.width), int(r.height));
-      e.surfaceFallback[t] = weighted_squared_error(block.data(), ref, e.surfaceWeights, int(r.x0), int(r.y0), int(r.width), int(r.height));
+      const std::uint8_t* at = &shown[(std::size_t(r.y0) * tex.width + r.x0) * std::size_t(ref.channels)];
+      e.plainFallback[t] = weighted_squared_error(at, ref, e.plainWeights, int(r.x0), int(r.y0), int(r.width), int(r.height), ref.width);
+      e.surfaceFallback[t] = weighted_squared_error(at, ref, e.surfaceWeights, int(r.x0), int(r.y0), int(r.width), int(r.height), ref.width);
     }
     double fallback_plain = 0, fallback_surface = 0;
     for (std::size_t t = 0; t < tiles; ++t) fallback_plain += e.plainFallback[t], fallback_surface += e.surfaceFallback[t];

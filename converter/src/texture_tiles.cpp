@@ -18,7 +18,8 @@ namespace {
 
 constexpr std::uint8_t kOpaqueAlpha = 250;  // bakers write 254 for "opaque" as often as 255
 
-// Grey stays grey, everything else becomes RGB; alpha is dropped here (its check comes first).
+}  // namespace
+
 Pixels opaque_pixels(const Pixels& in) {
   Pixels out;
   out.width = in.width;
@@ -30,6 +31,8 @@ Pixels opaque_pixels(const Pixels& in) {
     for (int k = 0; k < out.channels; ++k) out.data[i * std::size_t(out.channels) + std::size_t(k)] = in.data[i * std::size_t(in.channels) + std::size_t(k)];
   return out;
 }
+
+namespace {
 
 // JPEG has no alpha. Dropping it changes nothing a glTF viewer shows when every material using the
 // texture is opaque (alphaMode OPAQUE ignores alpha), or when every texel the UVs reach is opaque anyway;
@@ -197,12 +200,8 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
     for (int x = 0; x < grid.columns; ++x) {
       const std::size_t t = std::size_t(y * grid.columns + x);
       if (!out.tables.used[t]) continue;
-      std::vector<std::uint8_t> block(std::size_t(grid.w(x)) * std::size_t(grid.h(y)) * std::size_t(px.channels));
-      const std::size_t row_bytes = std::size_t(grid.w(x)) * std::size_t(px.channels);
-      for (int yy = 0; yy < grid.h(y); ++yy)
-        std::copy_n(&shown[(std::size_t(grid.y0(y) + yy) * std::size_t(px.width) + std::size_t(grid.x0(x))) * std::size_t(px.channels)], row_bytes,
-                    &block[std::size_t(yy) * row_bytes]);
-      fallback[t] = weighted_squared_error(block.data(), px, weights, grid.x0(x), grid.y0(y), grid.w(x), grid.h(y));
+      const std::uint8_t* at = &shown[(std::size_t(grid.y0(y)) * std::size_t(px.width) + std::size_t(grid.x0(x))) * std::size_t(px.channels)];
+      fallback[t] = weighted_squared_error(at, px, weights, grid.x0(x), grid.y0(y), grid.w(x), grid.h(y), px.width);
     }
   out.tables.rd = rate_distortion_tables(out.tables.sizes, ladder_result.distortions, fallback, out.tables.used, ladder.size(), o.lambdaCount);
   RateDistortion rd;

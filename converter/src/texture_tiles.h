@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "texmesh/extension.h"
+#include "texmesh/image_io.h"
 #include "texmesh/lod.h"
 #include "texmesh/progress.h"
 #include "texmesh/scan.h"
@@ -23,6 +24,10 @@ struct TextureTiling {
   std::string fallbackFile;  // inside the bundle folder
   int fallbackWidth = 0, fallbackHeight = 0;
 };
+
+// Grey stays grey, everything else becomes RGB; alpha is dropped (tile_texture checks it first): the
+// pixels the tiles are encoded from.
+Pixels opaque_pixels(const Pixels& in);
 
 // The ladder the options ask for, checked (ascending, 1..100, containing both bounds and every Q_i).
 std::vector<int> quality_ladder(const TileOptions& options);

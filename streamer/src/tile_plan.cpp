@@ -29,7 +29,6 @@ void merge_lambda_grids(TilePlan& plan, const StreamingExtension& ext, const std
   for (std::size_t t = 0; t < ext.textures.size(); ++t) {
     if (!tables[t].rd) return;
     grid.insert(grid.end(), tables[t].rd->lambdas.begin(), tables[t].rd->lambdas.end());
-    plan.coveredTexels += ext.textures[t].rateDistortion->coveredTexels;
   }
   std::sort(grid.begin(), grid.end());
   grid.erase(std::unique(grid.begin(), grid.end()), grid.end());

@@ -9,7 +9,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
+import { launchChromium } from './browser.mjs';
 import { startServer } from './static_server.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
@@ -107,12 +107,7 @@ window.__ready = true;
 
 let browser;
 try {
-  browser = await chromium.launch({
-    executablePath: '/usr/bin/chromium',
-    headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-background-networking',
-      '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'],
-  });
+  browser = await launchChromium();
   console.log('| set | variant | mean PSNR dB | mean SSIM | least SSIM of a view | model coverage |');
   console.log('|---|---|---|---|---|---|');
   for (const dir of dirs) {

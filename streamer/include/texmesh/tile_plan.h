@@ -44,7 +44,6 @@ struct TilePlan {
   // texture at its own row of the greatest slope not above it. 0 when some texture lacks the tables.
   std::size_t lambdaCount = 0;
   std::vector<double> lambdas;      // the grid's slopes, ascending
-  std::uint64_t coveredTexels = 0;  // over all textures: the weighted-MSE denominator
 
   // Bytes of `item` at ladder index `q`.
   std::uint32_t size(std::size_t item, std::size_t q) const { return items[item].sizes[q]; }
