@@ -15,6 +15,8 @@ apt_packages=(
   clang libclang-rt-14-dev
   # real components the tests drive: a browser, static HTTP servers, traffic shaping
   chromium nginx python3 iproute2
+  # the browser runtime's WebAssembly scheduler
+  emscripten
 )
 # Node.js and npm come with the machine; Debian's own packages are the fallback.
 command -v npm >/dev/null 2>&1 || apt_packages+=(nodejs npm)

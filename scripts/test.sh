@@ -15,7 +15,7 @@ cmake --build build/release -j "$jobs"
 ctest --test-dir build/release --output-on-failure -j "$jobs"
 
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer build, unit and integration tests"
-cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTEXMESH_SANITIZE=ON -DTEXMESH_BUILD_BENCH=OFF >/dev/null
+cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTEXMESH_SANITIZE=ON -DTEXMESH_BUILD_BENCH=OFF -DTEXMESH_WASM=OFF >/dev/null
 cmake --build build/asan -j "$jobs"
 # detect_odr_violation=0: the converter module (cli/convert_module.h) carries its own copy of the static
 # libraries beside the executable's, by design; neither exports them, so no symbol is interposed.
@@ -25,7 +25,7 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_odr_violation=0:intercept_tl
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -L "unit|integration" -LE js
 
 echo "== libFuzzer: validate and the extension readers on mutated bundles, 90 s (clang, ASan+UBSan)"
-CC=clang CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTEXMESH_FUZZ=ON -DTEXMESH_BUILD_TESTS=OFF -DTEXMESH_BUILD_BENCH=OFF >/dev/null
+CC=clang CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTEXMESH_FUZZ=ON -DTEXMESH_BUILD_TESTS=OFF -DTEXMESH_BUILD_BENCH=OFF -DTEXMESH_WASM=OFF >/dev/null
 cmake --build build/fuzz -j "$jobs" --target validate_fuzz
 tests/fuzz/run_fuzz.sh build/fuzz/gltf_ext/validate_fuzz build/release/cli/texmesh-gltf build/release/tools/make_test_scan/make_test_scan build/fuzz/run 90
 

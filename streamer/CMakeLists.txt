@@ -19,6 +19,7 @@ add_library(texmesh_streamer
   src/tile_fetcher.cpp
   src/tile_plan.cpp
   src/tile_scheduler.cpp
+  src/transfer_outcome.cpp
 )
 add_library(texmesh::streamer ALIAS texmesh_streamer)
 texmesh_target_defaults(texmesh_streamer)

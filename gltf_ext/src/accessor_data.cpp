@@ -23,7 +23,7 @@ std::span<const std::uint8_t> element_bytes(const tinygltf::Model& m, const tiny
   stride = view.byteStride ? view.byteStride : element_size;
   if (a.count == 0) return {};
   const std::uint64_t needed = std::uint64_t(a.byteOffset) + std::uint64_t(stride) * (a.count - 1) + element_size;
-  if (stride < element_size || needed > view_bytes.size() || a.count > (std::uint64_t(1) << 40))
+  if (stride < element_size || needed > view_bytes.size() || std::uint64_t(a.count) > (std::uint64_t(1) << 40))
     throw UserError("accessor's data runs past the end of its buffer view");
   return view_bytes.subspan(a.byteOffset);
 }

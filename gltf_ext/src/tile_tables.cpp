@@ -1,7 +1,7 @@
 #include "texmesh/tile_tables.h"
 
 #include <algorithm>
-#include <bit>
+#include <cstring>
 #include <string>
 
 #include "texmesh/accessor_data.h"
@@ -38,18 +38,27 @@ std::vector<std::uint8_t> little_endian(const std::vector<T>& values) {
   return out;
 }
 
+// std::bit_cast, which the WebAssembly build's libc++ lacks.
+template <typename To, typename From>
+To same_bits(From from) {
+  static_assert(sizeof(To) == sizeof(From));
+  To to;
+  std::memcpy(&to, &from, sizeof to);
+  return to;
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> table_bytes(const std::vector<std::uint32_t>& values) { return little_endian(values); }
 std::vector<std::uint8_t> table_bytes(const std::vector<std::uint64_t>& values) { return little_endian(values); }
 std::vector<std::uint8_t> table_bytes(const std::vector<float>& values) {
   std::vector<std::uint32_t> bits(values.size());
-  std::transform(values.begin(), values.end(), bits.begin(), [](float v) { return std::bit_cast<std::uint32_t>(v); });
+  std::transform(values.begin(), values.end(), bits.begin(), [](float v) { return same_bits<std::uint32_t>(v); });
   return little_endian(bits);
 }
 std::vector<std::uint8_t> table_bytes(const std::vector<double>& values) {
   std::vector<std::uint64_t> bits(values.size());
-  std::transform(values.begin(), values.end(), bits.begin(), [](double v) { return std::bit_cast<std::uint64_t>(v); });
+  std::transform(values.begin(), values.end(), bits.begin(), [](double v) { return same_bits<std::uint64_t>(v); });
   return little_endian(bits);
 }
 
@@ -74,14 +83,14 @@ TileTables read_tile_tables(const tinygltf::Model& model, const TiledTexture& t,
     RateDistortionTables r;
     auto floats = [](const std::vector<std::uint32_t>& bits) {
       std::vector<float> v(bits.size());
-      std::transform(bits.begin(), bits.end(), v.begin(), [](std::uint32_t b) { return std::bit_cast<float>(b); });
+      std::transform(bits.begin(), bits.end(), v.begin(), [](std::uint32_t b) { return same_bits<float>(b); });
       return v;
     };
     r.distortions = floats(read_table<std::uint32_t>(model, rd.distortions, t.qualities.size() * tiles, rp + "/distortions"));
     r.fallbackDistortions = floats(read_table<std::uint32_t>(model, rd.fallbackDistortions, tiles, rp + "/fallbackDistortions"));
     const std::vector<std::uint64_t> lambda_bits = read_table<std::uint64_t>(model, rd.lambda.values, rd.lambda.count, rp + "/lambda/values");
     r.lambdas.resize(lambda_bits.size());
-    std::transform(lambda_bits.begin(), lambda_bits.end(), r.lambdas.begin(), [](std::uint64_t b) { return std::bit_cast<double>(b); });
+    std::transform(lambda_bits.begin(), lambda_bits.end(), r.lambdas.begin(), [](std::uint64_t b) { return same_bits<double>(b); });
     r.totalSizes = read_table<std::uint64_t>(model, rd.lambda.totalSizes, rd.lambda.count, rp + "/lambda/totalSizes");
     r.qualities = read_table<std::uint8_t>(model, rd.lambda.qualities, std::size_t(rd.lambda.count) * tiles, rp + "/lambda/qualities");
     out.rd = std::move(r);

@@ -128,25 +128,28 @@ class HarmonicScheduler final : public TileScheduler {
 
   void completed(const TileRequest& r, double actual) override {
     bandwidth_.add(double(r.bytes) / std::max(actual, 1e-9));  // eq. 9
-    spread(r.estimate - actual);                               // eq. 10, 11
     remaining_.erase(std::find(remaining_.begin(), remaining_.end(), r.item));
+    spread(r.estimate - actual);                               // eq. 10, 11
     retry_ = false;
   }
 
   void failed(const TileRequest& r, double spent) override {
-    spread(r.estimate - spent);  // the time is gone all the same; the tile is asked for again
     retry_ = ++attempts_[r.item] < kMaxTileAttempts;
     if (!retry_) {  // it keeps the fallback texture
       remaining_.erase(std::find(remaining_.begin(), remaining_.end(), r.item));
       dropped_.push_back(r.item);
     }
+    spread(r.estimate - spent);  // the time is gone all the same; a retried tile takes another slot
   }
 
   std::vector<std::size_t> dropped() const override { return dropped_; }
 
  private:
+  // Spreads the last slot's Delta T over the slots still to come: one per tile not yet delivered (a
+  // retried tile is among them), however many slots failures have added.
   void spread(double delta) {
-    const std::size_t left = plan_.items.size() - slot_ - 1;
+    const std::size_t left = remaining_.size();
+    if (slot_compensation_.size() < slot_ + 1 + left) slot_compensation_.resize(slot_ + 1 + left, 0.0);
     if (left > 0) {
       if (share_ == Share::Harmonic) {
         const std::vector<double> w = harmonic_weights(left);

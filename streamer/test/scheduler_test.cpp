@@ -198,4 +198,30 @@ TEST(StaticScheduler, SendsEveryTileAtItsDefaultQuality) {
 }
 
 }  // namespace
+// Retries add transmission slots beyond the tile count; the compensation must go on spreading over the
+// tiles still to come (it once indexed past its slots: a std::length_error after the 249th slot).
+TEST(PaperScheduler, FailuresAddSlotsWithoutRunningOutOfThem) {
+  std::mt19937 rng(11);
+  const TilePlan plan = synthetic_plan(12, 6.0, 2000.0, rng);
+  for (SchedulePolicy policy : {SchedulePolicy::Paper, SchedulePolicy::Smoothed, SchedulePolicy::Equal}) {
+    auto s = make_scheduler(policy, plan);
+    std::size_t delivered = 0, requests = 0;
+    double t = 0;
+    while (auto r = s->next(t)) {
+      ASSERT_LT(++requests, 200u);
+      ASSERT_TRUE(std::isfinite(r->estimate));
+      const double took = double(r->bytes) / 2000.0;
+      t += took;
+      if (requests % 2 == 1) {
+        s->failed(*r, took / 2);  // every tile's first attempt fails
+      } else {
+        s->completed(*r, took);
+        ++delivered;
+      }
+    }
+    EXPECT_EQ(delivered + s->dropped().size(), plan.items.size()) << policy_name(policy);
+    EXPECT_GT(requests, plan.items.size() + 6) << policy_name(policy);
+  }
+}
+
 }  // namespace texmesh

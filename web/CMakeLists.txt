@@ -1,0 +1,28 @@
+# The browser runtime's native side: the WebAssembly scheduler's build (through Debian's emscripten, as a
+# sub-build) and the native replay of its C interface that the tests hold it to.
+option(TEXMESH_WASM "Build the browser runtime's WebAssembly scheduler into web/dist (needs emscripten)" ON)
+
+if(TEXMESH_WASM)
+  find_program(TEXMESH_EMCMAKE emcmake REQUIRED)
+  set(wasm_build ${CMAKE_BINARY_DIR}/wasm)
+  add_custom_target(texmesh_wasm ALL
+    COMMAND ${TEXMESH_EMCMAKE} ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/wasm -B ${wasm_build} -G ${CMAKE_GENERATOR} > ${wasm_build}-configure.log
+    COMMAND ${CMAKE_COMMAND} --build ${wasm_build}
+    COMMENT "WebAssembly scheduler (emscripten) -> web/dist"
+    USES_TERMINAL)
+endif()
+
+if(TEXMESH_BUILD_TESTS)
+  add_executable(scheduler_replay wasm/scheduler_api.cpp test/scheduler_replay.cpp)
+  texmesh_target_defaults(scheduler_replay)
+  texmesh_tinygltf_first(scheduler_replay)
+  target_include_directories(scheduler_replay PRIVATE ${PROJECT_SOURCE_DIR}/streamer/src)
+  target_link_libraries(scheduler_replay PRIVATE texmesh::streamer)
+endif()
+
+if(TEXMESH_BUILD_TESTS AND TEXMESH_WASM)
+  add_test(NAME wasm_agrees
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/wasm_agrees.sh $<TARGET_FILE:scheduler_replay> ${CMAKE_BINARY_DIR}/test-bundles
+            ${PROJECT_SOURCE_DIR}/../shared/data/traces)
+  set_tests_properties(wasm_agrees PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js" TIMEOUT 300)
+endif()
