@@ -115,6 +115,28 @@ std::vector<int> level_buffers(const CoreDocument& core, std::size_t level) {
   return out;
 }
 
+MeshStep next_mesh_step(const CoreDocument& core, std::size_t current, std::size_t wanted, const std::set<int>& held,
+                        const std::function<double(double, std::size_t)>& seconds_for, double seconds) {
+  MeshStep step;
+  for (std::size_t l = wanted; l > current; --l) {
+    std::vector<int> need = level_buffers(core, l);
+    std::uint64_t missing = 0;
+    std::size_t requests = 0;
+    for (int b : need)
+      if (!held.contains(b)) {
+        missing += core.bufferLengths[std::size_t(b)];
+        ++requests;
+      }
+    step.estimate = seconds_for(double(missing), requests);
+    if (step.estimate <= seconds) {
+      step.level = l;
+      step.buffers = std::move(need);
+      return step;
+    }
+  }
+  return step;
+}
+
 std::vector<ByteRange> table_ranges(const CoreDocument& core, std::size_t level, bool rate_distortion) {
   constexpr std::uint64_t kMergeGap = 4096;  // cheaper to fetch than a request of its own
   std::vector<ByteRange> views;

@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -35,6 +37,17 @@ CoreDocument read_core(std::vector<std::uint8_t> file, const std::string& name);
 // External buffers that a model of `level` reads: the vertex blocks of it and of every coarser level and
 // its indices (the core mesh's own buffer, index 0, stands apart: it comes with the core).
 std::vector<int> level_buffers(const CoreDocument& core, std::size_t level);
+
+// One step of mesh refinement, the rule the CLI and the browser runtime share: the finest level in
+// (current, wanted] whose buffers not yet `held` would cross the link (`seconds_for(bytes, requests)`) within
+// `seconds`. `estimate` is that step's, or the coarsest candidate's when none fits (level then empty).
+struct MeshStep {
+  std::optional<std::size_t> level;
+  std::vector<int> buffers;  // what the step needs, held ones included
+  double estimate = 0;       // seconds
+};
+MeshStep next_mesh_step(const CoreDocument& core, std::size_t current, std::size_t wanted, const std::set<int>& held,
+                        const std::function<double(double bytes, std::size_t requests)>& seconds_for, double seconds);
 
 // Byte ranges of the tables buffer that a client of `level` reads: the size and used-tile tables of
 // every texture, and either that level's feature counts and Gamma tables or (`rate_distortion`, when

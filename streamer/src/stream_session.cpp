@@ -103,7 +103,6 @@ class Session {
   void assemble();
   // Fetches every buffer in `buffers` not yet held, whole; false (and a problem) when one fails.
   bool fetch_buffers(const std::vector<int>& buffers, double deadline, const std::string& purpose);
-  std::uint64_t missing_bytes(const std::vector<int>& buffers) const;
   double link_seconds(double bytes, std::size_t requests) const;
   void step_progress(std::string_view step) {
     try {
@@ -139,13 +138,6 @@ double Session::link_seconds(double bytes, std::size_t requests) const {
   LinkModel link(beta0_, 8);
   for (const auto& [b, s] : mesh_.samples) link.add(b, s);
   return link.seconds(bytes, requests);
-}
-
-std::uint64_t Session::missing_bytes(const std::vector<int>& buffers) const {
-  std::uint64_t total = 0;
-  for (int b : buffers)
-    if (!held_.contains(b)) total += core_.bufferLengths[std::size_t(b)];
-  return total;
 }
 
 bool Session::fetch_buffers(const std::vector<int>& buffers, double deadline, const std::string& purpose) {
@@ -230,16 +222,10 @@ void Session::refine_mesh() {
   const double mesh_end = t_.now() + o_.meshShare * std::max(0.0, deadline_ - t_.now());
   step_progress("mesh");
   while (result_.level < wanted && !cancelled()) {
-    std::optional<std::size_t> step;
-    double estimate = 0;
-    for (std::size_t l = wanted; l > result_.level; --l) {
-      const std::vector<int> need = level_buffers(core_, l);
-      estimate = link_seconds(double(missing_bytes(need)), need.size());
-      if (t_.now() + estimate <= mesh_end) {
-        step = l;
-        break;
-      }
-    }
+    const MeshStep next = next_mesh_step(core_, result_.level, wanted, held_, [this](double bytes, std::size_t requests) { return link_seconds(bytes, requests); },
+                                         mesh_end - t_.now());
+    const std::optional<std::size_t> step = next.level;
+    const double estimate = next.estimate;
     if (!step) {
       result_.problems.push_back("level " + std::to_string(result_.level + 1) + " and finer not fetched: the link would need " +
                                  std::to_string(estimate) + " s, the mesh's share of the time left is " + std::to_string(std::max(0.0, mesh_end - t_.now())) + " s");
@@ -249,7 +235,7 @@ void Session::refine_mesh() {
     // A step may run a little past the mesh's share (the estimate is an estimate), never past a quarter of
     // what the texture was left.
     const double step_deadline = std::min(deadline_, mesh_end + 0.25 * (deadline_ - mesh_end));
-    const bool ok = fetch_buffers(level_buffers(core_, *step), step_deadline, "level " + std::to_string(*step));
+    const bool ok = fetch_buffers(next.buffers, step_deadline, "level " + std::to_string(*step));
     steps_.push_back({{"level", *step}, {"estimate", estimate}, {"seconds", t_.now() - begin}, {"complete", ok}});
     if (!ok) break;
     result_.level = *step;

@@ -7,10 +7,13 @@ filled at --rate bytes per second, or at the rate a bandwidth trace gives for th
 
 --drip: one byte per second, whatever the rate (a server that holds a client forever).
 --die-after S: the process exits S seconds after its first request (a server that goes away).
+--no-range: Range headers are ignored (200 and the whole file), as python3 -m http.server does.
+--unpaced PREFIX: paths under PREFIX leave at full speed (a page's own scripts, cached or from a CDN).
 
 Writes its port to --port-file once listening.
 """
 import argparse
+import mimetypes
 import os
 import re
 import sys
@@ -70,6 +73,8 @@ def main():
     ap.add_argument("--trace-scale", type=float, default=1.0)
     ap.add_argument("--drip", action="store_true")
     ap.add_argument("--die-after", type=float)
+    ap.add_argument("--no-range", action="store_true")
+    ap.add_argument("--unpaced", action="append", default=[])
     args = ap.parse_args()
     root = os.path.realpath(args.root)
     link = Link(1.0 if args.drip else args.rate, load_trace(args.trace, args.trace_scale) if args.trace else None)
@@ -80,10 +85,13 @@ def main():
             if args.die_after is not None and not first_request:
                 first_request.append(True)
                 threading.Timer(args.die_after, lambda: os._exit(0)).start()
-            body = self.file_bytes(self.request_path())
+            path = self.request_path()
+            body = self.file_bytes(path)
+            self.paced = not any(path.startswith(p) for p in args.unpaced)
+            self.content_type = mimetypes.guess_type(path)[0] or "application/octet-stream"
             if body is None:
                 return self.send_body(404, b"not found", None)
-            m = RANGE.match(self.headers.get("Range", ""))
+            m = None if args.no_range else RANGE.match(self.headers.get("Range", ""))
             if m:
                 first = int(m.group(1))
                 last = int(m.group(2)) if m.group(2) else len(body) - 1
@@ -96,7 +104,7 @@ def main():
         def send_body(self, status, body, content_range):
             self.send_response(status)
             self.send_header("Content-Length", str(len(body)))
-            self.send_header("Content-Type", "application/octet-stream")
+            self.send_header("Content-Type", getattr(self, "content_type", "application/octet-stream"))
             if content_range:
                 self.send_header("Content-Range", content_range)
             self.end_headers()
@@ -105,7 +113,8 @@ def main():
             try:
                 for i in range(0, len(body), chunk):
                     piece = body[i:i + chunk]
-                    link.take(len(piece))
+                    if getattr(self, "paced", True):
+                        link.take(len(piece))
                     self.wfile.write(piece)
                     self.wfile.flush()
             except (BrokenPipeError, ConnectionResetError):

@@ -19,9 +19,16 @@ export class TexmeshScheduler {
     if (!this.handle) throw new Error(this.#error());
   }
 
-  /** The coarsest level whose geometric error projects below `pixelThreshold` pixels at `distance`. */
+  /** The coarsest level whose geometric error projects below `pixelThreshold` pixels at `distance` (<= 0: framing the core). */
   chooseLevel(distance, fovYDegrees, viewportHeight, pixelThreshold) {
     return this.wasm._tm_choose_level(this.handle, distance, fovYDegrees, viewportHeight, pixelThreshold);
+  }
+
+  /** The next mesh step (the CLI's rule): {level (or null), estimate, buffers: [{index, uri, byteLength}]}. */
+  meshStep(current, wanted, held, samples, beta0, seconds) {
+    return this.#withString(JSON.stringify(held), (h) =>
+      this.#withString(JSON.stringify(samples), (sm) => this.#json(this.wasm._tm_mesh_step(this.handle, current, wanted, h, sm, beta0, seconds))),
+    );
   }
 
   /** {uri, byteLength, ranges: [[offset, length]]}: what to fetch of the tables buffer for `level`. */

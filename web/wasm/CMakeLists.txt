@@ -49,7 +49,7 @@ target_include_directories(texmesh_scheduler PRIVATE ${root}/gltf_ext/include ${
 target_include_directories(texmesh_scheduler SYSTEM PRIVATE ${deps})
 target_compile_definitions(texmesh_scheduler PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE)
 target_compile_options(texmesh_scheduler PRIVATE -Wall -Wextra -Wpedantic -Werror -Wshadow -fwasm-exceptions)
-set(exports _tm_last_error _tm_open _tm_close _tm_choose_level _tm_table_ranges _tm_set_tables _tm_start _tm_next
+set(exports _tm_last_error _tm_open _tm_close _tm_choose_level _tm_mesh_step _tm_table_ranges _tm_set_tables _tm_start _tm_next
     _tm_completed _tm_failed _tm_report _malloc _free)
 list(JOIN exports "," exports)
 target_link_options(texmesh_scheduler PRIVATE -fwasm-exceptions -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createTexmeshScheduler

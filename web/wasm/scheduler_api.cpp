@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -108,11 +109,39 @@ TM_EXPORT int tm_open(const std::uint8_t* bytes, std::size_t length, const char*
 
 TM_EXPORT void tm_close(int handle) { sessions.erase(handle); }
 
-// The coarsest level whose projected error stays below the threshold, seen from `distance`.
+// The coarsest level whose projected error stays below the threshold, seen from `distance` (<= 0: from
+// where a view of that field of view frames the whole core, as the CLI's default).
 TM_EXPORT int tm_choose_level(int handle, double distance, double fov_y_degrees, double viewport_height, double pixel_threshold) {
   Session* s = find(handle);
   if (!s) return -1;
-  return int(choose_level(s->core.ext, distance, ViewSetup{fov_y_degrees, viewport_height, pixel_threshold}));
+  const ViewSetup view{fov_y_degrees, viewport_height, pixel_threshold};
+  if (distance <= 0) {
+    const auto& lo = s->core.positionMin;
+    const auto& hi = s->core.positionMax;
+    distance = framing_distance({lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}, view);
+  }
+  return int(choose_level(s->core.ext, distance, view));
+}
+
+// The next mesh refinement step, by the CLI's rule (next_mesh_step): `held_json` the buffer indices already
+// fetched, `samples_json` [[bytes, seconds], ...] of the requests so far (the link model's), `seconds` the
+// mesh phase's time left. {"level": k or null, "estimate": s, "buffers": [{"index", "uri", "byteLength"}]}.
+TM_EXPORT const char* tm_mesh_step(int handle, int current, int wanted, const char* held_json, const char* samples_json, double beta0, double seconds) {
+  Session* s = find(handle);
+  if (!s) return "null";
+  return guarded(
+      [&] {
+        const std::set<int> held = nlohmann::json::parse(held_json).get<std::set<int>>();
+        LinkModel link(beta0, 8);
+        for (const auto& sample : nlohmann::json::parse(samples_json)) link.add(sample.at(0).get<std::uint64_t>(), sample.at(1).get<double>());
+        const MeshStep step = next_mesh_step(s->core, std::size_t(current), std::size_t(wanted), held,
+                                             [&](double bytes, std::size_t requests) { return link.seconds(bytes, requests); }, seconds);
+        nlohmann::json buffers = nlohmann::json::array();
+        for (int b : step.buffers)
+          buffers.push_back({{"index", b}, {"uri", s->core.bufferUris[std::size_t(b)]}, {"byteLength", s->core.bufferLengths[std::size_t(b)]}});
+        return give(*s, {{"level", step.level ? nlohmann::json(*step.level) : nlohmann::json(nullptr)}, {"estimate", step.estimate}, {"buffers", buffers}});
+      },
+      "null");
 }
 
 // What the page must fetch of the tables buffer for `level`: {"uri", "byteLength", "ranges": [[offset, length], ...]}.

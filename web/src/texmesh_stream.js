@@ -1,0 +1,339 @@
+// One bundle's texture phase in the page, the CLI's `stream` loop with the browser's parts: the scheduler
+// (WebAssembly, the CLI's C++) says which tile at which quality next; the transport fetches it by Range or
+// as its own file; the target splices, decodes and copies it; the time each tile took goes back to the
+// scheduler. Everything ends by the deadline: each request is aborted at its cancelAt, and nothing starts
+// after the limit.
+import { loadSchedulerModule, TexmeshScheduler } from './scheduler.js';
+import { LevelRefiner } from './level_refiner.js';
+import { TileTransport } from './tile_transport.js';
+import { TiledTextureTarget, spliceJpeg } from './tiled_texture_target.js';
+
+export const EXTENSION = 'TEXMESH_adaptive_streaming';
+const SHORTEST_TEXTURE_PHASE = 0.05; // seconds: below this no tile is worth starting (as the CLI)
+const FLUSH_INTERVAL_MS = 200;
+const MIN_FINISH_RESERVE_MS = 100; // kept back from the deadline for the last batch's copy to the GPU
+
+export class TexmeshStream {
+  /**
+   * @param {object} o {parser, gltf, renderer, timeLimit (s), startedAt (performance.now() ms), policy,
+   *   level (or null: as the camera needs), camera, pixelThreshold, meshShare, beta0 (bytes/s or null:
+   *   measured from the core), memoryBudget (bytes), onProgress, onLevel, onTiles, onComplete, onError, fetchImpl}
+   */
+  constructor(o) {
+    this.o = o;
+    this.parser = o.parser;
+    this.ext = o.parser.json.extensions[EXTENSION];
+    this.base = new URL(o.parser.options.path || './', globalThis.location?.href ?? 'http://localhost/').href;
+    this.transport = new TileTransport(this.base, { fetchImpl: o.fetchImpl });
+    this.deadlineMs = o.startedAt + o.timeLimit * 1000;
+    this.targets = new Map(); // texture index -> TiledTextureTarget
+    this.tables = new Map(); // quality -> shared JPEG tables
+    this.disposed = false;
+    this.report = null;
+    this.decodeFailures = 0;
+    this.problems = [];
+    this.flushes = { count: 0, maxMs: 0, totalMs: 0 };
+    this.lag = new MainThreadLag();
+    this.flushTimer = null;
+  }
+
+  secondsLeft() {
+    return Math.max(0, (this.deadlineMs - performance.now()) / 1000);
+  }
+
+  async run() {
+    try {
+      const wasm = await loadSchedulerModule(this.o.wasmOptions ?? {});
+      this.scheduler = new TexmeshScheduler(wasm, this.coreBytes(), this.parser.options.path || 'the bundle');
+      const level = await this.refineMesh();
+      if (await this.fetchTables(level)) {
+        await this.makeTargets();
+        await this.streamTiles(level);
+      } else {
+        this.finish(0);
+      }
+    } catch (e) {
+      this.o.onError?.(e);
+      throw e;
+    }
+  }
+
+  // What the C++ reader expects: the .gltf text, or a GLB rebuilt from the parsed JSON and its binary chunk.
+  coreBytes() {
+    const text = new TextEncoder().encode(JSON.stringify(this.parser.json));
+    const body = this.parser.extensions?.KHR_binary_glTF?.body;
+    if (!body) return text;
+    const jsonLength = (text.length + 3) & ~3, binLength = (body.byteLength + 3) & ~3;
+    const glb = new Uint8Array(12 + 8 + jsonLength + 8 + binLength);
+    const view = new DataView(glb.buffer);
+    view.setUint32(0, 0x46546c67, true);
+    view.setUint32(4, 2, true);
+    view.setUint32(8, glb.length, true);
+    view.setUint32(12, jsonLength, true);
+    view.setUint32(16, 0x4e4f534a, true);
+    glb.fill(0x20, 20, 20 + jsonLength);
+    glb.set(text, 20);
+    view.setUint32(20 + jsonLength, binLength, true);
+    view.setUint32(24 + jsonLength, 0x004e4942, true);
+    glb.set(new Uint8Array(body), 28 + jsonLength);
+    return glb;
+  }
+
+  // The level the view asks for: the page's camera (its distance to the model, field of view, the canvas's
+  // height) through the CLI's level choice; without a camera, the view that frames the core.
+  wantedLevel() {
+    const { camera, renderer, pixelThreshold } = this.o;
+    const height = renderer.domElement.height || 1080;
+    if (!camera) return this.scheduler.chooseLevel(0, 45, height, pixelThreshold);
+    const sphere = this.refiner.meshes[0]?.mesh.geometry.boundingSphere;
+    const center = sphere ? this.refiner.meshes[0].mesh.localToWorld(sphere.center.clone()) : null;
+    const distance = center ? camera.position.distanceTo(center) : 0;
+    return this.scheduler.chooseLevel(distance, camera.fov ?? 45, height, pixelThreshold);
+  }
+
+  // Level by level toward the wanted one, each step the finest the link can carry within the mesh's share of
+  // the time left (the CLI's rule, in C++); a step's buffers come through our transport, with the deadline,
+  // and are handed to GLTFLoader's parser, which decodes the blocks. Returns the level reached.
+  async refineMesh() {
+    this.refiner = new LevelRefiner(this.parser, this.o.gltf, this.ext);
+    const wanted = Math.max(this.o.level ?? this.wantedLevel(), this.ext.fallbackLevel);
+    this.levelReport = { wanted, reached: this.ext.fallbackLevel, steps: [] };
+    this.refiner.allocate(wanted);
+    const held = new Set([0]);
+    const samples = coreSamples(this.base);
+    const beta0 = this.o.beta0 ?? measuredBeta0(this.base) ?? 100e3;
+    const meshEndMs = performance.now() + this.o.meshShare * (this.deadlineMs - performance.now());
+    const stepDeadlineMs = Math.min(this.deadlineMs, meshEndMs + 0.25 * (this.deadlineMs - meshEndMs));
+    while (this.refiner.level < wanted && !this.disposed) {
+      const step = this.scheduler.meshStep(this.refiner.level, wanted, [...held], samples, beta0, (meshEndMs - performance.now()) / 1000);
+      if (step.level === null) {
+        this.problem(`level ${this.refiner.level + 1} and finer not fetched: the link would need ${step.estimate.toFixed(2)} s, the mesh's share left ${((meshEndMs - performance.now()) / 1000).toFixed(2)} s`);
+        break;
+      }
+      const began = performance.now();
+      let ok = true;
+      for (const b of step.buffers) {
+        if (held.has(b.index)) continue;
+        const got = await this.transport.get(b.uri, { deadlineMs: stepDeadlineMs });
+        if (got.error) {
+          ok = this.problem(`level ${step.level}: ${b.uri}: ${got.error}`);
+          break;
+        }
+        samples.push([got.bytes.length, got.seconds]);
+        held.add(b.index);
+        this.parser.cache.add(`buffer:${b.index}`, Promise.resolve(got.bytes.buffer));
+      }
+      this.levelReport.steps.push({ level: step.level, estimate: step.estimate, seconds: (performance.now() - began) / 1000, complete: ok });
+      if (!ok) break;
+      await this.refiner.show(step.level);
+      this.levelReport.reached = step.level;
+      this.o.onLevel?.({ level: step.level, triangles: this.refiner.drawnTriangles(), timeLeft: this.secondsLeft() });
+    }
+    return this.refiner.level;
+  }
+
+  // The tables the plan needs: the byte ranges the C++ side names, or the whole file from a host without Range.
+  async fetchTables(level) {
+    const rd = this.o.policy === 'rd';
+    const want = this.scheduler.tableRanges(level, rd);
+    const buffer = new Uint8Array(want.byteLength);
+    let whole = false;
+    this.tablesBytes = 0;
+    for (const [offset, length] of want.ranges) {
+      const got = await this.transport.get(want.uri, { offset, length, deadlineMs: this.deadlineMs });
+      if (got.rangeIgnored) {
+        whole = true;
+        break;
+      }
+      if (got.error) return this.problem(`no texture tiles: tile tables ${want.uri}: ${got.error}`);
+      buffer.set(got.bytes, offset);
+      this.tablesBytes += got.bytes.length;
+    }
+    if (whole) {
+      const got = await this.transport.get(want.uri, { deadlineMs: this.deadlineMs });
+      if (got.error) return this.problem(`no texture tiles: tile tables ${want.uri}: ${got.error}`);
+      buffer.set(got.bytes.subarray(0, want.byteLength));
+      this.tablesBytes = got.bytes.length;
+    }
+    this.scheduler.setTables(buffer);
+    return true;
+  }
+
+  // What kept the stream from its plan (a level or the tiles not fetched), as the CLI's report lists it.
+  problem(text) {
+    this.problems.push(text);
+    return false;
+  }
+
+  // Each tiled texture's full-size target, put in place of GLTFLoader's texture on every material using it.
+  async makeTargets() {
+    for (const [i, tiled] of (this.ext.textures ?? []).entries()) {
+      const fallback = await this.parser.getDependency('texture', tiled.texture);
+      const target = new TiledTextureTarget(this.o.renderer, fallback, tiled, this.o.memoryBudget ?? 0);
+      this.targets.set(i, target);
+      this.o.gltf.scene.traverse((object) => {
+        for (const material of [object.material].flat()) {
+          if (material?.map === fallback) {
+            material.map = target.texture;
+            material.needsUpdate = true;
+          }
+        }
+      });
+    }
+  }
+
+  async sharedTables(quality, uri, deadlineMs) {
+    if (!this.tables.has(quality)) {
+      const got = await this.transport.get(uri, { deadlineMs });
+      if (got.error) return got;
+      this.tables.set(quality, got.bytes);
+    }
+    return { bytes: this.tables.get(quality), seconds: 0 };
+  }
+
+  async streamTiles(level) {
+    const T0 = Math.max(0, (this.tileDeadlineMs() - performance.now()) / 1000);
+    const beta0 = this.o.beta0 ?? measuredBeta0(this.base) ?? 100e3;
+    this.T0 = T0;
+    this.beta0 = beta0;
+    if (T0 < SHORTEST_TEXTURE_PHASE) {
+      this.problem(`no texture tiles: the mesh phase left ${T0.toFixed(2)} s`);
+      return this.finish(0);
+    }
+    this.scheduler.start(level, this.o.policy, T0, beta0);
+    this.lag.start();
+    const startMs = performance.now();
+    let delivered = 0;
+    const decodes = [];
+    for (;;) {
+      if (this.disposed) return;
+      const elapsed = (performance.now() - startMs) / 1000;
+      if (elapsed >= T0) break;
+      const request = this.scheduler.next(elapsed);
+      if (!request) break;
+      const cancelMs = Math.min(this.tileDeadlineMs(), request.cancelAt === null ? Infinity : startMs + request.cancelAt * 1000);
+      const began = performance.now();
+      const tables = await this.sharedTables(request.quality, request.tablesUri, cancelMs);
+      const got = tables.error ? tables : await this.transport.tile(request, cancelMs);
+      const seconds = (performance.now() - began) / 1000;
+      if (got.error) {
+        this.scheduler.failed(seconds, got.error);
+        continue;
+      }
+      this.scheduler.completed(seconds);
+      if (!request.upgrade) ++delivered;
+      const target = this.targets.get(request.texture);
+      decodes.push(
+        target.decode(spliceJpeg(tables.bytes, got.bytes), request).then(
+          (d) => (this.disposed ? d.bitmap.close() : target.add(d)),
+          () => ++this.decodeFailures, // a corrupt tile keeps what was there
+        ),
+      );
+      this.scheduleFlush();
+      this.o.onProgress?.({ bytes: this.transport.bytesReceived, level, tiles: delivered, timeLeft: this.secondsLeft() });
+    }
+    await Promise.all(decodes);
+    clearTimeout(this.flushTimer);
+    this.flushTimer = null;
+    this.flush();
+    this.finish(T0);
+  }
+
+  // Tiles go to the GPU in batches, at most one every FLUSH_INTERVAL_MS: each batch rebuilds the mipmaps
+  // once, which on a software renderer costs the main thread a few hundred milliseconds.
+  scheduleFlush() {
+    if (this.flushTimer) return;
+    this.flushTimer = setTimeout(() => {
+      this.flushTimer = null;
+      this.flush();
+    }, FLUSH_INTERVAL_MS);
+  }
+
+  flush() {
+    if (this.disposed) return;
+    const began = performance.now();
+    let copied = 0;
+    for (const target of this.targets.values()) copied += target.flush();
+    if (!copied) return;
+    this.o.onTiles?.(copied);
+    const ms = performance.now() - began;
+    this.flushes.count += 1;
+    this.flushes.maxMs = Math.max(this.flushes.maxMs, ms);
+    this.flushes.totalMs += ms;
+  }
+
+  // When the last tile must have arrived: the deadline less what the final batch's copy will take and
+  // the longest the main thread has kept a callback waiting (an abort at the deadline waits as long).
+  tileDeadlineMs() {
+    return this.deadlineMs - Math.max(MIN_FINISH_RESERVE_MS, 1.5 * (this.flushes.maxMs + this.lag.maxMs));
+  }
+
+  finish(T0) {
+    this.lag.stop();
+    const texture = T0 > 0 ? this.scheduler.report(T0) : null;
+    this.report = {
+      level: { ...this.levelReport, triangles: this.refiner.drawnTriangles() },
+      policy: this.o.policy,
+      timeLimit: this.o.timeLimit,
+      finishedAt: (performance.now() - this.o.startedAt) / 1000,
+      tables: { bytes: this.tablesBytes ?? 0, byRange: !this.transport.rangeRefused },
+      packsRefused: this.transport.rangeRefused,
+      bytesReceived: this.transport.bytesReceived,
+      requests: this.transport.requests,
+      decodeFailures: this.decodeFailures,
+      problems: this.problems,
+      flushes: this.flushes,
+      mainThreadLagMs: this.lag.maxMs,
+      texture,
+    };
+    this.o.onComplete?.(this.report);
+  }
+
+  dispose() {
+    this.disposed = true;
+    clearTimeout(this.flushTimer);
+    for (const target of this.targets.values()) target.dispose();
+    this.targets.clear();
+    this.scheduler?.dispose();
+  }
+}
+
+// How late the main thread runs a callback: a timer every LAG_PROBE_MS notes how far past its time it fired
+// (a frame drawn by a software renderer, say), since a request's abort at its deadline waits as long.
+const LAG_PROBE_MS = 50;
+class MainThreadLag {
+  constructor() {
+    this.maxMs = 0;
+    this.timer = null;
+  }
+
+  start() {
+    const probe = (due) => {
+      this.timer = setTimeout(() => {
+        this.maxMs = Math.max(this.maxMs, performance.now() - due);
+        probe(performance.now() + LAG_PROBE_MS);
+      }, LAG_PROBE_MS);
+    };
+    probe(performance.now() + LAG_PROBE_MS);
+  }
+
+  stop() {
+    clearTimeout(this.timer);
+    this.timer = null;
+  }
+}
+
+// (bytes, seconds) of each of the core's files as the browser fetched them, for the link model.
+function coreSamples(base) {
+  const entries = globalThis.performance?.getEntriesByType?.('resource')?.filter((e) => e.name.startsWith(base) && e.encodedBodySize > 0) ?? [];
+  return entries.map((e) => [e.encodedBodySize, Math.max(1e-6, (e.responseEnd - e.requestStart) / 1000)]);
+}
+
+// Bytes per second the core's own files came at (PerformanceResourceTiming), or null.
+function measuredBeta0(base) {
+  const entries = globalThis.performance?.getEntriesByType?.('resource')?.filter((e) => e.name.startsWith(base) && e.encodedBodySize > 0) ?? [];
+  if (entries.length === 0) return null;
+  const bytes = entries.reduce((sum, e) => sum + e.encodedBodySize, 0);
+  const span = (Math.max(...entries.map((e) => e.responseEnd)) - Math.min(...entries.map((e) => e.requestStart))) / 1000;
+  return span > 0 ? bytes / span : null;
+}

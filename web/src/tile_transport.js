@@ -1,0 +1,78 @@
+// The page's side of the link: fetch with a Range header on packs (falling back to tile files when the
+// host answers 200), an AbortController at each request's deadline, and the wall-clock time each request
+// took (what the scheduler learns from, as the CLI's transport reports it).
+
+/** One fetched resource: its bytes, or why not, and how long it took. */
+export class FetchOutcome {
+  constructor(bytes, seconds, error = null, rangeIgnored = false) {
+    this.bytes = bytes;
+    this.seconds = seconds;
+    this.error = error;
+    this.rangeIgnored = rangeIgnored;
+  }
+}
+
+export class TileTransport {
+  /** @param {string} base the bundle's URL prefix (the core's folder, ending in '/') */
+  constructor(base, { fetchImpl = globalThis.fetch.bind(globalThis) } = {}) {
+    this.base = base;
+    this.fetch = fetchImpl;
+    this.rangeRefused = false; // set once a host answers a range request with the whole file
+    this.bytesReceived = 0;
+    this.requests = 0;
+    // PerformanceResourceTiming keeps 250 entries by default; a bundle's tiles are more.
+    globalThis.performance?.setResourceTimingBufferSize?.(100000);
+  }
+
+  url(uri) {
+    return new URL(uri, this.base).href;
+  }
+
+  /**
+   * GET `uri` (optionally bytes [offset, offset + length)), given up at `deadlineMs` (performance.now()).
+   * A range request answered with 200 is aborted at once and reported as rangeIgnored.
+   */
+  async get(uri, { offset = null, length = null, deadlineMs = Infinity } = {}) {
+    const started = performance.now();
+    const controller = new AbortController();
+    const wait = deadlineMs - started;
+    if (wait <= 0) return new FetchOutcome(null, 0, 'cancelled at the deadline');
+    const timer = Number.isFinite(wait) ? setTimeout(() => controller.abort(), wait) : null;
+    const headers = offset !== null ? { Range: `bytes=${offset}-${offset + length - 1}` } : {};
+    ++this.requests;
+    try {
+      const response = await this.fetch(this.url(uri), { headers, signal: controller.signal, cache: 'no-store' });
+      if (offset !== null && response.status === 200) {
+        controller.abort();
+        this.rangeRefused = true;
+        return new FetchOutcome(null, (performance.now() - started) / 1000, 'the host ignores Range', true);
+      }
+      if (!response.ok) return new FetchOutcome(null, (performance.now() - started) / 1000, `HTTP ${response.status}`);
+      const bytes = new Uint8Array(await response.arrayBuffer());
+      this.bytesReceived += bytes.length;
+      if (length !== null && bytes.length !== length) {
+        return new FetchOutcome(null, (performance.now() - started) / 1000, `${bytes.length} bytes where ${length} were due`);
+      }
+      return new FetchOutcome(bytes, (performance.now() - started) / 1000);
+    } catch (e) {
+      const seconds = (performance.now() - started) / 1000;
+      return new FetchOutcome(null, seconds, controller.signal.aborted ? 'cancelled at the deadline' : String(e.message ?? e));
+    } finally {
+      if (timer !== null) clearTimeout(timer);
+    }
+  }
+
+  /** A tile as the scheduler's request names it: from its pack by Range while the host honours it, else its own file. */
+  async tile(request, deadlineMs) {
+    let spent = 0;
+    if (request.packUri && !this.rangeRefused) {
+      const got = await this.get(request.packUri, { offset: request.offset, length: request.bytes, deadlineMs });
+      if (!got.rangeIgnored) return got;
+      spent = got.seconds; // the refused range cost this tile time all the same
+    }
+    if (!request.tileUri) return new FetchOutcome(null, spent, 'the bundle has packs only and the host ignores Range');
+    const got = await this.get(request.tileUri, { length: request.bytes, deadlineMs });
+    got.seconds += spent;
+    return got;
+  }
+}

@@ -1,0 +1,174 @@
+// The browser runtime in a real browser over a paced link: Debian's Chromium (playwright-core, WebGL on
+// SwiftShader) opens web/viewer on a bundle served by tests/scripts/paced_server.py, which follows a
+// bandwidth trace (the page's own scripts unpaced, as if cached). Per run it checks:
+//  - at the first frame only the core's files have been fetched;
+//  - the texture phase ends by the deadline (the report's finish, on the page's clock from the load's start);
+//  - no page or WebGL errors; the texture and geometry counts of renderer.info stay constant once tiles land;
+//  - tiles arrived and the texture changed;
+// and over all runs, the overrun's 95th percentile is at most 1% of the limit. One run also takes
+// screenshots at 1, 2, 4 and 8 s and requires them to come ever closer to the final frame.
+// Usage: node browser_stream.mjs BUNDLE_DIR CORE_NAME TRACE... --out DIR [--limit S] [--rates 50000,200000]
+// Runs alternate between a host that honours Range and one that ignores it (as python3 -m http.server).
+import { spawn } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { launchChromium } from '../../tests/js/browser.mjs';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const repo = path.resolve(here, '../..');
+const args = process.argv.slice(2);
+const option = (name, fallback) => (args.includes(name) ? args[args.indexOf(name) + 1] : fallback);
+const positional = args.filter((a, i) => !a.startsWith('--') && !args[i - 1]?.startsWith('--'));
+const [bundleDir, coreName, ...traces] = positional;
+const out = option('--out', fs.mkdtempSync(path.join(os.tmpdir(), 'browser-stream-')));
+const limit = Number(option('--limit', '10'));
+const rates = option('--rates', '50000,200000').split(',').map(Number);
+if (!bundleDir || !coreName || traces.length === 0) {
+  console.error('usage: node browser_stream.mjs BUNDLE_DIR CORE_NAME TRACE... --out DIR [--limit S] [--rates A,B]');
+  process.exit(2);
+}
+fs.mkdirSync(out, { recursive: true });
+
+// The served root: the bundle, the runtime and three.js, copied (the server refuses links out of its root).
+const root = fs.mkdtempSync(path.join(os.tmpdir(), 'texmesh-site-'));
+fs.cpSync(bundleDir, path.join(root, 'bundle'), { recursive: true });
+for (const dir of ['src', 'dist', 'viewer']) fs.cpSync(path.join(repo, 'web', dir), path.join(root, 'web', dir), { recursive: true });
+const three = path.join(repo, 'tests/js/node_modules/three');
+for (const dir of ['build', 'examples/jsm/loaders', 'examples/jsm/controls', 'examples/jsm/libs', 'examples/jsm/utils'])
+  fs.cpSync(path.join(three, dir), path.join(root, 'three', dir), { recursive: true });
+// The core's JSON (a .glb's first chunk) and the files a loader of the core alone fetches.
+function readCoreJson(file) {
+  const bytes = fs.readFileSync(file);
+  if (bytes.toString('latin1', 0, 4) !== 'glTF') return JSON.parse(bytes.toString('utf8'));
+  return JSON.parse(bytes.toString('utf8', 20, 20 + bytes.readUInt32LE(12)));
+}
+const coreJson = readCoreJson(path.join(bundleDir, coreName));
+const coreUris = [coreName, coreJson.buffers[0].uri, ...(coreJson.images ?? []).map((i) => i.uri)].filter(Boolean);
+const coreFiles = new Set(coreUris.map((u) => `/bundle/${u}`));
+
+async function startServer(trace, scale, noRange) {
+  const portFile = path.join(root, `port-${process.hrtime.bigint()}`);
+  const argv = [path.join(repo, 'tests/scripts/paced_server.py'), '--root', root, '--port-file', portFile, '--trace', trace, '--trace-scale', String(scale),
+    '--unpaced', '/three/', '--unpaced', '/web/'];
+  if (noRange) argv.push('--no-range');
+  const proc = spawn('python3', argv, { stdio: ['ignore', 'inherit', 'inherit'] });
+  for (let i = 0; i < 100 && !fs.existsSync(portFile); ++i) await new Promise((r) => setTimeout(r, 50));
+  if (!fs.existsSync(portFile)) throw new Error('paced_server did not start');
+  return { port: Number(fs.readFileSync(portFile, 'utf8')), stop: () => proc.kill('SIGTERM') };
+}
+
+// Mean bytes per second of a two-column trace (seconds, Mbit/s), for scaling it to a target mean.
+// (time-weighted, each rate holding until the next row, as paced_server.py plays it).
+function traceMean(trace) {
+  const rows = fs.readFileSync(trace, 'utf8').split('\n').map((l) => l.trim().split(/\s+/).map(Number)).filter((r) => r.length >= 2 && !isNaN(r[1]));
+  let bytes = 0;
+  for (let i = 0; i + 1 < rows.length; ++i) bytes += ((rows[i][1] * 1e6) / 8) * (rows[i + 1][0] - rows[i][0]);
+  const span = rows[rows.length - 1][0] - rows[0][0];
+  return span > 0 ? bytes / span : (rows[0][1] * 1e6) / 8;
+}
+
+// The canvas's pixels, read in the page (the viewer keeps its drawing buffer).
+async function pixels(page) {
+  const base64 = await page.evaluate(() => window.texmeshViewer.pixels());
+  return Buffer.from(base64, 'base64');
+}
+
+function difference(a, b) {
+  let sum = 0;
+  for (let i = 0; i < a.length; i += 4) for (let c = 0; c < 3; ++c) sum += Math.abs(a[i + c] - b[i + c]);
+  return sum / ((a.length / 4) * 3);
+}
+
+const browser = await launchChromium();
+const results = [];
+let failures = 0;
+const fail = (run, why) => {
+  console.log(`FAIL ${run}: ${why}`);
+  ++failures;
+};
+let runIndex = 0;
+for (const [traceIndex, trace] of traces.entries()) {
+  for (const [rateIndex, rate] of rates.entries()) {
+    // Hosts with and without Range alternate over traces and rates alike.
+    const noRange = (traceIndex + rateIndex) % 2 === 1;
+    const shots = traceIndex === 0 && rate === Math.max(...rates); // the fast link shows the most steps
+    const name = `${path.basename(trace)}@${rate / 1000}KB/s${noRange ? ' no-range' : ''}`;
+    ++runIndex;
+    const server = await startServer(trace, rate / traceMean(trace), noRange);
+    const page = await browser.newPage({ viewport: { width: 512, height: 512 } });
+    const pageErrors = [];
+    page.on('pageerror', (e) => pageErrors.push(String(e)));
+    page.on('response', (r) => {
+      if (r.status() >= 400 && !r.url().endsWith('/favicon.ico')) pageErrors.push(`HTTP ${r.status()} for ${r.url()}`);
+    });
+    page.on('console', (m) => {
+      // Driver performance notes ("GPU stall due to ReadPixels") are not errors; GL errors and page errors are.
+      if (/GL_INVALID|GL ERROR|WebGL: /i.test(m.text()) || (m.type() === 'error' && !/Failed to load resource/.test(m.text()))) pageErrors.push(m.text());
+    });
+    try {
+      const url = `http://127.0.0.1:${server.port}/web/viewer/index.html?bundle=/bundle/${coreName}&limit=${limit}&size=512x512`;
+      const opened = Date.now();
+      await page.goto(url);
+      const frames = [];
+      if (shots) {
+        for (const at of [1, 2, 4, 8]) {
+          await page.waitForTimeout(Math.max(0, opened + at * 1000 - Date.now()));
+          await page.screenshot({ path: path.join(out, `at-${at}s.png`) });
+          frames.push({ at, pixels: await pixels(page) });
+        }
+      }
+      await page.waitForFunction(() => window.texmeshViewer.report || window.texmeshViewer.errors.length, null, { timeout: (limit + 30) * 1000, polling: 100 });
+      const state = await page.evaluate(() => window.texmeshViewer);
+      if (state.errors.length) fail(name, `errors: ${state.errors.join('; ')}`);
+      if (pageErrors.length) fail(name, `page errors: ${pageErrors.slice(0, 3).join('; ')}`);
+      const early = (state.coreResources ?? []).map((u) => new URL(u).pathname).filter((p) => p.startsWith('/bundle/'));
+      const extra = early.filter((p) => !coreFiles.has(p));
+      if (extra.length) fail(name, `fetched before the first frame beyond the core: ${extra.join(', ')}`);
+      const r = state.report;
+      fs.writeFileSync(path.join(out, `report-${runIndex}.json`), JSON.stringify(r, null, 1));
+      // GLTFLoader fetches the core; what the runtime answers for starts when it has arrived. A core that
+      // arrives after the limit leaves the runtime nothing to do but stop at once.
+      const coreLate = state.firstFrameAt > limit;
+      const overrun = Math.max(0, r.finishedAt - Math.max(limit, state.firstFrameAt)) / limit;
+      const tiles = r.texture?.delivered ?? 0;
+      // A link too slow for anything beyond the core must say so, not fail silently.
+      if (!r.texture && !r.problems.some((p) => p.startsWith('no texture tiles'))) fail(name, 'no texture phase and no problem reported');
+      if (r.texture && tiles === 0 && r.texture.keptFallback === 0) fail(name, 'no tile arrived');
+      const reached = r.level.reached;
+      if (r.level.triangles !== coreJson.extensions.TEXMESH_adaptive_streaming.levels[reached].triangleCount)
+        fail(name, `draws ${r.level.triangles} triangles, level ${reached} has ${coreJson.extensions.TEXMESH_adaptive_streaming.levels[reached].triangleCount}`);
+      const counts = new Set(state.tileBatches.map((b) => `${b.textures}/${b.geometries}`));
+      if (counts.size > 1) fail(name, `renderer.info.memory changed while tiles landed: ${[...counts].join(' ')}`);
+      if (noRange !== r.packsRefused && r.texture && tiles > 0) fail(name, `packsRefused ${r.packsRefused} from a host ${noRange ? 'without' : 'with'} Range`);
+      results.push({ name, coreLate, level: reached, firstFrame: state.firstFrameAt, finishedAt: r.finishedAt, overrun, tiles, bytes: r.bytesReceived, tablesByRange: r.tables.byRange });
+      if (r.problems.length) console.log(`  ${name}: ${r.problems.join('; ')}`);
+      console.log(`${name}: first frame ${state.firstFrameAt.toFixed(2)} s, level ${reached} of ${r.level.wanted} wanted, ${tiles} tiles, ${(r.bytesReceived / 1000).toFixed(0)} KB, done at ${r.finishedAt.toFixed(2)} s of ${limit}`);
+      if (shots) {
+        await page.waitForTimeout(300);
+        await page.screenshot({ path: path.join(out, 'final.png') });
+        const final = await pixels(page);
+        const gaps = frames.map((f) => difference(f.pixels, final));
+        console.log(`  screenshots at 1, 2, 4, 8 s differ from the final frame by ${gaps.map((g) => g.toFixed(2)).join(', ')} (mean |diff| per channel)`);
+        for (let i = 1; i < gaps.length; ++i) if (gaps[i] > gaps[i - 1] + 0.05) fail(name, `the ${frames[i].at} s frame is further from the final one than the ${frames[i - 1].at} s frame`);
+        if (!(gaps[0] > gaps[gaps.length - 1])) fail(name, 'the picture did not change toward the final frame');
+      }
+    } catch (e) {
+      fail(name, String(e.message ?? e));
+    } finally {
+      await page.close();
+      server.stop();
+    }
+  }
+}
+await browser.close();
+fs.rmSync(root, { recursive: true, force: true });
+
+const overruns = results.map((r) => r.overrun).sort((a, b) => a - b);
+const p95 = overruns.length ? overruns[Math.min(overruns.length - 1, Math.ceil(overruns.length * 0.95) - 1)] : 0;
+const firstFrames = results.map((r) => r.firstFrame).sort((a, b) => a - b);
+console.log(`${results.length} runs (${results.filter((r) => r.coreLate).length} whose core itself arrived after the limit): overrun p95 ${(p95 * 100).toFixed(2)}% of the limit (max ${((overruns.at(-1) ?? 0) * 100).toFixed(2)}%); first frame median ${(firstFrames[firstFrames.length >> 1] ?? 0).toFixed(2)} s`);
+fs.writeFileSync(path.join(out, 'runs.json'), JSON.stringify(results, null, 1));
+if (p95 > 0.01) fail('all', `overrun p95 ${(p95 * 100).toFixed(2)}% > 1%`);
+process.exit(failures ? 1 : 0);
