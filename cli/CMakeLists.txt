@@ -5,12 +5,17 @@ texmesh_target_defaults(texmesh_convert_module)
 target_link_libraries(texmesh_convert_module PRIVATE texmesh::converter)
 
 add_executable(texmesh-gltf main.cpp terminal_progress.cpp cmd_convert.cpp convert_loader.cpp cmd_inspect.cpp cmd_extract.cpp cmd_simulate.cpp cmd_stream.cpp
-  cmd_validate.cpp atomic_output.cpp process_clock.cpp units.cpp)
+  cmd_validate.cpp cmd_view.cpp static_server.cpp atomic_output.cpp process_clock.cpp units.cpp)
 texmesh_target_defaults(texmesh-gltf)
 # The converter's headers only (ConvertOptions is plain data); its code comes from the module.
 target_include_directories(texmesh-gltf PRIVATE $<TARGET_PROPERTY:texmesh_converter,INTERFACE_INCLUDE_DIRECTORIES>)
-target_compile_definitions(texmesh-gltf PRIVATE TEXMESH_CONVERT_MODULE="$<TARGET_FILE_NAME:texmesh_convert_module>")
+target_compile_definitions(texmesh-gltf PRIVATE TEXMESH_CONVERT_MODULE="$<TARGET_FILE_NAME:texmesh_convert_module>" TEXMESH_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
 target_link_libraries(texmesh-gltf PRIVATE texmesh::streamer texmesh::gltf_ext CLI11::CLI11 ${CMAKE_DL_LIBS})
 target_link_options(texmesh-gltf PRIVATE "LINKER:--as-needed")
 texmesh_tinygltf_first(texmesh-gltf)
 add_dependencies(texmesh-gltf texmesh_convert_module)
+
+if(TEXMESH_BUILD_TESTS)
+  texmesh_unit_test(static_server_tests SOURCES test/static_server_test.cpp static_server.cpp LIBS texmesh::gltf_ext)
+  target_include_directories(static_server_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()

@@ -23,5 +23,6 @@ Command add_extract_command(CLI::App& app, const GlobalOptions& global);
 Command add_simulate_command(CLI::App& app, const GlobalOptions& global);
 Command add_stream_command(CLI::App& app, const GlobalOptions& global);
 Command add_validate_command(CLI::App& app, const GlobalOptions& global);
+Command add_view_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace texmesh::cli

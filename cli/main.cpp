@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", global.quiet, "No progress line and no notices, only errors (e.g. texmesh-gltf -q convert scan.obj -o out)");
 
   const Command commands[] = {add_convert_command(app, global), add_inspect_command(app, global), add_extract_command(app, global), add_simulate_command(app, global),
-                              add_stream_command(app, global), add_validate_command(app, global)};
+                              add_stream_command(app, global), add_validate_command(app, global), add_view_command(app, global)};
 
   try {
     app.parse(argc, argv);

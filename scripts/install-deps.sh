@@ -38,4 +38,9 @@ if [ ! -d "$here/tests/js/node_modules" ] || [ "$here/tests/js/package-lock.json
   echo "install-deps: npm ci in tests/js"
   (cd "$here/tests/js" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error)
 fi
+# The browser runtime's one dependency, three.js, pinned by web/package-lock.json (`texmesh-gltf view` serves it).
+if [ ! -d "$here/web/node_modules" ] || [ "$here/web/package-lock.json" -nt "$here/web/node_modules/.package-lock.json" ]; then
+  echo "install-deps: npm ci in web"
+  (cd "$here/web" && npm ci --no-audit --no-fund --loglevel=error)
+fi
 echo "install-deps: done"

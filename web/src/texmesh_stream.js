@@ -37,12 +37,18 @@ export class TexmeshStream {
     this.flushTimer = null;
   }
 
+  // Seconds to the limit (negative past it).
   secondsLeft() {
-    return Math.max(0, (this.deadlineMs - performance.now()) / 1000);
+    return (this.deadlineMs - performance.now()) / 1000;
   }
 
   async run() {
     try {
+      if (this.secondsLeft() <= 0) {
+        // The core itself came after the limit: nothing more may be fetched.
+        this.problem(`the core arrived ${(-this.secondsLeft()).toFixed(2)} s after the limit: nothing beyond it`);
+        return this.finish(0);
+      }
       const wasm = await loadSchedulerModule(this.o.wasmOptions ?? {});
       this.scheduler = new TexmeshScheduler(wasm, this.coreBytes(), this.parser.options.path || 'the bundle');
       const level = await this.refineMesh();
@@ -127,7 +133,7 @@ export class TexmeshStream {
       if (!ok) break;
       await this.refiner.show(step.level);
       this.levelReport.reached = step.level;
-      this.o.onLevel?.({ level: step.level, triangles: this.refiner.drawnTriangles(), timeLeft: this.secondsLeft() });
+      this.o.onLevel?.({ level: step.level, triangles: this.refiner.drawnTriangles(), timeLeft: Math.max(0, this.secondsLeft()) });
     }
     return this.refiner.level;
   }
@@ -171,11 +177,14 @@ export class TexmeshStream {
       const fallback = await this.parser.getDependency('texture', tiled.texture);
       const target = new TiledTextureTarget(this.o.renderer, fallback, tiled, this.o.memoryBudget ?? 0);
       this.targets.set(i, target);
+      target.materials = [];
+      target.fallback = fallback;
       this.o.gltf.scene.traverse((object) => {
         for (const material of [object.material].flat()) {
           if (material?.map === fallback) {
             material.map = target.texture;
             material.needsUpdate = true;
+            target.materials.push(material);
           }
         }
       });
@@ -230,7 +239,7 @@ export class TexmeshStream {
         ),
       );
       this.scheduleFlush();
-      this.o.onProgress?.({ bytes: this.transport.bytesReceived, level, tiles: delivered, timeLeft: this.secondsLeft() });
+      this.o.onProgress?.({ bytes: this.transport.bytesReceived, level, tiles: delivered, timeLeft: Math.max(0, this.secondsLeft()) });
     }
     await Promise.all(decodes);
     clearTimeout(this.flushTimer);
@@ -272,7 +281,7 @@ export class TexmeshStream {
     this.lag.stop();
     const texture = T0 > 0 ? this.scheduler.report(T0) : null;
     this.report = {
-      level: { ...this.levelReport, triangles: this.refiner.drawnTriangles() },
+      level: { ...(this.levelReport ?? { wanted: null, reached: this.ext.fallbackLevel, steps: [] }), triangles: this.refiner?.drawnTriangles() ?? null },
       policy: this.o.policy,
       timeLimit: this.o.timeLimit,
       finishedAt: (performance.now() - this.o.startedAt) / 1000,
@@ -289,10 +298,15 @@ export class TexmeshStream {
     this.o.onComplete?.(this.report);
   }
 
+  /** Stops the stream and frees what it holds: the full-size textures (materials show the core's again) and the scheduler. */
   dispose() {
     this.disposed = true;
     clearTimeout(this.flushTimer);
-    for (const target of this.targets.values()) target.dispose();
+    this.lag.stop();
+    for (const target of this.targets.values()) {
+      for (const material of target.materials ?? []) material.map = target.fallback; // the core's texture again
+      target.dispose();
+    }
     this.targets.clear();
     this.scheduler?.dispose();
   }

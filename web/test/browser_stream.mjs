@@ -35,7 +35,7 @@ fs.mkdirSync(out, { recursive: true });
 const root = fs.mkdtempSync(path.join(os.tmpdir(), 'texmesh-site-'));
 fs.cpSync(bundleDir, path.join(root, 'bundle'), { recursive: true });
 for (const dir of ['src', 'dist', 'viewer']) fs.cpSync(path.join(repo, 'web', dir), path.join(root, 'web', dir), { recursive: true });
-const three = path.join(repo, 'tests/js/node_modules/three');
+const three = path.join(repo, 'web/node_modules/three');
 for (const dir of ['build', 'examples/jsm/loaders', 'examples/jsm/controls', 'examples/jsm/libs', 'examples/jsm/utils'])
   fs.cpSync(path.join(three, dir), path.join(root, 'three', dir), { recursive: true });
 // The core's JSON (a .glb's first chunk) and the files a loader of the core alone fetches.
@@ -137,7 +137,9 @@ for (const [traceIndex, trace] of traces.entries()) {
       if (!r.texture && !r.problems.some((p) => p.startsWith('no texture tiles'))) fail(name, 'no texture phase and no problem reported');
       if (r.texture && tiles === 0 && r.texture.keptFallback === 0) fail(name, 'no tile arrived');
       const reached = r.level.reached;
-      if (r.level.triangles !== coreJson.extensions.TEXMESH_adaptive_streaming.levels[reached].triangleCount)
+      if (r.level.triangles === null) {
+        if (!coreLate || !r.problems.some((p) => p.includes('after the limit'))) fail(name, 'no level report');
+      } else if (r.level.triangles !== coreJson.extensions.TEXMESH_adaptive_streaming.levels[reached].triangleCount)
         fail(name, `draws ${r.level.triangles} triangles, level ${reached} has ${coreJson.extensions.TEXMESH_adaptive_streaming.levels[reached].triangleCount}`);
       const counts = new Set(state.tileBatches.map((b) => `${b.textures}/${b.geometries}`));
       if (counts.size > 1) fail(name, `renderer.info.memory changed while tiles landed: ${[...counts].join(' ')}`);

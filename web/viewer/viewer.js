@@ -93,6 +93,13 @@ loader.load(
   params.get('bundle'),
   (gltf) => {
     scene.add(gltf.scene);
+    // For the tests: what the renderer holds, and the stream's dispose().
+    state.memory = () => ({ ...renderer.info.memory });
+    state.dispose = () => {
+      gltf.userData.texmesh?.dispose(); // the model goes back to its core texture
+      renderer.render(scene, camera);
+      return { ...renderer.info.memory };
+    };
     const box = new THREE.Box3().setFromObject(gltf.scene);
     const center = box.getCenter(new THREE.Vector3()), radius = box.getSize(new THREE.Vector3()).length() / 2;
     camera.near = radius / 100;
