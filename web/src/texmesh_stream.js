@@ -1,7 +1,8 @@
-// One bundle's texture phase in the page, the CLI's `stream` loop with the browser's parts: the scheduler
-// (WebAssembly, the CLI's C++) says which tile at which quality next; the transport fetches it by Range or
-// as its own file; the target splices, decodes and copies it; the time each tile took goes back to the
-// scheduler. Everything ends by the deadline: each request is aborted at its cancelAt, and nothing starts
+// One bundle's stream in the page after GLTFLoader's core, the CLI's `stream` with the browser's parts:
+// mesh steps toward the level the view needs, the tables' rows, then the tiles. The scheduler (WebAssembly,
+// the CLI's C++) decides every step and which tile at which quality next; the transport fetches by Range
+// or as tile files; the target splices, decodes and copies each tile; the time each request took goes back
+// to the scheduler. Everything ends by the deadline: each request is aborted at its own, and nothing starts
 // after the limit.
 import { loadSchedulerModule, TexmeshScheduler } from './scheduler.js';
 import { LevelRefiner } from './level_refiner.js';
@@ -214,7 +215,8 @@ export class TexmeshStream {
     const startMs = performance.now();
     let delivered = 0;
     const decodes = [];
-    for (;;) {
+    const maxRequests = this.ext.textures.reduce((n, t) => n + t.columns * t.rows, 0) * 8 + 16; // as the CLI: no policy needs more
+    for (let requests = 0; requests < maxRequests; ++requests) {
       if (this.disposed) return;
       const elapsed = (performance.now() - startMs) / 1000;
       if (elapsed >= T0) break;

@@ -130,11 +130,14 @@ for (const [traceIndex, trace] of traces.entries()) {
       fs.writeFileSync(path.join(out, `report-${runIndex}.json`), JSON.stringify(r, null, 1));
       // GLTFLoader fetches the core; what the runtime answers for starts when it has arrived. A core that
       // arrives after the limit leaves the runtime nothing to do but stop at once.
+      // Such a run is kept out of the overrun figures; it must make no request at all.
       const coreLate = state.firstFrameAt > limit;
-      const overrun = Math.max(0, r.finishedAt - Math.max(limit, state.firstFrameAt)) / limit;
+      const overrun = coreLate ? 0 : Math.max(0, r.finishedAt - limit) / limit;
+      if (coreLate && r.requests > 0) fail(name, `${r.requests} requests after a core that arrived past the limit`);
       const tiles = r.texture?.delivered ?? 0;
       // A link too slow for anything beyond the core must say so, not fail silently.
-      if (!r.texture && !r.problems.some((p) => p.startsWith('no texture tiles'))) fail(name, 'no texture phase and no problem reported');
+      if (!r.texture && !r.problems.some((p) => p.startsWith('no texture tiles') || (coreLate && p.includes('after the limit'))))
+        fail(name, 'no texture phase and no problem reported');
       if (r.texture && tiles === 0 && r.texture.keptFallback === 0) fail(name, 'no tile arrived');
       const reached = r.level.reached;
       if (r.level.triangles === null) {
@@ -167,10 +170,10 @@ for (const [traceIndex, trace] of traces.entries()) {
 await browser.close();
 fs.rmSync(root, { recursive: true, force: true });
 
-const overruns = results.map((r) => r.overrun).sort((a, b) => a - b);
+const overruns = results.filter((r) => !r.coreLate).map((r) => r.overrun).sort((a, b) => a - b);
 const p95 = overruns.length ? overruns[Math.min(overruns.length - 1, Math.ceil(overruns.length * 0.95) - 1)] : 0;
 const firstFrames = results.map((r) => r.firstFrame).sort((a, b) => a - b);
-console.log(`${results.length} runs (${results.filter((r) => r.coreLate).length} whose core itself arrived after the limit): overrun p95 ${(p95 * 100).toFixed(2)}% of the limit (max ${((overruns.at(-1) ?? 0) * 100).toFixed(2)}%); first frame median ${(firstFrames[firstFrames.length >> 1] ?? 0).toFixed(2)} s`);
+console.log(`${results.length} runs (${results.filter((r) => r.coreLate).length} whose core itself arrived after the limit, left out): overrun p95 ${(p95 * 100).toFixed(2)}% of the limit (max ${((overruns.at(-1) ?? 0) * 100).toFixed(2)}%); first frame median ${(firstFrames[firstFrames.length >> 1] ?? 0).toFixed(2)} s`);
 fs.writeFileSync(path.join(out, 'runs.json'), JSON.stringify(results, null, 1));
 if (p95 > 0.01) fail('all', `overrun p95 ${(p95 * 100).toFixed(2)}% > 1%`);
 process.exit(failures ? 1 : 0);

@@ -31,6 +31,7 @@ function tablesFor(s, level, rd) {
 
 // One transfer: the scheduler asks, the trace answers; every 17th request fails halfway (a reset), to
 // exercise retries, and a tile still running at its cancelAt is cancelled, as in the page.
+let decisionMs = 0; // time inside the WebAssembly scheduler's next()
 const sessions = new Map(); // one per policy: the tables it reads differ
 function sessionFor(level, policy) {
   if (!sessions.has(policy)) {
@@ -47,7 +48,9 @@ function run(level, policy, link, offset, T0, beta0) {
   const steps = [], decisions = [];
   let t = 0;
   for (let k = 0; k < 4096; ++k) {
+    const asked = performance.now();
     const d = s.next(t);
+    decisionMs += performance.now() - asked;
     decisions.push(JSON.stringify(d));
     if (!d) {
       steps.push({ elapsed: t, actual: 0 });
@@ -97,5 +100,5 @@ for (const trace of traces) {
 }
 for (const s of sessions.values()) s.dispose();
 fs.rmSync(tmp, { recursive: true, force: true });
-console.log(`${runs} transfers, ${decisionsChecked} decisions: ${failures ? failures + ' differ' : 'WebAssembly and native identical'}`);
+console.log(`${runs} transfers, ${decisionsChecked} decisions (${((decisionMs * 1000) / decisionsChecked).toFixed(1)} us each in WebAssembly, JSON included): ${failures ? failures + ' differ' : 'WebAssembly and native identical'}`);
 process.exit(failures ? 1 : 0);

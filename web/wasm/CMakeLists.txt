@@ -11,8 +11,10 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  set(CMAKE_BUILD_TYPE MinSizeRel CACHE STRING "Build type" FORCE)
 endif()
+# What a page downloads: optimised for size (-Oz), which changes no floating-point result.
+set(CMAKE_CXX_FLAGS_MINSIZEREL "-Oz -DNDEBUG")
 set(root ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 # emcc's JavaScript optimizer needs Debian's node-acorn, which lives in /usr/share/nodejs: a Node.js that is
 # not Debian's own does not look there.
@@ -52,7 +54,7 @@ target_compile_options(texmesh_scheduler PRIVATE -Wall -Wextra -Wpedantic -Werro
 set(exports _tm_last_error _tm_open _tm_close _tm_choose_level _tm_mesh_step _tm_table_ranges _tm_set_tables _tm_start _tm_next
     _tm_completed _tm_failed _tm_report _malloc _free)
 list(JOIN exports "," exports)
-target_link_options(texmesh_scheduler PRIVATE -fwasm-exceptions -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createTexmeshScheduler
+target_link_options(texmesh_scheduler PRIVATE $<$<CONFIG:MinSizeRel>:-Oz> -fwasm-exceptions -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createTexmeshScheduler
   -sALLOW_MEMORY_GROWTH=1 -sENVIRONMENT=web,worker -sFILESYSTEM=0 -sEXPORTED_FUNCTIONS=${exports}
   -sEXPORTED_RUNTIME_METHODS=UTF8ToString,stringToUTF8,lengthBytesUTF8,HEAPU8)
 set_target_properties(texmesh_scheduler PROPERTIES SUFFIX ".mjs" RUNTIME_OUTPUT_DIRECTORY ${root}/web/dist)
