@@ -117,7 +117,7 @@ StaticAnswer resolve_request(const std::vector<ServedFolder>& folders, const std
 }
 
 StaticServer::StaticServer(std::vector<ServedFolder> folders, std::string index_redirect, int port)
-    : folders_(std::move(folders)), index_redirect_(std::move(index_redirect)) {
+    : site_(std::make_shared<const Site>(Site{std::move(folders), std::move(index_redirect)})) {
   listener_ = ::socket(AF_INET, SOCK_STREAM, 0);
   if (listener_ < 0) throw UserError(std::string("cannot open a socket: ") + std::strerror(errno));
   const int yes = 1;
@@ -146,15 +146,15 @@ void StaticServer::serve(const std::function<bool()>& stop) {
     if (::poll(&p, 1, 200) <= 0) continue;
     const int client = ::accept(listener_, nullptr, nullptr);
     if (client < 0) continue;
-    std::thread([this, client] {
-      answer(client);
+    std::thread([site = site_, client] {
+      answer(client, *site);
       ::close(client);
     }).detach();
   }
 }
 
 // One connection, keep-alive: requests until the client closes or sends something this server does not read.
-void StaticServer::answer(int client) const {
+void StaticServer::answer(int client, const Site& site) {
   const int yes = 1;
   ::setsockopt(client, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
   timeval timeout{30, 0};
@@ -184,7 +184,7 @@ void StaticServer::answer(int client) const {
       at = next;
     }
     if (method != "GET" && method != "HEAD") return;
-    const StaticAnswer a = resolve_request(folders_, index_redirect_, target, range);
+    const StaticAnswer a = resolve_request(site.folders, site.indexRedirect, target, range);
     static const std::map<int, const char*> reasons{{200, "OK"}, {206, "Partial Content"}, {302, "Found"}, {400, "Bad Request"}, {404, "Not Found"},
                                                     {416, "Range Not Satisfiable"}};
     const std::uint64_t length = a.file.empty() ? a.text.size() : a.length;

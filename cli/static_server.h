@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -29,9 +30,13 @@ class StaticServer {
   void serve(const std::function<bool()>& stop);
 
  private:
-  void answer(int client) const;
-  std::vector<ServedFolder> folders_;
-  std::string index_redirect_;  // where "/" sends the browser
+  // What a connection's thread reads; shared, so a thread still answering outlives the server safely.
+  struct Site {
+    std::vector<ServedFolder> folders;
+    std::string indexRedirect;  // where "/" sends the browser
+  };
+  static void answer(int client, const Site& site);
+  std::shared_ptr<const Site> site_;
   int listener_ = -1;
   int port_ = 0;
 };
