@@ -25,16 +25,12 @@ if(TEXMESH_BUILD_TESTS AND TEXMESH_WASM)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/wasm_agrees.sh $<TARGET_FILE:scheduler_replay> ${CMAKE_BINARY_DIR}/test-bundles
             ${PROJECT_SOURCE_DIR}/../shared/data/traces)
   set_tests_properties(wasm_agrees PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js" TIMEOUT 300)
-endif()
-if(TEXMESH_BUILD_TESTS AND TEXMESH_WASM)
   add_test(NAME browser_stream
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/browser_stream.sh ${CMAKE_BINARY_DIR}/test-bundles ${PROJECT_SOURCE_DIR}/../shared/data/traces
             ${CMAKE_BINARY_DIR}/test-browser-stream)
   # Alone: the deadline is measured on the page's clock, which other tests' load would bend.
   set_tests_properties(browser_stream PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js;browser;network"
     TIMEOUT 1200 RUN_SERIAL TRUE)
-endif()
-if(TEXMESH_BUILD_TESTS AND TEXMESH_WASM)
   add_test(NAME view_page
     COMMAND sh -c "[ -f ${CMAKE_BINARY_DIR}/test-bundles/Maria-gltf/Maria.gltf ] || { echo 'SKIP: no Maria bundle (the shared test data is absent)'; exit 77; }; node ${CMAKE_CURRENT_SOURCE_DIR}/test/view_page.mjs $<TARGET_FILE:texmesh-gltf> ${CMAKE_BINARY_DIR}/test-bundles/Maria-gltf ${CMAKE_BINARY_DIR}/test-view")
   set_tests_properties(view_page PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js;browser" TIMEOUT 300 RUN_SERIAL TRUE)

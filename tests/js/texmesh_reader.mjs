@@ -9,7 +9,8 @@ import path from 'node:path';
 
 export const EXTENSION = 'TEXMESH_adaptive_streaming';
 
-function parseContainer(bytes) {
+// The JSON of a .gltf or .glb and the .glb binary chunk (null for a .gltf).
+export function parseContainer(bytes) {
   const magic = new TextDecoder().decode(bytes.subarray(0, 4));
   if (magic !== 'glTF') return { json: JSON.parse(new TextDecoder().decode(bytes)), bin: null };
   const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);

@@ -6,7 +6,7 @@
 // after the limit.
 import { loadSchedulerModule, TexmeshScheduler } from './scheduler.js';
 import { LevelRefiner } from './level_refiner.js';
-import { TileTransport } from './tile_transport.js';
+import { FetchOutcome, TileTransport } from './tile_transport.js';
 import { TiledTextureTarget, spliceJpeg } from './tiled_texture_target.js';
 
 export const EXTENSION = 'TEXMESH_adaptive_streaming';
@@ -36,6 +36,11 @@ export class TexmeshStream {
     this.flushes = { count: 0, maxMs: 0, totalMs: 0 };
     this.lag = new MainThreadLag();
     this.flushTimer = null;
+  }
+
+  // Bytes per second to plan with: the page's, else what the bundle's files came at so far, else 100 KB/s.
+  plannedBeta0() {
+    return this.o.beta0 ?? measuredBeta0(this.base) ?? 100e3;
   }
 
   // Seconds to the limit (negative past it).
@@ -108,7 +113,7 @@ export class TexmeshStream {
     this.refiner.allocate(wanted);
     const held = new Set([0]);
     const samples = coreSamples(this.base);
-    const beta0 = this.o.beta0 ?? measuredBeta0(this.base) ?? 100e3;
+    const beta0 = this.plannedBeta0();
     const meshEndMs = performance.now() + this.o.meshShare * (this.deadlineMs - performance.now());
     const stepDeadlineMs = Math.min(this.deadlineMs, meshEndMs + 0.25 * (this.deadlineMs - meshEndMs));
     while (this.refiner.level < wanted && !this.disposed) {
@@ -178,17 +183,7 @@ export class TexmeshStream {
       const fallback = await this.parser.getDependency('texture', tiled.texture);
       const target = new TiledTextureTarget(this.o.renderer, fallback, tiled, this.o.memoryBudget ?? 0);
       this.targets.set(i, target);
-      target.materials = [];
-      target.fallback = fallback;
-      this.o.gltf.scene.traverse((object) => {
-        for (const material of [object.material].flat()) {
-          if (material?.map === fallback) {
-            material.map = target.texture;
-            material.needsUpdate = true;
-            target.materials.push(material);
-          }
-        }
-      });
+      target.showOn(this.o.gltf.scene);
     }
   }
 
@@ -198,14 +193,12 @@ export class TexmeshStream {
       if (got.error) return got;
       this.tables.set(quality, got.bytes);
     }
-    return { bytes: this.tables.get(quality), seconds: 0 };
+    return new FetchOutcome(this.tables.get(quality), 0);
   }
 
   async streamTiles(level) {
     const T0 = Math.max(0, (this.tileDeadlineMs() - performance.now()) / 1000);
-    const beta0 = this.o.beta0 ?? measuredBeta0(this.base) ?? 100e3;
-    this.T0 = T0;
-    this.beta0 = beta0;
+    const beta0 = this.plannedBeta0();
     if (T0 < SHORTEST_TEXTURE_PHASE) {
       this.problem(`no texture tiles: the mesh phase left ${T0.toFixed(2)} s`);
       return this.finish(0);
@@ -305,10 +298,7 @@ export class TexmeshStream {
     this.disposed = true;
     clearTimeout(this.flushTimer);
     this.lag.stop();
-    for (const target of this.targets.values()) {
-      for (const material of target.materials ?? []) material.map = target.fallback; // the core's texture again
-      target.dispose();
-    }
+    for (const target of this.targets.values()) target.dispose();
     this.targets.clear();
     this.scheduler?.dispose();
   }
@@ -339,15 +329,19 @@ class MainThreadLag {
   }
 }
 
+// The browser's timing of every file of the bundle fetched so far (PerformanceResourceTiming).
+function bundleEntries(base) {
+  return globalThis.performance?.getEntriesByType?.('resource')?.filter((e) => e.name.startsWith(base) && e.encodedBodySize > 0) ?? [];
+}
+
 // (bytes, seconds) of each of the core's files as the browser fetched them, for the link model.
 function coreSamples(base) {
-  const entries = globalThis.performance?.getEntriesByType?.('resource')?.filter((e) => e.name.startsWith(base) && e.encodedBodySize > 0) ?? [];
-  return entries.map((e) => [e.encodedBodySize, Math.max(1e-6, (e.responseEnd - e.requestStart) / 1000)]);
+  return bundleEntries(base).map((e) => [e.encodedBodySize, Math.max(1e-6, (e.responseEnd - e.requestStart) / 1000)]);
 }
 
 // Bytes per second the core's own files came at (PerformanceResourceTiming), or null.
 function measuredBeta0(base) {
-  const entries = globalThis.performance?.getEntriesByType?.('resource')?.filter((e) => e.name.startsWith(base) && e.encodedBodySize > 0) ?? [];
+  const entries = bundleEntries(base);
   if (entries.length === 0) return null;
   const bytes = entries.reduce((sum, e) => sum + e.encodedBodySize, 0);
   const span = (Math.max(...entries.map((e) => e.responseEnd)) - Math.min(...entries.map((e) => e.requestStart))) / 1000;

@@ -2,6 +2,9 @@
 // host answers 200), an AbortController at each request's deadline, and the wall-clock time each request
 // took (what the scheduler learns from, as the CLI's transport reports it).
 
+/** The fault of a request aborted at its deadline (the CLI's word for it, which the scheduler's report keeps). */
+export const CANCELLED = 'cancelled at the deadline';
+
 /** One fetched resource: its bytes, or why not, and how long it took. */
 export class FetchOutcome {
   constructor(bytes, seconds, error = null, rangeIgnored = false) {
@@ -36,7 +39,7 @@ export class TileTransport {
     const started = performance.now();
     const controller = new AbortController();
     const wait = deadlineMs - started;
-    if (wait <= 0) return new FetchOutcome(null, 0, 'cancelled at the deadline');
+    if (wait <= 0) return new FetchOutcome(null, 0, CANCELLED);
     const timer = Number.isFinite(wait) ? setTimeout(() => controller.abort(), wait) : null;
     const headers = offset !== null ? { Range: `bytes=${offset}-${offset + length - 1}` } : {};
     ++this.requests;
@@ -56,7 +59,7 @@ export class TileTransport {
       return new FetchOutcome(bytes, (performance.now() - started) / 1000);
     } catch (e) {
       const seconds = (performance.now() - started) / 1000;
-      return new FetchOutcome(null, seconds, controller.signal.aborted ? 'cancelled at the deadline' : String(e.message ?? e));
+      return new FetchOutcome(null, seconds, controller.signal.aborted ? CANCELLED : String(e.message ?? e));
     } finally {
       if (timer !== null) clearTimeout(timer);
     }

@@ -46,6 +46,20 @@ export class TiledTextureTarget {
     canvas.width = canvas.height = 1; // the GPU holds the texels; the canvas's are not needed again
     this.texture.image = { width: this.width, height: this.height };
     this.pending = [];
+    this.fallback = fallback;
+    this.materials = [];
+  }
+
+  /** Puts the target in place of the fallback on every material of `scene` that shows it. */
+  showOn(scene) {
+    scene.traverse((object) => {
+      for (const material of [object.material].flat()) {
+        if (material?.map !== this.fallback) continue;
+        material.map = this.texture;
+        material.needsUpdate = true;
+        this.materials.push(material);
+      }
+    });
   }
 
   /** Decodes a spliced tile for its rectangle (in full-resolution texels); resolves to an ImageBitmap. */
@@ -76,7 +90,9 @@ export class TiledTextureTarget {
     return batch.length;
   }
 
+  /** Frees the texture; the materials show the fallback again. */
   dispose() {
+    for (const material of this.materials) material.map = this.fallback;
     for (const { bitmap } of this.pending) bitmap.close();
     this.pending = [];
     this.texture.dispose();

@@ -15,6 +15,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { launchChromium } from '../../tests/js/browser.mjs';
+import { parseContainer } from '../../tests/js/texmesh_reader.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const repo = path.resolve(here, '../..');
@@ -38,13 +39,8 @@ for (const dir of ['src', 'dist', 'viewer']) fs.cpSync(path.join(repo, 'web', di
 const three = path.join(repo, 'web/node_modules/three');
 for (const dir of ['build', 'examples/jsm/loaders', 'examples/jsm/controls', 'examples/jsm/libs', 'examples/jsm/utils'])
   fs.cpSync(path.join(three, dir), path.join(root, 'three', dir), { recursive: true });
-// The core's JSON (a .glb's first chunk) and the files a loader of the core alone fetches.
-function readCoreJson(file) {
-  const bytes = fs.readFileSync(file);
-  if (bytes.toString('latin1', 0, 4) !== 'glTF') return JSON.parse(bytes.toString('utf8'));
-  return JSON.parse(bytes.toString('utf8', 20, 20 + bytes.readUInt32LE(12)));
-}
-const coreJson = readCoreJson(path.join(bundleDir, coreName));
+// The files a loader of the core alone fetches.
+const coreJson = parseContainer(new Uint8Array(fs.readFileSync(path.join(bundleDir, coreName)))).json;
 const coreUris = [coreName, coreJson.buffers[0].uri, ...(coreJson.images ?? []).map((i) => i.uri)].filter(Boolean);
 const coreFiles = new Set(coreUris.map((u) => `/bundle/${u}`));
 
