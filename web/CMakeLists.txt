@@ -32,6 +32,6 @@ if(TEXMESH_BUILD_TESTS AND TEXMESH_WASM)
   set_tests_properties(browser_stream PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js;browser;network"
     TIMEOUT 1200 RUN_SERIAL TRUE)
   add_test(NAME view_page
-    COMMAND sh -c "[ -f ${CMAKE_BINARY_DIR}/test-bundles/Maria-gltf/Maria.gltf ] || { echo 'SKIP: no Maria bundle (the shared test data is absent)'; exit 77; }; node ${CMAKE_CURRENT_SOURCE_DIR}/test/view_page.mjs $<TARGET_FILE:texmesh-gltf> ${CMAKE_BINARY_DIR}/test-bundles/Maria-gltf ${CMAKE_BINARY_DIR}/test-view")
+    COMMAND sh -c "[ -f ${CMAKE_BINARY_DIR}/test-bundles/Maria-gltf/Maria.gltf ] || { echo 'SKIP: no Maria bundle (the shared test data is absent)'; exit 77; }; node ${CMAKE_CURRENT_SOURCE_DIR}/test/view_page.mjs $<TARGET_FILE:texmesh-gltf> ${CMAKE_BINARY_DIR}/test-bundles/Maria-gltf ${CMAKE_BINARY_DIR}/test-view ${PROJECT_SOURCE_DIR}/../shared/data/meshes/spot/spot.obj")
   set_tests_properties(view_page PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js;browser" TIMEOUT 300 RUN_SERIAL TRUE)
 endif()

@@ -35,9 +35,14 @@ tinygltf::Value to_value(const nlohmann::json& j) {
   }
 }
 
-int buffer_of_accessor(const nlohmann::json& doc, int accessor) {
+// The buffer an accessor's bytes come from: its view's, or with `compressed` the view's
+// EXT_meshopt_compression copy where it has one.
+int buffer_of_accessor(const nlohmann::json& doc, int accessor, bool compressed) {
   const auto& a = doc.at("accessors").at(std::size_t(accessor));
-  return doc.at("bufferViews").at(a.at("bufferView").get<std::size_t>()).at("buffer").get<int>();
+  const auto& view = doc.at("bufferViews").at(a.at("bufferView").get<std::size_t>());
+  if (compressed && view.contains("extensions") && view["extensions"].contains("EXT_meshopt_compression"))
+    return view["extensions"]["EXT_meshopt_compression"].at("buffer").get<int>();
+  return view.at("buffer").get<int>();
 }
 
 struct Served {
@@ -100,12 +105,12 @@ CoreDocument read_core(std::vector<std::uint8_t> file, const std::string& core) 
   return d;
 }
 
-std::vector<int> level_buffers(const CoreDocument& core, std::size_t level) {
+std::vector<int> level_buffers(const CoreDocument& core, std::size_t level, bool compressed) {
   std::set<int> wanted;
   try {
     for (std::size_t k = 0; k <= level; ++k)
-      for (const auto& [name, accessor] : core.ext.levels[k].vertices) wanted.insert(buffer_of_accessor(core.doc, accessor));
-    for (const auto& p : core.ext.levels[level].primitives) wanted.insert(buffer_of_accessor(core.doc, p.indices));
+      for (const auto& [name, accessor] : core.ext.levels[k].vertices) wanted.insert(buffer_of_accessor(core.doc, accessor, compressed));
+    for (const auto& p : core.ext.levels[level].primitives) wanted.insert(buffer_of_accessor(core.doc, p.indices, compressed));
   } catch (const nlohmann::json::exception& e) {
     throw UserError(std::string("malformed glTF: ") + e.what());
   }
@@ -116,10 +121,10 @@ std::vector<int> level_buffers(const CoreDocument& core, std::size_t level) {
 }
 
 MeshStep next_mesh_step(const CoreDocument& core, std::size_t current, std::size_t wanted, const std::set<int>& held,
-                        const std::function<double(double, std::size_t)>& seconds_for, double seconds) {
+                        const std::function<double(double, std::size_t)>& seconds_for, double seconds, bool compressed) {
   MeshStep step;
   for (std::size_t l = wanted; l > current; --l) {
-    std::vector<int> need = level_buffers(core, l);
+    std::vector<int> need = level_buffers(core, l, compressed);
     std::uint64_t missing = 0;
     std::size_t requests = 0;
     for (int b : need)

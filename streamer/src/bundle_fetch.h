@@ -35,8 +35,9 @@ struct CoreDocument {
 CoreDocument read_core(std::vector<std::uint8_t> file, const std::string& name);
 
 // External buffers that a model of `level` reads: the vertex blocks of it and of every coarser level and
-// its indices (the core mesh's own buffer, index 0, stands apart: it comes with the core).
-std::vector<int> level_buffers(const CoreDocument& core, std::size_t level);
+// its indices (the core mesh's own buffer, index 0, stands apart: it comes with the core). With
+// `compressed`, the EXT_meshopt_compression copies where the bundle has them (for a client that decodes them).
+std::vector<int> level_buffers(const CoreDocument& core, std::size_t level, bool compressed = false);
 
 // One step of mesh refinement, the rule the CLI and the browser runtime share: the finest level in
 // (current, wanted] whose buffers not yet `held` would cross the link (`seconds_for(bytes, requests)`) within
@@ -47,7 +48,8 @@ struct MeshStep {
   double estimate = 0;       // seconds
 };
 MeshStep next_mesh_step(const CoreDocument& core, std::size_t current, std::size_t wanted, const std::set<int>& held,
-                        const std::function<double(double bytes, std::size_t requests)>& seconds_for, double seconds);
+                        const std::function<double(double bytes, std::size_t requests)>& seconds_for, double seconds,
+                        bool compressed = false);
 
 // Byte ranges of the tables buffer that a client of `level` reads: the size and used-tile tables of
 // every texture, and either that level's feature counts and Gamma tables or (`rate_distortion`, when

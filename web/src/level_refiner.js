@@ -1,6 +1,7 @@
 // Geometry refined in place: the level blocks of the rank-ordered vertex array written into attributes
 // allocated once at the target level's vertex count (a buffer attribute cannot grow once uploaded), each
-// block into its own range; each level's indices replace the last and the draw range follows them. Blocks
+// block into its own range; each level's indices overwrite the last in an index buffer allocated
+// once as well, and the draw range follows them. Blocks
 // and indices are read through GLTFLoader's parser (getDependency('accessor')), so compressed copies
 // decode as three decodes them.
 import * as THREE from 'three';
@@ -29,7 +30,8 @@ export class LevelRefiner {
     return this.ext.levels[level].vertexCount;
   }
 
-  // Attributes for `level`'s vertex count; the blocks already written are written again into them.
+  // Attributes and index buffers for `level`'s counts; the blocks already written are written again into
+  // them (a finer level asked for later, when the camera came closer, needs larger ones).
   allocate(level) {
     if (this.vertexCount(level) <= this.capacity) return;
     this.capacity = this.vertexCount(level);
@@ -39,6 +41,12 @@ export class LevelRefiner {
       if (!THREE_NAMES[name]) continue;
       const itemSize = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4 }[accessors[accessor].type];
       this.attributes[name] = new THREE.BufferAttribute(new Float32Array(this.capacity * itemSize), itemSize);
+    }
+    for (const entry of this.meshes) {
+      let count = 0;
+      for (let k = 0; k <= level; ++k)
+        for (const p of this.ext.levels[k].primitives) if (p.material === entry.material) count = Math.max(count, accessors[p.indices].count);
+      entry.index = new THREE.BufferAttribute(new Uint32Array(count), 1);
     }
     this.written = -1;
   }
@@ -65,12 +73,20 @@ export class LevelRefiner {
     }
     for (const primitive of this.ext.levels[level].primitives) {
       const indices = await this.parser.getDependency('accessor', primitive.indices);
-      for (const { mesh, material } of this.meshes) {
-        if (material !== primitive.material) continue;
-        const geometry = mesh.geometry;
-        for (const [name, attribute] of Object.entries(this.attributes))
-          if (geometry.getAttribute(THREE_NAMES[name]) !== attribute) geometry.setAttribute(THREE_NAMES[name], attribute);
-        geometry.setIndex(indices);
+      for (const entry of this.meshes) {
+        if (entry.material !== primitive.material) continue;
+        const geometry = entry.mesh.geometry;
+        if (geometry.index !== entry.index) {
+          // New buffers for this geometry: disposing it makes the renderer free the GPU copies of the old
+          // ones (the core's, or smaller ones of ours) instead of leaving them behind; ours upload next.
+          geometry.dispose();
+          for (const [name, attribute] of Object.entries(this.attributes)) geometry.setAttribute(THREE_NAMES[name], attribute);
+          geometry.setIndex(entry.index);
+        }
+        for (let i = 0; i < indices.count; ++i) entry.index.array[i] = indices.getX(i);
+        entry.index.clearUpdateRanges();
+        entry.index.addUpdateRange(0, indices.count);
+        entry.index.needsUpdate = true;
         geometry.setDrawRange(0, indices.count);
         geometry.computeBoundingSphere();
       }

@@ -24,10 +24,15 @@ export class TexmeshScheduler {
     return this.wasm._tm_choose_level(this.handle, distance, fovYDegrees, viewportHeight, pixelThreshold);
   }
 
-  /** The next mesh step (the CLI's rule): {level (or null), estimate, buffers: [{index, uri, byteLength}]}. */
-  meshStep(current, wanted, held, samples, beta0, seconds) {
+  /**
+   * The next mesh step (the CLI's rule): {level (or null), estimate, buffers: [{index, uri, byteLength}]}.
+   * `compressed`: the page decodes EXT_meshopt_compression, so the step names the compressed copies.
+   */
+  meshStep(current, wanted, held, samples, beta0, seconds, compressed = false) {
     return this.#withString(JSON.stringify(held), (h) =>
-      this.#withString(JSON.stringify(samples), (sm) => this.#json(this.wasm._tm_mesh_step(this.handle, current, wanted, h, sm, beta0, seconds))),
+      this.#withString(JSON.stringify(samples), (sm) =>
+        this.#json(this.wasm._tm_mesh_step(this.handle, current, wanted, h, sm, beta0, seconds, compressed ? 1 : 0)),
+      ),
     );
   }
 

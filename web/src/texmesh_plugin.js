@@ -11,6 +11,7 @@ const DEFAULTS = {
   camera: null, // the page's camera, for the level choice (null: a view framing the model)
   pixelThreshold: 1, // pixels of geometric error the view may show
   meshShare: 0.5, // at most this share of the time left after the core goes to geometry
+  refineTimeLimit: 5, // seconds a finer level may take once the camera comes closer after the stream
   beta0: null, // bytes per second to plan with (null: measured from the core's own download)
   memoryBudget: 0, // bytes the full-size textures may take on the GPU (0: no budget but maxTextureSize)
   wasmOptions: {}, // passed to the WebAssembly module's factory (wasmBinary, locateFile)

@@ -91,57 +91,107 @@ export class TexmeshStream {
     return glb;
   }
 
-  // The level the view asks for: the page's camera (its distance to the model, field of view, the canvas's
-  // height) through the CLI's level choice; without a camera, the view that frames the core.
-  wantedLevel() {
-    const { camera, renderer, pixelThreshold } = this.o;
+  // The level the view asks for: the camera's distance to the model, its field of view and the canvas's
+  // height through the CLI's level choice; without a camera, the view that frames the core.
+  wantedLevel(camera) {
+    const { renderer, pixelThreshold } = this.o;
     const height = renderer.domElement.height || 1080;
     if (!camera) return this.scheduler.chooseLevel(0, 45, height, pixelThreshold);
     const sphere = this.refiner.meshes[0]?.mesh.geometry.boundingSphere;
     const center = sphere ? this.refiner.meshes[0].mesh.localToWorld(sphere.center.clone()) : null;
-    const distance = center ? camera.position.distanceTo(center) : 0;
+    const distance = center ? camera.getWorldPosition(center.clone()).distanceTo(center) : 0;
     return this.scheduler.chooseLevel(distance, camera.fov ?? 45, height, pixelThreshold);
   }
 
-  // Level by level toward the wanted one, each step the finest the link can carry within the mesh's share of
-  // the time left (the CLI's rule, in C++); a step's buffers come through our transport, with the deadline,
-  // and are handed to GLTFLoader's parser, which decodes the blocks. Returns the level reached.
+  // The stream's mesh phase: toward the level the view needs, within the mesh's share of the time left.
   async refineMesh() {
     this.refiner = new LevelRefiner(this.parser, this.o.gltf, this.ext);
-    const wanted = Math.max(this.o.level ?? this.wantedLevel(), this.ext.fallbackLevel);
+    const wanted = Math.max(this.o.level ?? this.wantedLevel(this.o.camera), this.ext.fallbackLevel);
     this.levelReport = { wanted, reached: this.ext.fallbackLevel, steps: [] };
-    this.refiner.allocate(wanted);
-    const held = new Set([0]);
-    const samples = coreSamples(this.base);
-    const beta0 = this.plannedBeta0();
+    this.held = new Set([0]);
+    this.compressed = this.decodesMeshopt();
+    if (!this.compressed) this.keepMeshoptCopiesOffTheNetwork();
+    this.samples = coreSamples(this.base);
     const meshEndMs = performance.now() + this.o.meshShare * (this.deadlineMs - performance.now());
-    const stepDeadlineMs = Math.min(this.deadlineMs, meshEndMs + 0.25 * (this.deadlineMs - meshEndMs));
+    await this.refineTo(wanted, meshEndMs, Math.min(this.deadlineMs, meshEndMs + 0.25 * (this.deadlineMs - meshEndMs)));
+    return this.refiner.level;
+  }
+
+  // Level by level toward `wanted`, each step the finest the link can carry by `meshEndMs` (the CLI's rule,
+  // in C++), no request running past `stepDeadlineMs`; a step's buffers come through our transport and are
+  // handed to GLTFLoader's parser, which decodes the blocks. Returns whether `wanted` was reached.
+  async refineTo(wanted, meshEndMs, stepDeadlineMs) {
+    this.refiner.allocate(wanted);
+    const beta0 = this.plannedBeta0();
     while (this.refiner.level < wanted && !this.disposed) {
-      const step = this.scheduler.meshStep(this.refiner.level, wanted, [...held], samples, beta0, (meshEndMs - performance.now()) / 1000);
+      const step = this.scheduler.meshStep(this.refiner.level, wanted, [...this.held], this.samples, beta0, (meshEndMs - performance.now()) / 1000, this.compressed);
       if (step.level === null) {
         this.problem(`level ${this.refiner.level + 1} and finer not fetched: the link would need ${step.estimate.toFixed(2)} s, the mesh's share left ${((meshEndMs - performance.now()) / 1000).toFixed(2)} s`);
-        break;
+        return false;
       }
       const began = performance.now();
       let ok = true;
       for (const b of step.buffers) {
-        if (held.has(b.index)) continue;
+        if (this.held.has(b.index)) continue;
         const got = await this.transport.get(b.uri, { deadlineMs: stepDeadlineMs });
         if (got.error) {
           ok = this.problem(`level ${step.level}: ${b.uri}: ${got.error}`);
           break;
         }
-        samples.push([got.bytes.length, got.seconds]);
-        held.add(b.index);
+        this.samples.push([got.bytes.length, got.seconds]);
+        this.held.add(b.index);
         this.parser.cache.add(`buffer:${b.index}`, Promise.resolve(got.bytes.buffer));
       }
       this.levelReport.steps.push({ level: step.level, estimate: step.estimate, seconds: (performance.now() - began) / 1000, complete: ok });
-      if (!ok) break;
+      if (!ok || this.disposed) return false;
       await this.refiner.show(step.level);
       this.levelReport.reached = step.level;
-      this.o.onLevel?.({ level: step.level, triangles: this.refiner.drawnTriangles(), timeLeft: Math.max(0, this.secondsLeft()) });
+      this.o.onLevel?.({ level: step.level, triangles: this.refiner.drawnTriangles(), timeLeft: Math.max(0, (stepDeadlineMs - performance.now()) / 1000) });
     }
-    return this.refiner.level;
+    return this.refiner.level >= wanted;
+  }
+
+  // Once the stream is done, a camera that comes closer than the drawn level allows gets the finer levels:
+  // checked as the model is drawn (its first mesh's onBeforeRender, the page's own hook kept), each
+  // refinement given refineTimeLimit seconds from the move. A page that fixed the level keeps it.
+  followCamera() {
+    const mesh = this.refiner?.meshes[0]?.mesh;
+    if (!mesh || this.o.level !== null || this.disposed) return;
+    const pageHook = mesh.onBeforeRender;
+    this.attempted = this.levelReport.wanted;
+    mesh.onBeforeRender = (renderer, scene, camera, ...rest) => {
+      pageHook.call(mesh, renderer, scene, camera, ...rest);
+      if (this.refining || this.disposed) return;
+      const wanted = this.wantedLevel(this.o.camera ?? camera);
+      if (wanted <= Math.max(this.refiner.level, this.attempted)) return;
+      this.attempted = wanted; // a level the link could not bring in time is not asked for again and again
+      // Not inside the renderer's draw: the geometry changes after it.
+      this.refining = new Promise((resolve) => setTimeout(resolve, 0))
+        .then(() => {
+          const endMs = performance.now() + this.o.refineTimeLimit * 1000;
+          this.levelReport.wanted = wanted;
+          return this.refineTo(wanted, endMs, endMs);
+        })
+        .catch((e) => this.o.onError?.(e))
+        .finally(() => (this.refining = null));
+    };
+    this.unfollowCamera = () => (mesh.onBeforeRender = pageHook);
+  }
+
+  // Whether the level blocks come as their EXT_meshopt_compression copies: when the bundle has them and the
+  // loader was given three's MeshoptDecoder (GLTFLoader then reads those copies, not the plain files).
+  decodesMeshopt() {
+    const decoder = this.parser.options.meshoptDecoder;
+    return Boolean(decoder?.supported) && (this.parser.json.extensionsUsed ?? []).includes('EXT_meshopt_compression');
+  }
+
+  // GLTFLoader asks for a view's compressed copy even when it has no decoder and then reads the plain one;
+  // an empty stand-in in its cache keeps those copies off the network.
+  keepMeshoptCopiesOffTheNetwork() {
+    for (const view of this.parser.json.bufferViews ?? []) {
+      const copy = view.extensions?.EXT_meshopt_compression?.buffer;
+      if (copy !== undefined && !this.parser.cache.get(`buffer:${copy}`)) this.parser.cache.add(`buffer:${copy}`, Promise.resolve(new ArrayBuffer(0)));
+    }
   }
 
   // The tables the plan needs: the byte ranges the C++ side names, or the whole file from a host without Range.
@@ -276,7 +326,7 @@ export class TexmeshStream {
     this.lag.stop();
     const texture = T0 > 0 ? this.scheduler.report(T0) : null;
     this.report = {
-      level: { ...(this.levelReport ?? { wanted: null, reached: this.ext.fallbackLevel, steps: [] }), triangles: this.refiner?.drawnTriangles() ?? null },
+      level: { ...(this.levelReport ?? { wanted: null, reached: this.ext.fallbackLevel }), steps: [...(this.levelReport?.steps ?? [])], triangles: this.refiner?.drawnTriangles() ?? null },
       policy: this.o.policy,
       timeLimit: this.o.timeLimit,
       finishedAt: (performance.now() - this.o.startedAt) / 1000,
@@ -285,12 +335,13 @@ export class TexmeshStream {
       bytesReceived: this.transport.bytesReceived,
       requests: this.transport.requests,
       decodeFailures: this.decodeFailures,
-      problems: this.problems,
+      problems: [...this.problems],
       flushes: this.flushes,
       mainThreadLagMs: this.lag.maxMs,
       texture,
     };
     this.o.onComplete?.(this.report);
+    this.followCamera();
   }
 
   /** Stops the stream and frees what it holds: the full-size textures (materials show the core's again) and the scheduler. */
@@ -298,6 +349,7 @@ export class TexmeshStream {
     this.disposed = true;
     clearTimeout(this.flushTimer);
     this.lag.stop();
+    this.unfollowCamera?.();
     for (const target of this.targets.values()) target.dispose();
     this.targets.clear();
     this.scheduler?.dispose();

@@ -1,5 +1,6 @@
 // The viewer page: ?bundle=URL of a .gltf/.glb, &limit=seconds (10), &policy=rd, &size=WxH (the window),
-// &beta0=bytes/s. Orbit controls, a HUD of level, bytes, tiles and time left. For the tests it keeps what
+// &beta0=bytes/s, &level=k (refine to this level, not as the camera needs), &view=px,py,pz,tx,ty,tz (the
+// camera's position and target; default: framing the model). Orbit controls, a HUD of level, bytes, tiles and time left. For the tests it keeps what
 // happened in window.texmeshViewer (first frame, events, the report, errors).
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
@@ -67,6 +68,7 @@ loader.register(
       timeLimit: Number(params.get('limit') ?? 10),
       policy: params.get('policy') ?? 'rd',
       beta0: params.has('beta0') ? Number(params.get('beta0')) : null,
+      level: params.has('level') ? Number(params.get('level')) : null,
       onProgress: (p) => {
         state.progress.push({ ...p, at: (performance.now() - startedAt) / 1000 });
         showHud(p);
@@ -104,12 +106,19 @@ loader.load(
     const center = box.getCenter(new THREE.Vector3()), radius = box.getSize(new THREE.Vector3()).length() / 2;
     camera.near = radius / 100;
     camera.far = radius * 100;
-    camera.position.copy(center).add(new THREE.Vector3(0.3, 0.2, 1).normalize().multiplyScalar(radius / Math.sin(THREE.MathUtils.degToRad(20))));
     camera.updateProjectionMatrix();
-    controls.target.copy(center);
-    controls.update();
     controls.addEventListener('change', requestRender);
-    requestRender();
+    // The view as numbers (a link to the same view; the tests compare renders with them).
+    state.view = () => [...camera.position.toArray(), ...controls.target.toArray()];
+    state.setView = (v) => {
+      camera.position.fromArray(v, 0);
+      controls.target.fromArray(v, 3);
+      controls.update();
+      requestRender();
+    };
+    const framing = center.clone().add(new THREE.Vector3(0.3, 0.2, 1).normalize().multiplyScalar(radius / Math.sin(THREE.MathUtils.degToRad(20))));
+    const given = params.get('view')?.split(',').map(Number);
+    state.setView(given?.length === 6 && given.every(Number.isFinite) ? given : [...framing.toArray(), ...center.toArray()]);
   },
   undefined,
   (e) => state.errors.push(String(e.message ?? e)),

@@ -125,8 +125,10 @@ TM_EXPORT int tm_choose_level(int handle, double distance, double fov_y_degrees,
 
 // The next mesh refinement step, by the CLI's rule (next_mesh_step): `held_json` the buffer indices already
 // fetched, `samples_json` [[bytes, seconds], ...] of the requests so far (the link model's), `seconds` the
-// mesh phase's time left. {"level": k or null, "estimate": s, "buffers": [{"index", "uri", "byteLength"}]}.
-TM_EXPORT const char* tm_mesh_step(int handle, int current, int wanted, const char* held_json, const char* samples_json, double beta0, double seconds) {
+// mesh phase's time left, `compressed` nonzero for a page that decodes EXT_meshopt_compression copies.
+// {"level": k or null, "estimate": s, "buffers": [{"index", "uri", "byteLength"}]}.
+TM_EXPORT const char* tm_mesh_step(int handle, int current, int wanted, const char* held_json, const char* samples_json, double beta0, double seconds,
+                                   int compressed) {
   Session* s = find(handle);
   if (!s) return "null";
   return guarded(
@@ -135,7 +137,8 @@ TM_EXPORT const char* tm_mesh_step(int handle, int current, int wanted, const ch
         LinkModel link(beta0, 8);
         for (const auto& sample : nlohmann::json::parse(samples_json)) link.add(sample.at(0).get<std::uint64_t>(), sample.at(1).get<double>());
         const MeshStep step = next_mesh_step(s->core, std::size_t(current), std::size_t(wanted), held,
-                                             [&](double bytes, std::size_t requests) { return link.seconds(bytes, requests); }, seconds);
+                                             [&](double bytes, std::size_t requests) { return link.seconds(bytes, requests); }, seconds,
+                                             compressed != 0);
         nlohmann::json buffers = nlohmann::json::array();
         for (int b : step.buffers)
           buffers.push_back({{"index", b}, {"uri", s->core.bufferUris[std::size_t(b)]}, {"byteLength", s->core.bufferLengths[std::size_t(b)]}});
