@@ -33,7 +33,7 @@ std::pair<std::string, std::string> split_source(const std::string& source) {
 
 Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
   struct Options {
-    std::string source, output, report, timeLimit = "10s", bandwidth, trace, policy = "rd";
+    std::string source, output, report, timeLimit = "10s", bandwidth, trace, policy = "rd", tilesFrom;
     std::optional<double> distance;
     int level = -1;
     double traceOffset = 0, latency = 0, fov = 45, viewport = 1080, threshold = 1, stall = 5, meshShare = 0.5;
@@ -63,6 +63,10 @@ Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
       ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
   sub->add_option("--policy", o->policy, "Tile scheduling: rd (rate-distortion, the default), deadline, paper, smoothed, equal or static (e.g. --policy paper)")->capture_default_str();
+  auto* tiles_from = sub->add_option("--tiles-from", o->tilesFrom,
+                                     "Fetch exactly the tiles this report lists as arrived, in its order and at its qualities, at the level it reached "
+                                     "(a report of stream or of the browser runtime), instead of scheduling (e.g. --tiles-from page-report.json)");
+  sub->get_option("--policy")->excludes(tiles_from);
   sub->add_option("--trace", o->trace, "Replay a local bundle over this bandwidth trace on a virtual clock (e.g. --trace traces/fcc/trace_7289)");
   sub->add_option("--trace-offset", o->traceOffset, "Start this many seconds into the trace (e.g. --trace-offset 120)")->check(CLI::NonNegativeNumber);
   sub->add_option("--latency", o->latency, "With --trace: seconds each request waits before its bytes flow (e.g. --latency 0.05)")->check(CLI::Range(0.0, 10.0));
@@ -80,6 +84,11 @@ Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
             const auto policy = parse_policy(o->policy);
             if (!policy) throw UserError("--policy: unknown policy '" + o->policy + "' (rd, deadline, paper, smoothed, equal, static)");
             so.policy = *policy;
+            if (!o->tilesFrom.empty()) {
+              RecordedTiles recorded = read_recorded_tiles(o->tilesFrom);
+              if (!so.level) so.level = recorded.level;
+              so.recordedTiles = std::move(recorded.tiles);
+            }
             so.cancelled = cancel_requested;
             const auto [base, core] = split_source(o->source);
             std::unique_ptr<Transport> transport;

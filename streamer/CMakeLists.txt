@@ -10,6 +10,7 @@ add_library(texmesh_streamer
   src/level_export.cpp
   src/output_texture.cpp
   src/rate_distortion_scheduler.cpp
+  src/recorded_tiles.cpp
   src/simulation.cpp
   src/stream_report.cpp
   src/stream_session.cpp
@@ -28,6 +29,7 @@ target_link_libraries(texmesh_streamer PUBLIC texmesh::gltf_ext PRIVATE CURL::li
 
 if(TEXMESH_BUILD_TESTS)
   texmesh_unit_test(streamer_tests SOURCES test/scheduler_test.cpp test/rate_distortion_scheduler_test.cpp test/bandwidth_trace_test.cpp test/level_choice_test.cpp test/link_model_test.cpp
-    test/texture_canvas_test.cpp test/bundle_fetch_test.cpp LIBS texmesh::streamer)
+    test/texture_canvas_test.cpp test/bundle_fetch_test.cpp
+    test/recorded_tiles_test.cpp LIBS texmesh::streamer)
   target_include_directories(streamer_tests PRIVATE src)
 endif()

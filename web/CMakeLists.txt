@@ -27,7 +27,7 @@ if(TEXMESH_BUILD_TESTS AND TEXMESH_WASM)
   set_tests_properties(wasm_agrees PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js" TIMEOUT 300)
   add_test(NAME browser_stream
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/browser_stream.sh ${CMAKE_BINARY_DIR}/test-bundles ${PROJECT_SOURCE_DIR}/../shared/data/traces
-            ${CMAKE_BINARY_DIR}/test-browser-stream)
+            ${CMAKE_BINARY_DIR}/test-browser-stream $<TARGET_FILE:texmesh-gltf>)
   # Alone: the deadline is measured on the page's clock, which other tests' load would bend.
   set_tests_properties(browser_stream PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js;browser;network"
     TIMEOUT 1200 RUN_SERIAL TRUE)

@@ -313,7 +313,9 @@ void Session::stream_texture() {
   to.beta0 = beta0_;
   to.hardDeadline = deadline_;
   to.cancelled = [this] { return cancelled(); };
+  if (o_.recordedTiles) to.recorded = &*o_.recordedTiles;
   texture_ = transfer_texture(t_, ext, tables_, result_.level, to, &canvases_, progress_);
+  result_.problems.insert(result_.problems.end(), texture_->problems.begin(), texture_->problems.end());
   if (texture_->interrupted) interrupted_ = true;
   // A fault costs the result only when its tile never arrived (a retry that succeeded lost nothing).
   std::set<std::pair<int, std::uint32_t>> arrived, faulty;
@@ -325,7 +327,7 @@ void Session::stream_texture() {
     if (!arrived.contains(tile)) source_failed_ = true;
   if (texture_->outcome.dropped > 0)
     result_.problems.push_back(std::to_string(texture_->outcome.dropped) + " of " + std::to_string(texture_->plan.items.size()) +
-                               " tiles keep the fallback texture (the time ran out, or they failed 3 times)");
+                               " tiles keep the fallback texture (" + (o_.recordedTiles ? "not in the recording" : "the time ran out") + ", or they failed 3 times)");
 }
 
 void Session::assemble() {
@@ -378,7 +380,7 @@ StreamResult Session::run() {
   nlohmann::json& report = result_.report;
   report["units"] = {{"time", "seconds"}, {"bytes", "bytes"}, {"bandwidth", "bytes per second (1 KB = 1000 bytes)"}};
   report["source"] = t_.location(core_uri_);
-  report["policy"] = policy_name(o_.policy);
+  report["policy"] = o_.recordedTiles ? "recorded" : policy_name(o_.policy);
   report["timeLimit"] = o_.timeLimit;
   report["beta0Source"] = o_.bandwidth > 0 ? "given" : "measured on the mesh phase's requests";
   refine_mesh();

@@ -14,7 +14,7 @@ TextureTransfer transfer_texture(Transport& transport, const StreamingExtension&
   TextureTransfer out;
   out.plan = plan_tiles(ext, tables, level, o.T0, o.beta0);
   const TilePlan& plan = out.plan;
-  auto scheduler = make_scheduler(o.policy, plan, o.baseShare);
+  auto scheduler = o.recorded ? make_recorded_scheduler(plan, *o.recorded, out.problems) : make_scheduler(o.policy, plan, o.baseShare);
   TileFetcher fetcher(transport, ext, tables, canvases != nullptr);
   std::vector<TileEvent> events;
   std::vector<int> quality(plan.items.size(), -1);

@@ -262,7 +262,8 @@ export class TexmeshStream {
     for (let requests = 0; requests < maxRequests; ++requests) {
       if (this.disposed) return;
       const elapsed = (performance.now() - startMs) / 1000;
-      if (elapsed >= T0) break;
+      // The tiles' deadline moves earlier as the main thread's lag grows: past it, nothing may start.
+      if (elapsed >= T0 || performance.now() >= this.tileDeadlineMs()) break;
       const request = this.scheduler.next(elapsed);
       if (!request) break;
       const cancelMs = Math.min(this.tileDeadlineMs(), request.cancelAt === null ? Infinity : startMs + request.cancelAt * 1000);

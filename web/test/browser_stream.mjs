@@ -6,10 +6,12 @@
 //  - no page or WebGL errors; the texture and geometry counts of renderer.info stay constant once tiles land;
 //  - tiles arrived and the texture changed;
 // and over all runs, the overrun's 95th percentile is at most 1% of the limit. One run also takes
-// screenshots at 1, 2, 4 and 8 s and requires them to come ever closer to the final frame.
-// Usage: node browser_stream.mjs BUNDLE_DIR CORE_NAME TRACE... --out DIR [--limit S] [--rates 50000,200000]
+// screenshots at 1, 2, 4 and 8 s and requires them to come ever closer to the final frame, and (given
+// --cli) requires the final frame to match, from the same view, a render of what the CLI receives when
+// it fetches the same tiles (`stream --tiles-from` the page's report).
+// Usage: node browser_stream.mjs BUNDLE_DIR CORE_NAME TRACE... --out DIR [--limit S] [--rates 50000,200000] [--cli TEXMESH_GLTF]
 // Runs alternate between a host that honours Range and one that ignores it (as python3 -m http.server).
-import { spawn } from 'node:child_process';
+import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -26,6 +28,7 @@ const [bundleDir, coreName, ...traces] = positional;
 const out = option('--out', fs.mkdtempSync(path.join(os.tmpdir(), 'browser-stream-')));
 const limit = Number(option('--limit', '10'));
 const rates = option('--rates', '50000,200000').split(',').map(Number);
+const cli = option('--cli', null);
 if (!bundleDir || !coreName || traces.length === 0) {
   console.error('usage: node browser_stream.mjs BUNDLE_DIR CORE_NAME TRACE... --out DIR [--limit S] [--rates A,B]');
   process.exit(2);
@@ -47,7 +50,7 @@ const coreFiles = new Set(coreUris.map((u) => `/bundle/${u}`));
 async function startServer(trace, scale, noRange) {
   const portFile = path.join(root, `port-${process.hrtime.bigint()}`);
   const argv = [path.join(repo, 'tests/scripts/paced_server.py'), '--root', root, '--port-file', portFile, '--trace', trace, '--trace-scale', String(scale),
-    '--unpaced', '/three/', '--unpaced', '/web/'];
+    '--unpaced', '/three/', '--unpaced', '/web/', '--unpaced', '/reference/'];
   if (noRange) argv.push('--no-range');
   const proc = spawn('python3', argv, { stdio: ['ignore', 'inherit', 'inherit'] });
   for (let i = 0; i < 100 && !fs.existsSync(portFile); ++i) await new Promise((r) => setTimeout(r, 50));
@@ -75,6 +78,38 @@ function difference(a, b) {
   let sum = 0;
   for (let i = 0; i < a.length; i += 4) for (let c = 0; c < 3; ++c) sum += Math.abs(a[i + c] - b[i + c]);
   return sum / ((a.length / 4) * 3);
+}
+
+// The CLI fetches the tiles the page's report lists (`stream --tiles-from`, from the bundle's folder); the
+// viewer renders its received.glb, a plain glTF, from the page's view. The two frames must differ by at
+// most a little (JPEG re-encoding, filtering), and far less than the page's frames with the model shown
+// differed from its final one (`shownGap`, when one was taken).
+async function compareWithCli(name, report, view, final, shownGap, port) {
+  const reportFile = path.join(out, 'page-report.json');
+  fs.writeFileSync(reportFile, JSON.stringify(report));
+  fs.mkdirSync(path.join(root, 'reference'), { recursive: true });
+  const glb = path.join(root, 'reference', 'received.glb');
+  const run = spawnSync(cli, ['-q', 'stream', path.join(bundleDir, coreName), '--tiles-from', reportFile, '--time-limit', '120s', '-o', glb, '--report', path.join(out, 'cli-report.json')], {
+    stdio: 'inherit',
+  });
+  if (run.status !== 0) return fail(name, `stream --tiles-from exited ${run.status}`);
+  const arrived = (r) => (r.texture?.tiles ?? []).filter((t) => !t.fault).map((t) => `${t.texture}/${t.tile}@${t.quality}`).join(' ');
+  const cliReport = JSON.parse(fs.readFileSync(path.join(out, 'cli-report.json'), 'utf8'));
+  if (arrived(cliReport) !== arrived(report)) return fail(name, 'the CLI did not receive the tiles the page received');
+  if (cliReport.level.reached !== report.level.reached) return fail(name, `the CLI reached level ${cliReport.level.reached}, the page ${report.level.reached}`);
+  const page = await browser.newPage({ viewport: { width: 512, height: 512 } });
+  try {
+    await page.goto(`http://127.0.0.1:${port}/web/viewer/index.html?bundle=/reference/received.glb&size=512x512&view=${view.join(',')}`);
+    await page.waitForFunction(() => window.texmeshViewer.firstFrameAt !== null || window.texmeshViewer.errors.length, null, { timeout: 60000, polling: 100 });
+    await page.waitForTimeout(300);
+    await page.screenshot({ path: path.join(out, 'cli-received.png') });
+    const gap = difference(await pixels(page), final);
+    const tiles = (report.texture?.tiles ?? []).filter((t) => !t.fault).length;
+    console.log(`  final frame against the CLI's received.glb of the same ${tiles} tiles: ${gap.toFixed(2)} (the earliest frame showing the model: ${shownGap?.toFixed(2) ?? '-'})`);
+    if (!(gap <= 1.5 && (shownGap === null || gap < shownGap / 4))) fail(name, `the final frame differs from the CLI's received.glb by ${gap.toFixed(2)} (mean |diff| per channel)`);
+  } finally {
+    await page.close();
+  }
 }
 
 const browser = await launchChromium();
@@ -154,6 +189,9 @@ for (const [traceIndex, trace] of traces.entries()) {
         console.log(`  screenshots at 1, 2, 4, 8 s differ from the final frame by ${gaps.map((g) => g.toFixed(2)).join(', ')} (mean |diff| per channel)`);
         for (let i = 1; i < gaps.length; ++i) if (gaps[i] > gaps[i - 1] + 0.05) fail(name, `the ${frames[i].at} s frame is further from the final one than the ${frames[i - 1].at} s frame`);
         if (!(gaps[0] > gaps[gaps.length - 1])) fail(name, 'the picture did not change toward the final frame');
+        // How far the page's own frames were from its final one once the model showed: the scale for the CLI's.
+        const shown = gaps.filter((g, i) => frames[i].at > state.firstFrameAt + 0.1);
+        if (cli) await compareWithCli(name, r, await page.evaluate(() => window.texmeshViewer.view()), final, shown.length ? Math.max(...shown) : null, server.port);
       }
     } catch (e) {
       fail(name, String(e.message ?? e));

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # ctest browser_stream: the browser runtime in Debian's Chromium over a paced loopback link, every shared
-# two-column trace at 50 and 200 KB/s. Usage: browser_stream.sh BUNDLES_DIR TRACES_DIR OUT_DIR
+# two-column trace at 50 and 200 KB/s, one run's final frame compared with what the CLI receives of the
+# same tiles. Usage: browser_stream.sh BUNDLES_DIR TRACES_DIR OUT_DIR TEXMESH_GLTF
 set -euo pipefail
-bundles=$1 traces_dir=$2 out=$3
+bundles=$1 traces_dir=$2 out=$3 cli=$4
 here=$(cd "$(dirname "$0")" && pwd)
 if [ ! -f "$bundles/Maria-gltf/Maria.gltf" ] || [ ! -d "$traces_dir" ]; then
   echo "SKIP: no Maria bundle or traces (the shared test data is absent)"
@@ -16,7 +17,7 @@ for f in "$traces_dir"/fcc/* "$traces_dir"/hsdpa_norway/* "$traces_dir"/oboe/* "
   case "$(basename "$f")" in COPYING* | README* | LICENSE*) ;; *) traces+=("$f") ;; esac
 done
 status=0
-node "$here/browser_stream.mjs" "$bundles/Maria-gltf" Maria.gltf "${traces[@]}" --out "$out" --limit 10 --rates 50000,200000 || status=1
+node "$here/browser_stream.mjs" "$bundles/Maria-gltf" Maria.gltf "${traces[@]}" --out "$out" --limit 10 --rates 50000,200000 --cli "$cli" || status=1
 # The same runtime on the .glb form of the bundle (its core rebuilt for the C++ reader from the parsed JSON).
 node "$here/browser_stream.mjs" "$bundles/Maria-glb" Maria.glb "${traces[0]}" --out "$out/glb" --limit 10 --rates 200000 || status=1
 exit $status

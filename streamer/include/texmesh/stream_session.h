@@ -23,6 +23,7 @@
 
 #include "texmesh/level_choice.h"
 #include "texmesh/progress.h"
+#include "texmesh/recorded_tiles.h"
 #include "texmesh/simulation.h"
 #include "texmesh/tile_scheduler.h"
 #include "texmesh/transport.h"
@@ -43,6 +44,8 @@ struct StreamOptions {
   ViewSetup view;
   std::optional<std::size_t> level;  // the level the view asks for, instead of choosing it by distance
   SchedulePolicy policy = SchedulePolicy::RateDistortion;
+  // Instead of `policy`: exactly these tiles, in order (a recorded session reproduced; see recorded_tiles.h).
+  std::optional<std::vector<RecordedTile>> recordedTiles;
   std::function<bool()> cancelled;   // polled throughout: true ends the transfer, and what arrived is kept
 };
 

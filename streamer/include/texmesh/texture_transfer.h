@@ -11,6 +11,7 @@
 
 #include "texmesh/extension.h"
 #include "texmesh/progress.h"
+#include "texmesh/recorded_tiles.h"
 #include "texmesh/simulation.h"
 #include "texmesh/tile_plan.h"
 #include "texmesh/tile_scheduler.h"
@@ -30,6 +31,7 @@ struct TextureTransferOptions {
   // limits only, as the paper's experiments measure overruns).
   double hardDeadline = std::numeric_limits<double>::infinity();
   std::function<bool()> cancelled;  // polled before every request: true ends the loop
+  const std::vector<RecordedTile>* recorded = nullptr;  // fetch exactly these, instead of `policy`'s choice
 };
 
 struct TextureTransfer {
@@ -38,6 +40,7 @@ struct TextureTransfer {
   std::uint64_t wireBytes = 0;   // every byte that crossed the link, tables and failed tiles included
   bool packsRefused = false;     // the server answered a Range request with the whole file
   bool interrupted = false;      // `cancelled` said stop
+  std::vector<std::string> problems;  // recorded tiles that the plan does not have
 };
 
 // `canvases[t]` receives texture t's decoded tiles; pass nullptr to fetch and check without decoding.
