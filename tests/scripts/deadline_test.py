@@ -13,6 +13,7 @@ With --table it also streams at 25/50/100/200/1000 KB/s and over every two-colum
 """
 import glob
 import json
+import re
 import os
 import shutil
 import signal
@@ -115,15 +116,9 @@ if table_file:
             code, wall, r, _ = timed_stream(port, f"table-{int(rate)}")
         lines.append(row(f"{rate / 1000:.0f} KB/s", code, wall, r))
     for trace in sorted(glob.glob(os.path.join(traces, "*", "*"))):
-        try:
-            with open(trace) as f:
-                pairs = [l.split() for l in f if l.strip()]
-            mean = sum(float(p[1]) for p in pairs) / len(pairs) * 1e6 / 8
-        except (ValueError, IndexError):
-            continue  # Mahimahi and other formats: the constant rates above cover them
-        if not mean > 0:
+        if re.match(r"(README|COPYING|LICENSE)", os.path.basename(trace)):
             continue
-        with paced_server("--trace", trace, "--trace-scale", str(50e3 / mean)) as (port, _):
+        with paced_server("--trace", trace, "--trace-mean", "50000") as (port, _):
             code, wall, r, _ = timed_stream(port, f"table-{os.path.basename(trace)}")
         lines.append(row(f"{os.path.basename(trace)} at 50 KB/s mean", code, wall, r))
     with open(table_file, "w") as f:

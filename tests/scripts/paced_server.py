@@ -2,8 +2,10 @@
 """A static HTTP/1.1 server on 127.0.0.1 whose output is paced like a slow link, for the wall-clock tests.
 
 Every byte of every response (all connections together, as one access link) passes one token bucket
-filled at --rate bytes per second, or at the rate a bandwidth trace gives for the current second
-(--trace: two columns "seconds Mbit/s"). Range requests are honoured (206), keep-alive included.
+filled at --rate bytes per second, or at the rate a bandwidth trace gives at each moment (--trace: two
+columns "seconds Mbit/s", or a Mahimahi delivery log, one line per 1500-byte packet opportunity in
+milliseconds, taken in 100 ms bins), the trace looping. Range requests are honoured (206), keep-alive
+included.
 
 --drip: one byte per second, whatever the rate (a server that holds a client forever).
 --die-after S: the process exits S seconds after its first request (a server that goes away).
@@ -13,6 +15,7 @@ filled at --rate bytes per second, or at the rate a bandwidth trace gives for th
 Writes its port to --port-file once listening.
 """
 import argparse
+import bisect
 import mimetypes
 import os
 import re
@@ -34,34 +37,61 @@ class Link:
         self.start = time.monotonic()
         self.sent_until = self.start  # when the link is next free
 
-    def rate_at(self, t):
+    def finish_time(self, t, n):
+        """When `n` bytes that start leaving at link time `t` have left, the rate changing as the trace does
+        (a stretch of rate 0, an outage, carries nothing)."""
         if not self.trace:
-            return self.rate
-        times, rates = self.trace
-        t = t % times[-1] if times[-1] > 0 else 0
-        k = max(i for i, s in enumerate(times) if s <= t)
-        return max(rates[min(k, len(rates) - 1)], 1.0)
+            return t + n / self.rate
+        times, rates, period = self.trace
+        while True:
+            base = t - t % period
+            k = bisect.bisect_right(times, t - base) - 1
+            end = base + (times[k + 1] if k + 1 < len(times) else period)
+            rate = rates[k]
+            if rate > 0 and n <= rate * (end - t):
+                return t + n / rate
+            n -= rate * (end - t)
+            t = end
 
     def take(self, n):
         with self.lock:
             now = time.monotonic()
             begin = max(now, self.sent_until)
-            self.sent_until = begin + n / self.rate_at(begin - self.start)
+            self.sent_until = self.start + self.finish_time(begin - self.start, n)
             wait = self.sent_until - now
         if wait > 0:
             time.sleep(wait)
 
 
-def load_trace(path, scale):
-    times, rates = [], []
-    with open(path) as f:
-        for line in f:
-            parts = line.split()
-            if len(parts) >= 2:
-                times.append(float(parts[0]))
-                rates.append(float(parts[1]) * 1e6 / 8 * scale)
-    times = [t - times[0] for t in times]
-    return times, rates
+MAHIMAHI_BIN = 0.1  # seconds: a delivery log's packets are counted per bin
+MAHIMAHI_PACKET = 1500  # bytes per delivery opportunity
+
+
+def load_trace(path, mean=None):
+    """(segment start times from 0, bytes per second of each, the loop's period), the rates scaled to a
+    time-weighted `mean` in bytes per second when given."""
+    rows = [line.split() for line in open(path) if line.strip()]
+    if rows and all(len(r) == 1 for r in rows):  # Mahimahi: one millisecond timestamp per packet
+        stamps = [int(r[0]) / 1000 for r in rows]
+        bins = [0] * (int(stamps[-1] / MAHIMAHI_BIN) + 1)
+        for s in stamps:
+            bins[int(s / MAHIMAHI_BIN)] += 1
+        times = [i * MAHIMAHI_BIN for i in range(len(bins))]
+        rates = [c * MAHIMAHI_PACKET / MAHIMAHI_BIN for c in bins]
+        period = len(bins) * MAHIMAHI_BIN
+    else:
+        times = [float(r[0]) for r in rows if len(r) >= 2]
+        rates = [float(r[1]) * 1e6 / 8 for r in rows if len(r) >= 2]
+        times = [t - times[0] for t in times]
+        # The last row's rate holds until the loop: as long as the row before it.
+        period = times[-1] + (times[-1] - times[-2] if len(times) > 1 else 1.0)
+    if mean is not None:
+        ends = times[1:] + [period]
+        own = sum(r * (e - t) for r, t, e in zip(rates, times, ends)) / period
+        if not own > 0:
+            sys.exit(f"paced_server: {path}: the trace carries nothing")
+        rates = [r * mean / own for r in rates]
+    return times, rates, period
 
 
 def main():
@@ -69,15 +99,15 @@ def main():
     ap.add_argument("--root", required=True)
     ap.add_argument("--port-file", required=True)
     ap.add_argument("--rate", type=float, default=50e3, help="bytes per second")
-    ap.add_argument("--trace", help="two-column trace (seconds, Mbit/s) to follow instead of --rate")
-    ap.add_argument("--trace-scale", type=float, default=1.0)
+    ap.add_argument("--trace", help="a trace to follow instead of --rate: two columns (seconds, Mbit/s) or a Mahimahi log")
+    ap.add_argument("--trace-mean", type=float, help="scale the trace to this time-weighted mean, bytes per second")
     ap.add_argument("--drip", action="store_true")
     ap.add_argument("--die-after", type=float)
     ap.add_argument("--no-range", action="store_true")
     ap.add_argument("--unpaced", action="append", default=[])
     args = ap.parse_args()
     root = os.path.realpath(args.root)
-    link = Link(1.0 if args.drip else args.rate, load_trace(args.trace, args.trace_scale) if args.trace else None)
+    link = Link(1.0 if args.drip else args.rate, load_trace(args.trace, args.trace_mean) if args.trace else None)
     first_request = []
 
     class Handler(StaticHandler):

@@ -47,25 +47,15 @@ const coreJson = parseContainer(new Uint8Array(fs.readFileSync(path.join(bundleD
 const coreUris = [coreName, coreJson.buffers[0].uri, ...(coreJson.images ?? []).map((i) => i.uri)].filter(Boolean);
 const coreFiles = new Set(coreUris.map((u) => `/bundle/${u}`));
 
-async function startServer(trace, scale, noRange) {
+async function startServer(trace, mean, noRange) {
   const portFile = path.join(root, `port-${process.hrtime.bigint()}`);
-  const argv = [path.join(repo, 'tests/scripts/paced_server.py'), '--root', root, '--port-file', portFile, '--trace', trace, '--trace-scale', String(scale),
+  const argv = [path.join(repo, 'tests/scripts/paced_server.py'), '--root', root, '--port-file', portFile, '--trace', trace, '--trace-mean', String(mean),
     '--unpaced', '/three/', '--unpaced', '/web/', '--unpaced', '/reference/'];
   if (noRange) argv.push('--no-range');
   const proc = spawn('python3', argv, { stdio: ['ignore', 'inherit', 'inherit'] });
   for (let i = 0; i < 100 && !fs.existsSync(portFile); ++i) await new Promise((r) => setTimeout(r, 50));
   if (!fs.existsSync(portFile)) throw new Error('paced_server did not start');
   return { port: Number(fs.readFileSync(portFile, 'utf8')), stop: () => proc.kill('SIGTERM') };
-}
-
-// Mean bytes per second of a two-column trace (seconds, Mbit/s), for scaling it to a target mean.
-// (time-weighted, each rate holding until the next row, as paced_server.py plays it).
-function traceMean(trace) {
-  const rows = fs.readFileSync(trace, 'utf8').split('\n').map((l) => l.trim().split(/\s+/).map(Number)).filter((r) => r.length >= 2 && !isNaN(r[1]));
-  let bytes = 0;
-  for (let i = 0; i + 1 < rows.length; ++i) bytes += ((rows[i][1] * 1e6) / 8) * (rows[i + 1][0] - rows[i][0]);
-  const span = rows[rows.length - 1][0] - rows[0][0];
-  return span > 0 ? bytes / span : (rows[0][1] * 1e6) / 8;
 }
 
 // The canvas's pixels, read in the page (the viewer keeps its drawing buffer).
@@ -127,7 +117,7 @@ for (const [traceIndex, trace] of traces.entries()) {
     const shots = traceIndex === 0 && rate === Math.max(...rates); // the fast link shows the most steps
     const name = `${path.basename(trace)}@${rate / 1000}KB/s${noRange ? ' no-range' : ''}`;
     ++runIndex;
-    const server = await startServer(trace, rate / traceMean(trace), noRange);
+    const server = await startServer(trace, rate, noRange);
     const page = await browser.newPage({ viewport: { width: 512, height: 512 } });
     const pageErrors = [];
     page.on('pageerror', (e) => pageErrors.push(String(e)));

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # ctest browser_stream: the browser runtime in Debian's Chromium over a paced loopback link, every shared
-# two-column trace at 50 and 200 KB/s, one run's final frame compared with what the CLI receives of the
+# trace at 50 and 200 KB/s, one run's final frame compared with what the CLI receives of the
 # same tiles. Usage: browser_stream.sh BUNDLES_DIR TRACES_DIR OUT_DIR TEXMESH_GLTF
 set -euo pipefail
 bundles=$1 traces_dir=$2 out=$3 cli=$4
@@ -12,8 +12,8 @@ fi
 [ -x /usr/bin/chromium ] || { echo "/usr/bin/chromium missing: run scripts/install-deps.sh"; exit 1; }
 [ -f "$here/../dist/texmesh_scheduler.wasm" ] || { echo "web/dist/texmesh_scheduler.wasm missing: build the texmesh_wasm target"; exit 1; }
 traces=()
-# paced_server.py plays two-column traces (seconds, Mbit/s); Mahimahi's delivery logs are left to the replay tests.
-for f in "$traces_dir"/fcc/* "$traces_dir"/hsdpa_norway/* "$traces_dir"/oboe/* "$traces_dir"/puffer/*; do
+# Every shared trace: paced_server.py plays the two-column ones and the Mahimahi delivery logs alike.
+for f in "$traces_dir"/*/*; do
   case "$(basename "$f")" in COPYING* | README* | LICENSE*) ;; *) traces+=("$f") ;; esac
 done
 status=0
