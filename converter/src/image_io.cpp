@@ -50,12 +50,25 @@ class CapturedStderr {
   int saved_ = -1;
 };
 
-std::string oiio_error(const std::string& fallback) {
-  std::string e = OIIO::geterror();
-  while (!e.empty() && (e.back() == '\n' || e.back() == ' ')) e.pop_back();
+// One line is enough for the user.
+std::string first_line(std::string e) {
   const auto nl = e.find('\n');
-  if (nl != std::string::npos) e = e.substr(0, nl);  // one line is enough for the user
+  if (nl != std::string::npos) e = e.substr(0, nl);
+  while (!e.empty() && (e.back() == '\r' || e.back() == ' ')) e.pop_back();
+  return e;
+}
+
+std::string oiio_error(const std::string& fallback) {
+  const std::string e = first_line(OIIO::geterror());
   return e.empty() ? fallback : e;
+}
+
+// Opens an image with its colour as stored: OpenImageIO multiplies RGB by alpha on reading unless told the
+// caller wants unassociated alpha, and glTF shows a texture's stored RGB (alpha only blends or masks).
+std::unique_ptr<OIIO::ImageInput> open_as_stored(const std::filesystem::path& path) {
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  return OIIO::ImageInput::open(path.string(), &config);
 }
 
 }  // namespace
@@ -66,7 +79,7 @@ TextureImage probe_image(const std::filesystem::path& path, const std::string& r
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError(referrer, line, "texture '" + path.string() + "' not found");
   CapturedStderr library_messages;
-  auto in = OIIO::ImageInput::open(path.string());
+  auto in = open_as_stored(path);
   if (!in) {
     const std::string said = library_messages.text();
     throw InputError(path.string(), 0, "cannot read image: " + oiio_error(said.empty() ? "unknown format" : said));
@@ -96,7 +109,7 @@ TextureImage probe_image(const std::filesystem::path& path, const std::string& r
 
 Pixels load_pixels(const TextureImage& image) {
   CapturedStderr library_messages;
-  auto in = OIIO::ImageInput::open(image.path.string());
+  auto in = open_as_stored(image.path);
   if (!in) throw InputError(image.path.string(), 0, "cannot read image: " + oiio_error("unknown format"));
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width != image.width || spec.height != image.height || spec.nchannels != image.channels)
@@ -106,11 +119,15 @@ Pixels load_pixels(const TextureImage& image) {
   px.height = spec.height;
   px.channels = spec.nchannels;
   px.data.resize(std::size_t(px.width) * std::size_t(px.height) * std::size_t(px.channels));
-  if (!in->read_image(0, 0, 0, px.channels, OIIO::TypeDesc::UINT8, px.data.data())) {
-    const std::string said = library_messages.text();
-    const std::string oiio = in->geterror();
-    throw InputError(image.path.string(), 0, "corrupt or truncated image: " + (said.empty() ? oiio_error(oiio) : said));
-  }
+  // A file cut short decodes "successfully" with the missing rows grey; the decoders say so only as a
+  // warning (libjpeg's "Premature end of JPEG file", libpng's "Read Error"), which is an error here.
+  const bool read = in->read_image(0, 0, 0, px.channels, OIIO::TypeDesc::UINT8, px.data.data());
+  const std::string said = library_messages.text();
+  const std::string oiio = in->has_error() ? in->geterror() : std::string();
+  const bool cut_short = said.find("Premature end") != std::string::npos || said.find("Corrupt") != std::string::npos ||
+                         said.find("Read Error") != std::string::npos || said.find("truncated") != std::string::npos;
+  if (!read || !oiio.empty() || cut_short)
+    throw InputError(image.path.string(), 0, "corrupt or truncated image: " + first_line(!oiio.empty() ? oiio : !said.empty() ? said : oiio_error("unreadable")));
   in->close();
   return px;
 }

@@ -10,6 +10,9 @@
 #include "texmesh/convert.h"
 #include "texmesh/extension.h"
 #include "texmesh/gltf_file.h"
+#include "texmesh/image_io.h"
+#include "texmesh/jpeg_codec.h"
+#include "texmesh/tile_addressing.h"
 #include "texmesh/user_error.h"
 
 namespace texmesh {
@@ -26,11 +29,13 @@ class Notices final : public Progress {
   std::string said;
 };
 
+// `value` gives each channel as stored (alpha unassociated: RGB is not multiplied by it).
 void write_image(const fs::path& p, int w, int h, int channels, bool sixteen, const std::function<double(int, int, int)>& value) {
   auto out = OIIO::ImageOutput::create(p.string());
   ASSERT_TRUE(out);
   const OIIO::TypeDesc type = sixteen ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8;
   OIIO::ImageSpec spec(w, h, channels, type);
+  spec.attribute("oiio:UnassociatedAlpha", 1);
   std::vector<float> px(std::size_t(w) * std::size_t(h) * std::size_t(channels));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
@@ -119,17 +124,54 @@ TEST_F(BadImages, AlphaThatABlendedMaterialShowsIsAnErrorUnlessDropped) {
   EXPECT_NO_THROW(run(obj, true));
 }
 
+// glTF shows a texture's RGB as stored; alpha only blends or masks. An RGBA texture whose alpha is dropped
+// (an opaque material, as the shared Maria scan has) must keep its stored RGB where alpha is partial or 0.
+TEST_F(BadImages, StoredColourSurvivesAlpha) {
+  const auto alpha = [](int x) { return x < 64 ? 0.0 : x < 96 ? 0.5 : 1.0; };
+  write_image(dir_.path() / "straight.png", 128, 128, 4, false, [&](int x, int, int c) { return c == 3 ? alpha(x) : 0.2 + 0.3 * c; });
+  const Pixels read = load_pixels(probe_image(dir_.path() / "straight.png", "m.mtl", 1));
+  for (int x : {10, 80, 120})
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(read.data[std::size_t(x) * 4 + std::size_t(c)], (0.2 + 0.3 * c) * 255, 1) << "texel " << x << " channel " << c;
+
+  const ConvertResult r = run(scan_with("straight.png", 1.0));
+  const TiledTexture tex = tiled(r);
+  const int q = tex.qualities.back();
+  const auto tables = test::file_bytes(r.coreFile.parent_path() / expand_uri_template(tex.jpegTablesUri, q));
+  for (std::uint32_t y = 0; y < tex.rows; ++y)
+    for (std::uint32_t x = 0; x < tex.columns; ++x) {
+      const auto tile = test::file_bytes(r.coreFile.parent_path() / expand_uri_template(tex.tileUri, q, x, y));
+      int w = 0, h = 0;
+      const auto px = decode_jpeg(splice_jpeg_tables(tables, tile), 3, w, h);
+      double sum[3] = {0, 0, 0};
+      for (std::size_t i = 0; i < px.size(); i += 3)
+        for (int c = 0; c < 3; ++c) sum[c] += px[i + std::size_t(c)];
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(sum[c] / double(px.size() / 3), (0.2 + 0.3 * c) * 255, 3) << "tile " << x << "," << y << " channel " << c << " at q" << q;
+    }
+}
+
 TEST_F(BadImages, CorruptAndLyingFilesAreErrors) {
   write_image(dir_.path() / "good.png", 64, 64, 3, false, [](int x, int, int) { return x / 64.0; });
   std::ifstream in(dir_.path() / "good.png", std::ios::binary);
   std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   dir_.write("truncated.png", bytes.substr(0, bytes.size() / 2));
   EXPECT_THROW(run(scan_with("truncated.png")), InputError);
+  // A JPEG cut in half decodes with its lower half grey and only a warning from libjpeg: an error here.
+  write_image(dir_.path() / "good.jpg", 256, 256, 3, false, [](int x, int y, int c) { return ((x + y + c * 40) % 97) / 97.0; });
+  std::ifstream jin(dir_.path() / "good.jpg", std::ios::binary);
+  const std::string jpeg{std::istreambuf_iterator<char>(jin), std::istreambuf_iterator<char>()};
+  dir_.write("cut.jpg", jpeg.substr(0, jpeg.size() / 2));
+  try {
+    run(scan_with("cut.jpg"));
+    ADD_FAILURE() << "a JPEG cut in half converted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
   dir_.write("huge.png", std::string("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\x01\x86\xa0\0\x01\x86\xa0\x08\x02\0\0\0\0\0\0\0", 33));
   EXPECT_THROW(run(scan_with("huge.png")), InputError);
   dir_.write("text.jpg", "not a jpeg");
   EXPECT_THROW(run(scan_with("text.jpg")), InputError);
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir_.path()), fs::directory_iterator()), 6) << "failed runs left no output";
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_.path()), fs::directory_iterator()), 8) << "failed runs left no output";
 }
 
 }  // namespace

@@ -58,7 +58,8 @@ export class TexmeshStream {
       const wasm = await loadSchedulerModule(this.o.wasmOptions ?? {});
       this.scheduler = new TexmeshScheduler(wasm, this.coreBytes(), this.parser.options.path || 'the bundle');
       const level = await this.refineMesh();
-      if (await this.fetchTables(level)) {
+      // The full-size targets cost a frame's worth of GPU work: not made when no tile could follow.
+      if ((await this.fetchTables(level)) && this.textureTime() !== null) {
         await this.makeTargets();
         await this.streamTiles(level);
       } else {
@@ -194,7 +195,8 @@ export class TexmeshStream {
     }
   }
 
-  // The tables the plan needs: the byte ranges the C++ side names, or the whole file from a host without Range.
+  // The tables the plan needs: the byte ranges the C++ side names, or the whole file from a host without Range;
+  // by the tiles' deadline, since they serve no purpose after it.
   async fetchTables(level) {
     const rd = this.o.policy === 'rd';
     const want = this.scheduler.tableRanges(level, rd);
@@ -202,7 +204,7 @@ export class TexmeshStream {
     let whole = false;
     this.tablesBytes = 0;
     for (const [offset, length] of want.ranges) {
-      const got = await this.transport.get(want.uri, { offset, length, deadlineMs: this.deadlineMs });
+      const got = await this.transport.get(want.uri, { offset, length, deadlineMs: this.tileDeadlineMs() });
       if (got.rangeIgnored) {
         whole = true;
         break;
@@ -212,7 +214,7 @@ export class TexmeshStream {
       this.tablesBytes += got.bytes.length;
     }
     if (whole) {
-      const got = await this.transport.get(want.uri, { deadlineMs: this.deadlineMs });
+      const got = await this.transport.get(want.uri, { deadlineMs: this.tileDeadlineMs() });
       if (got.error) return this.problem(`no texture tiles: tile tables ${want.uri}: ${got.error}`);
       buffer.set(got.bytes.subarray(0, want.byteLength));
       this.tablesBytes = got.bytes.length;
@@ -246,13 +248,18 @@ export class TexmeshStream {
     return new FetchOutcome(this.tables.get(quality), 0);
   }
 
-  async streamTiles(level) {
+  // Seconds the tiles have (T0), or null, with the reason among the problems, when too few for any tile.
+  textureTime() {
     const T0 = Math.max(0, (this.tileDeadlineMs() - performance.now()) / 1000);
+    if (T0 >= SHORTEST_TEXTURE_PHASE) return T0;
+    this.problem(`no texture tiles: the mesh phase left ${T0.toFixed(2)} s`);
+    return null;
+  }
+
+  async streamTiles(level) {
+    const T0 = this.textureTime();
+    if (T0 === null) return this.finish(0);
     const beta0 = this.plannedBeta0();
-    if (T0 < SHORTEST_TEXTURE_PHASE) {
-      this.problem(`no texture tiles: the mesh phase left ${T0.toFixed(2)} s`);
-      return this.finish(0);
-    }
     this.scheduler.start(level, this.o.policy, T0, beta0);
     this.lag.start();
     const startMs = performance.now();
