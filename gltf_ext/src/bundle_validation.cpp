@@ -5,11 +5,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cstring>
 #include <fstream>
 
 #include "bundle_rules.h"
 #include "texmesh/bundle_uri.h"
+#include "texmesh/gltf_container.h"
 #include "schema_check.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/user_error.h"
@@ -19,8 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-constexpr std::size_t kMaxDepth = 256;
 
 std::vector<std::uint8_t> read_file(const fs::path& file) {
   std::error_code ec;
@@ -33,72 +31,6 @@ std::vector<std::uint8_t> read_file(const fs::path& file) {
   return bytes;
 }
 
-std::uint32_t le32(const std::uint8_t* p) {
-  std::uint32_t v;
-  std::memcpy(&v, p, 4);
-  return v;
-}
-
-struct Document {
-  std::string jsonText;
-  std::uint64_t binLength = 0;  // GLB BIN chunk, when present
-  bool glb = false;
-};
-
-Document split_container(const std::vector<std::uint8_t>& bytes, const std::string& name) {
-  Document d;
-  d.glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-  if (!d.glb) {
-    d.jsonText.assign(bytes.begin(), bytes.end());
-    return d;
-  }
-  auto bad = [&](const std::string& why) { return UserError(name + ": not a valid GLB: " + why); };
-  if (bytes.size() < 20) throw bad("shorter than its header");
-  if (le32(&bytes[4]) != 2) throw bad("version " + std::to_string(le32(&bytes[4])) + ", not 2");
-  if (le32(&bytes[8]) != bytes.size()) throw bad("header says " + std::to_string(le32(&bytes[8])) + " bytes, the file has " + std::to_string(bytes.size()));
-  const std::uint64_t json_length = le32(&bytes[12]);
-  if (le32(&bytes[16]) != 0x4E4F534A) throw bad("the first chunk is not JSON");
-  if (20 + json_length > bytes.size()) throw bad("the JSON chunk runs past the end of the file");
-  d.jsonText.assign(bytes.begin() + 20, bytes.begin() + std::ptrdiff_t(20 + json_length));
-  std::uint64_t at = 20 + json_length;
-  if (at + 8 <= bytes.size()) {
-    const std::uint64_t bin_length = le32(&bytes[at]);
-    if (le32(&bytes[at + 4]) != 0x004E4942) throw bad("the second chunk is not BIN");
-    if (at + 8 + bin_length > bytes.size()) throw bad("the BIN chunk runs past the end of the file");
-    d.binLength = bin_length;
-  }
-  return d;
-}
-
-// nlohmann's parser recurses per level; a hostile file of a million '[' must not reach it.
-void check_depth(const std::string& text, const std::string& name) {
-  std::size_t depth = 0;
-  bool in_string = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '{' || c == '[') {
-      if (++depth > kMaxDepth) throw UserError(name + ": JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
-    } else if ((c == '}' || c == ']') && depth > 0) {
-      --depth;
-    }
-  }
-}
-
-json parse_json(const std::string& text, const std::string& name) {
-  check_depth(text, name);
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw UserError(name + ": not valid JSON (at byte " + std::to_string(e.byte) + ")");
-  } catch (const json::exception& e) {  // e.g. a number beyond double's range
-    throw UserError(name + ": not valid JSON (" + std::string(e.what()).substr(std::string(e.what()).find(']') + 2) + ")");
-  }
-}
 
 bool is_data_uri(const std::string& uri) { return uri.rfind("data:", 0) == 0; }
 
@@ -135,7 +67,7 @@ std::uint64_t component_count(const std::string& type) {
 
 // Rule 11 for the core: buffer URIs and files, buffer views inside buffers, accessors inside views.
 // Returns false when the bundle's buffers cannot be loaded safely.
-bool check_byte_ranges(const json& root, const Document& doc, const fs::path& folder, RuleSink& sink) {
+bool check_byte_ranges(const json& root, const GltfContainer& doc, const fs::path& folder, RuleSink& sink) {
   const std::size_t before = sink.result().violations.size();
   std::vector<std::uint64_t> buffer_lengths;
   if (root.contains("buffers") && root["buffers"].is_array()) {
@@ -268,8 +200,8 @@ ValidationResult validate_bundle_bytes(const std::vector<std::uint8_t>& bytes, c
                                        const ValidationOptions& options) {
   ValidationResult result;
   RuleSink sink(result);
-  const Document doc = split_container(bytes, name);
-  const json root = parse_json(doc.jsonText, name);
+  const GltfContainer doc = split_gltf_container(bytes, name);
+  const json root = parse_gltf_json(doc.jsonText, name);
   ++result.filesChecked;
   if (!root.is_object()) {
     sink.add(1, "", "the glTF document must be a JSON object");

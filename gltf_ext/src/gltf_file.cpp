@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "texmesh/gltf_container.h"
 #include "texmesh/user_error.h"
 
 namespace texmesh {
@@ -74,20 +75,17 @@ std::vector<std::uint8_t> glb_with_json(const std::vector<std::uint8_t>& glb, co
 tinygltf::Model load_gltf_bytes(std::vector<std::uint8_t> bytes, const std::string& base_dir, const tinygltf::FsCallbacks* fs,
                                 const std::string& name) {
   if (bytes.size() > 0xFFFFFFF0u) throw UserError(name + ": too large for a glTF file (" + std::to_string(bytes.size()) + " bytes)");
-  const bool glb = bytes.size() >= 20 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  // The container checked and the JSON's depth bounded before tinygltf (which recurses) sees either.
+  GltfContainer container = split_gltf_container(bytes, name);
+  check_json_depth(container.jsonText, name);
+  const bool glb = container.glb;
   std::vector<DracoIndices> hidden;
   std::string text;
   if (glb) {
-    std::uint32_t json_length = 0;
-    std::memcpy(&json_length, bytes.data() + 12, 4);
-    if (20 + std::uint64_t(json_length) <= bytes.size()) {
-      const std::string json(reinterpret_cast<const char*>(bytes.data()) + 20, json_length);
-      const std::string shown = hide_draco_indices(json, hidden, name);
-      if (!hidden.empty()) bytes = glb_with_json(bytes, shown);
-    }
+    const std::string shown = hide_draco_indices(container.jsonText, hidden, name);
+    if (!hidden.empty()) bytes = glb_with_json(bytes, shown);
   } else {
-    text.assign(bytes.begin(), bytes.end());
-    text = hide_draco_indices(text, hidden, name);
+    text = hide_draco_indices(container.jsonText, hidden, name);
   }
   tinygltf::TinyGLTF loader;
   if (fs) loader.SetFsCallbacks(*fs);
@@ -144,15 +142,7 @@ void add_buffer_view_extensions(const tinygltf::Model& model, const std::filesys
   std::ifstream in(path, std::ios::binary);
   std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   in.close();
-  std::string json_text;
-  if (glb) {
-    std::uint32_t length = 0;
-    std::memcpy(&length, bytes.data() + 12, 4);
-    json_text.assign(reinterpret_cast<const char*>(bytes.data()) + 20, length);
-  } else {
-    json_text.assign(bytes.begin(), bytes.end());
-  }
-  nlohmann::json j = nlohmann::json::parse(json_text);
+  nlohmann::json j = parse_gltf_json(split_gltf_container(bytes, path.string()).jsonText, path.string());
   for (std::size_t i = 0; i < model.bufferViews.size(); ++i)
     for (const auto& [name, value] : model.bufferViews[i].extensions) j["bufferViews"][i]["extensions"][name] = to_json(value);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

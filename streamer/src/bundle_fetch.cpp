@@ -1,9 +1,9 @@
 #include "bundle_fetch.h"
 
 #include <algorithm>
-#include <cstring>
 #include <set>
 
+#include "texmesh/gltf_container.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/user_error.h"
 
@@ -75,18 +75,10 @@ bool read_served(std::vector<unsigned char>* out, std::string* err, const std::s
 CoreDocument read_core(std::vector<std::uint8_t> file, const std::string& core) {
   CoreDocument d;
   d.file = std::move(file);
-  d.glb = d.file.size() >= 20 && std::memcmp(d.file.data(), "glTF", 4) == 0;
-  std::string text;
-  if (d.glb) {
-    std::uint32_t length = 0;
-    std::memcpy(&length, d.file.data() + 12, 4);
-    if (20 + std::uint64_t(length) > d.file.size()) throw UserError(core + ": truncated GLB");
-    text.assign(reinterpret_cast<const char*>(d.file.data()) + 20, length);
-  } else {
-    text.assign(d.file.begin(), d.file.end());
-  }
-  d.doc = nlohmann::json::parse(text, nullptr, false);
-  if (d.doc.is_discarded() || !d.doc.is_object()) throw UserError(core + ": not a glTF file (its JSON does not parse)");
+  const GltfContainer container = split_gltf_container(d.file, core);
+  d.glb = container.glb;
+  d.doc = parse_gltf_json(container.jsonText, core);
+  if (!d.doc.is_object()) throw UserError(core + ": not a glTF file (its JSON is not an object)");
   try {
     if (!d.doc.contains("extensions") || !d.doc["extensions"].contains(kExtensionName))
       throw UserError(core + ": the bundle has no " + std::string(kExtensionName) + " extension: nothing to stream");
