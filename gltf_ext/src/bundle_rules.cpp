@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "texmesh/accessor_data.h"
+#include "texmesh/bundle_uri.h"
 #include "texmesh/jpeg_codec.h"
 #include "texmesh/level_reader.h"
 #include "texmesh/rate_distortion.h"
@@ -139,8 +140,11 @@ void check_core(const tinygltf::Model& m, const StreamingExtension& ext, bool le
   }
 }
 
-std::uint64_t file_size_or_max(const fs::path& file) {
+// The size of a file the bundle names, or UINT64_MAX when it is missing or not a regular file inside the
+// bundle's folder (a link out of it, a FIFO).
+std::uint64_t file_size_or_max(const fs::path& folder, const fs::path& file) {
   std::error_code ec;
+  if (!confined_file_problem(folder, file).empty()) return UINT64_MAX;
   const auto size = fs::file_size(file, ec);
   return ec ? UINT64_MAX : size;
 }
@@ -280,7 +284,7 @@ void check_tables(const tinygltf::Model& m, const TiledTexture& tex, std::size_t
     const int quality = tex.qualities[k];
     const std::string tables_uri = expand_uri_template(tex.jpegTablesUri, quality);
     ++sink.result().filesChecked;
-    if (file_size_or_max(folder / tables_uri) == UINT64_MAX) {
+    if (file_size_or_max(folder, folder / tables_uri) == UINT64_MAX) {
       sink.add(10, at + "/jpegTablesUri", "'" + tables_uri + "' does not exist");
       return;
     }
@@ -288,7 +292,7 @@ void check_tables(const tinygltf::Model& m, const TiledTexture& tex, std::size_t
     for (std::size_t i = 0; i < tiles; ++i) pack_total += tables.size(k, i, tiles);
     if (!tex.packUri.empty()) {
       const std::string pack = expand_uri_template(tex.packUri, quality);
-      const std::uint64_t size = file_size_or_max(folder / pack);
+      const std::uint64_t size = file_size_or_max(folder, folder / pack);
       ++sink.result().filesChecked;
       if (size != pack_total) {
         sink.add(10, at + "/sizes", size == UINT64_MAX ? "'" + pack + "' does not exist"
@@ -301,7 +305,7 @@ void check_tables(const tinygltf::Model& m, const TiledTexture& tex, std::size_t
       for (std::size_t i = 0; i < tiles; ++i) {
         const TileRect r = tile_rect(tex, std::uint32_t(i));
         const std::string uri = expand_uri_template(tex.tileUri, quality, r.column, r.row);
-        const std::uint64_t size = file_size_or_max(folder / uri);
+        const std::uint64_t size = file_size_or_max(folder, folder / uri);
         ++sink.result().filesChecked;
         if (size != tables.size(k, i, tiles)) {
           sink.add(10, at + "/sizes", size == UINT64_MAX ? "'" + uri + "' does not exist"

@@ -34,4 +34,16 @@ std::string relative_uri_problem(const std::string& uri) {
   return {};
 }
 
+std::string confined_file_problem(const std::filesystem::path& folder, const std::filesystem::path& file) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path real = fs::canonical(file, ec);
+  if (ec) return "not found";
+  const fs::path root = fs::canonical(folder, ec);
+  if (ec) return "the bundle's folder is not found";
+  if (std::mismatch(root.begin(), root.end(), real.begin(), real.end()).first != root.end()) return "resolves to " + real.string() + ", outside the bundle's folder";
+  if (!fs::is_regular_file(real, ec)) return "is not a regular file";
+  return {};
+}
+
 }  // namespace texmesh

@@ -98,8 +98,12 @@ bool check_byte_ranges(const json& root, const GltfContainer& doc, const fs::pat
       }
       std::error_code ec;
       const fs::path file = folder / uri_path(uri);
-      const auto size = fs::file_size(file, ec);
       ++sink.result().filesChecked;
+      if (const std::string p = confined_file_problem(folder, file); !p.empty()) {
+        sink.add(11, at + "/uri", "'" + uri + "' " + (p == "not found" ? "does not exist" : p));
+        continue;
+      }
+      const auto size = fs::file_size(file, ec);
       if (ec) sink.add(11, at + "/uri", "'" + uri + "' does not exist");
       else if (size < length) sink.add(11, at + "/byteLength", std::to_string(length) + " bytes, but '" + uri + "' has " + std::to_string(size));
     }
@@ -167,8 +171,12 @@ bool check_byte_ranges(const json& root, const GltfContainer& doc, const fs::pat
       }
       const std::string uri = img["uri"].get<std::string>();
       if (is_data_uri(uri)) continue;
-      if (const std::string p = relative_uri_problem(uri); !p.empty()) sink.add(11, at, p);
-      else if (++sink.result().filesChecked; !fs::is_regular_file(folder / uri_path(uri))) sink.add(11, at, "'" + uri + "' does not exist");
+      if (const std::string p = relative_uri_problem(uri); !p.empty()) {
+        sink.add(11, at, p);
+        continue;
+      }
+      ++sink.result().filesChecked;
+      if (const std::string p = confined_file_problem(folder, folder / uri_path(uri)); !p.empty()) sink.add(11, at, "'" + uri + "' " + (p == "not found" ? "does not exist" : p));
     }
   }
   return sink.result().violations.size() == before;

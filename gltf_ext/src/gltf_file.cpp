@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "texmesh/bundle_uri.h"
 #include "texmesh/gltf_container.h"
 #include "texmesh/user_error.h"
 
@@ -70,6 +71,28 @@ std::vector<std::uint8_t> glb_with_json(const std::vector<std::uint8_t>& glb, co
   return out;
 }
 
+// tinygltf's file callbacks for a bundle on disk: every file it opens is confined to the bundle's folder.
+// Whatever exists "exists", so that confined_read, not a bare "File not found", says what is wrong.
+bool confined_exists(const std::string& path, void*) {
+  std::error_code ec;
+  return std::filesystem::exists(std::filesystem::symlink_status(path, ec));
+}
+std::string expand_nothing(const std::string& path, void*) { return path; }
+bool confined_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* folder) {
+  if (const std::string problem = confined_file_problem(*static_cast<const std::filesystem::path*>(folder), path); !problem.empty()) {
+    if (err) *err += problem;  // tinygltf names the file
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (!in.eof() && in.fail()) {
+    if (err) *err += path + ": read failed\n";
+    return false;
+  }
+  return true;
+}
+bool refuse_writes(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
+
 }  // namespace
 
 tinygltf::Model load_gltf_bytes(std::vector<std::uint8_t> bytes, const std::string& base_dir, const tinygltf::FsCallbacks* fs,
@@ -109,7 +132,10 @@ tinygltf::Model load_gltf(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
   if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size))) throw UserError(path.string() + ": read failed");
-  return load_gltf_bytes(std::move(bytes), std::filesystem::absolute(path).parent_path().string(), nullptr, path.string());
+  // External buffers are read only inside the file's folder (links resolved, regular files only).
+  std::filesystem::path folder = std::filesystem::absolute(path).parent_path();
+  const tinygltf::FsCallbacks confined{confined_exists, expand_nothing, confined_read, refuse_writes, &folder};
+  return load_gltf_bytes(std::move(bytes), folder.string(), &confined, path.string());
 }
 
 namespace {

@@ -1,6 +1,11 @@
 #include "texmesh/bundle_uri.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 namespace texmesh {
 namespace {
@@ -27,6 +32,27 @@ TEST(BundleUri, DecodesPercentEscapes) {
   EXPECT_EQ(uri_path("my%20scan%2Fa.bin"), "my scan/a.bin");
   EXPECT_EQ(uri_path("100%"), "100%");
   EXPECT_EQ(uri_path("%zz"), "%zz");
+}
+
+TEST(BundleUri, ConfinedFilesAreRegularFilesInsideTheFolderWithLinksResolved) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / ("texmesh_confined_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "bundle" / "sub");
+  std::ofstream(root / "bundle" / "sub" / "a.bin") << "a";
+  std::ofstream(root / "outside.bin") << "b";
+  fs::create_symlink(root / "outside.bin", root / "bundle" / "out.bin");
+  fs::create_symlink(root / "bundle" / "sub" / "a.bin", root / "bundle" / "in.bin");
+  ASSERT_EQ(::mkfifo((root / "bundle" / "fifo.bin").c_str(), 0600), 0);
+  const fs::path bundle = root / "bundle";
+  EXPECT_EQ(confined_file_problem(bundle, bundle / "sub" / "a.bin"), "");
+  EXPECT_EQ(confined_file_problem(bundle, bundle / "in.bin"), "") << "a link that stays inside is fine";
+  EXPECT_NE(confined_file_problem(bundle, bundle / "out.bin").find("outside the bundle's folder"), std::string::npos);
+  EXPECT_NE(confined_file_problem(bundle, bundle / ".." / "outside.bin").find("outside the bundle's folder"), std::string::npos);
+  EXPECT_EQ(confined_file_problem(bundle, bundle / "fifo.bin"), "is not a regular file");
+  EXPECT_EQ(confined_file_problem(bundle, bundle / "sub"), "is not a regular file");
+  EXPECT_EQ(confined_file_problem(bundle, bundle / "missing.bin"), "not found");
+  fs::remove_all(root);
 }
 
 }  // namespace

@@ -19,7 +19,12 @@ FetchResult read_local(const fs::path& folder, const std::string& uri, std::opti
     r.error = "refused: " + problem;
     return r;
   }
-  std::ifstream in(folder / uri_path(uri), std::ios::binary);
+  const fs::path file = folder / uri_path(uri);
+  if (const std::string problem = confined_file_problem(folder, file); !problem.empty()) {
+    r.error = problem == "not found" ? problem : "refused: '" + uri + "' " + problem;
+    return r;
+  }
+  std::ifstream in(file, std::ios::binary);
   if (!in) {
     r.error = "not found";
     return r;

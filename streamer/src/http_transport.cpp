@@ -2,14 +2,17 @@
 // limit from the caller's deadline, a stall limit, an early end for a transfer whose rate so far cannot
 // bring the rest by the deadline (a server dripping bytes included), a cap at the declared size, and Range
 // requests whose refusal (a 200 with the whole file) is noticed on the first bytes and abandoned rather
-// than downloaded.
+// than downloaded. The client trusts no server: URIs are confined to the bundle's folder, and redirects
+// are followed only within the bundle's origin (scheme, host and port), at most kMaxRedirects of them.
 #include <curl/curl.h>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <functional>
 #include <thread>
 
+#include "texmesh/bundle_uri.h"
 #include "texmesh/transport.h"
 #include "texmesh/user_error.h"
 
@@ -17,6 +20,17 @@ namespace texmesh {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+constexpr int kMaxRedirects = 5;
+
+// "scheme://host:port" of an absolute URL, lowercased (what a redirect may not leave).
+std::string origin_of(const std::string& url) {
+  const auto scheme_end = url.find("://");
+  if (scheme_end == std::string::npos) return {};
+  std::string origin = url.substr(0, url.find('/', scheme_end + 3));
+  for (char& c : origin) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return origin;
+}
 
 struct Receiver {
   std::vector<std::uint8_t>* bytes;
@@ -99,30 +113,49 @@ class HttpTransport final : public Transport {
       r.error = "timed out";
       return r;
     }
+    if (const std::string problem = relative_uri_problem(uri); !problem.empty()) {
+      r.error = "refused: " + problem;
+      return r;
+    }
     const std::uint64_t expected = range ? range->length : expected_size;
     const auto clock_deadline = std::isfinite(budget) ? Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(budget))
                                                       : Clock::time_point::max();
     Receiver rx{&r.bytes, curl_, range.has_value(), expected, options_.stallTimeout, clock_deadline, give_up_early, &options_.cancelled};
-    const std::string url = base_ + uri;
-    curl_easy_reset(curl_);  // keeps the connection cache: keep-alive survives
-    curl_easy_setopt(curl_, CURLOPT_URL, url.c_str());
-    curl_easy_setopt(curl_, CURLOPT_WRITEFUNCTION, on_data);
-    curl_easy_setopt(curl_, CURLOPT_WRITEDATA, &rx);
-    curl_easy_setopt(curl_, CURLOPT_NOSIGNAL, 1L);
-    curl_easy_setopt(curl_, CURLOPT_FOLLOWLOCATION, 1L);
-    curl_easy_setopt(curl_, CURLOPT_MAXREDIRS, 5L);
-    curl_easy_setopt(curl_, CURLOPT_PROTOCOLS_STR, "http,https");
-    curl_easy_setopt(curl_, CURLOPT_REDIR_PROTOCOLS_STR, "http,https");
-    curl_easy_setopt(curl_, CURLOPT_CONNECTTIMEOUT_MS, long(options_.connectTimeout * 1000));
-    curl_easy_setopt(curl_, CURLOPT_NOPROGRESS, 0L);
-    curl_easy_setopt(curl_, CURLOPT_XFERINFOFUNCTION, on_progress);
-    curl_easy_setopt(curl_, CURLOPT_XFERINFODATA, &rx);
-    if (std::isfinite(budget)) curl_easy_setopt(curl_, CURLOPT_TIMEOUT_MS, std::max(1L, long(budget * 1000)));
+    std::string url = base_ + uri;
     const std::string range_text = range ? std::to_string(range->offset) + "-" + std::to_string(range->offset + range->length - 1) : "";
-    if (range) curl_easy_setopt(curl_, CURLOPT_RANGE, range_text.c_str());
-    const CURLcode rc = curl_easy_perform(curl_);
+    CURLcode rc = CURLE_OK;
     long status = 0;
-    curl_easy_getinfo(curl_, CURLINFO_RESPONSE_CODE, &status);
+    // Redirects by hand: libcurl would follow them to any host and port.
+    for (int hop = 0;; ++hop) {
+      r.bytes.clear();  // a redirect's own body
+      curl_easy_reset(curl_);  // keeps the connection cache: keep-alive survives
+      curl_easy_setopt(curl_, CURLOPT_URL, url.c_str());
+      curl_easy_setopt(curl_, CURLOPT_WRITEFUNCTION, on_data);
+      curl_easy_setopt(curl_, CURLOPT_WRITEDATA, &rx);
+      curl_easy_setopt(curl_, CURLOPT_NOSIGNAL, 1L);
+      curl_easy_setopt(curl_, CURLOPT_PROTOCOLS_STR, "http,https");
+      curl_easy_setopt(curl_, CURLOPT_CONNECTTIMEOUT_MS, long(options_.connectTimeout * 1000));
+      curl_easy_setopt(curl_, CURLOPT_NOPROGRESS, 0L);
+      curl_easy_setopt(curl_, CURLOPT_XFERINFOFUNCTION, on_progress);
+      curl_easy_setopt(curl_, CURLOPT_XFERINFODATA, &rx);
+      if (std::isfinite(budget)) curl_easy_setopt(curl_, CURLOPT_TIMEOUT_MS, std::max(1L, long((deadline - now()) * 1000)));
+      if (range) curl_easy_setopt(curl_, CURLOPT_RANGE, range_text.c_str());
+      rc = curl_easy_perform(curl_);
+      curl_easy_getinfo(curl_, CURLINFO_RESPONSE_CODE, &status);
+      char* target = nullptr;
+      if (rc != CURLE_OK || status < 300 || status >= 400 || curl_easy_getinfo(curl_, CURLINFO_REDIRECT_URL, &target) != CURLE_OK || !target) break;
+      if (origin_of(target) != origin_of(base_)) {
+        r.error = "refused: a redirect to " + std::string(target) + " leaves the bundle's origin " + origin_of(base_);
+        r.bytes.clear();
+        return r;
+      }
+      if (hop == kMaxRedirects) {
+        r.error = "more than " + std::to_string(kMaxRedirects) + " redirects";
+        r.bytes.clear();
+        return r;
+      }
+      url = target;
+    }
     r.seconds = now() - t0;
     if (rx.range_refused) {
       r.rangeHonoured = false;

@@ -8,7 +8,8 @@ Tile files (paths with a /q<quality>/ folder, tables excepted) whose name hashes
 --fault-path applies the fault to that one path instead (e.g. the core .gltf or a mesh buffer).
 
 Faults: 404, 500, reset (the connection is cut mid-body), stall (half the body, then silence),
-truncate (a shorter body with a matching Content-Length), corrupt (the JPEG's first bytes overwritten).
+truncate (a shorter body with a matching Content-Length), corrupt (the JPEG's first bytes overwritten),
+redirect (302 to --location).
 
 Writes its port to --port-file once listening; log lines of every fault go to stderr.
 """
@@ -31,7 +32,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--root", required=True)
     ap.add_argument("--port-file", required=True)
-    ap.add_argument("--fault", choices=["none", "404", "500", "reset", "stall", "truncate", "corrupt"], default="none")
+    ap.add_argument("--fault", choices=["none", "404", "500", "reset", "stall", "truncate", "corrupt", "redirect"], default="none")
+    ap.add_argument("--location", help="where --fault redirect sends the client")
     ap.add_argument("--every", type=int, default=5, help="one tile in this many is faulty")
     ap.add_argument("--once", action="store_true", help="only the first request of a faulty tile fails")
     ap.add_argument("--fault-path", help="apply the fault to this request path only")
@@ -65,6 +67,12 @@ def main():
             print(f"fault {args.fault}: {path}", file=sys.stderr, flush=True)
             if args.fault in ("404", "500"):
                 return self.answer(int(args.fault), b"injected")
+            if args.fault == "redirect":
+                self.send_response(302)
+                self.send_header("Location", args.location)
+                self.send_header("Content-Length", "0")
+                self.end_headers()
+                return
             if args.fault == "truncate":
                 return self.answer(200, body[: len(body) // 2])
             if args.fault == "corrupt":

@@ -11,6 +11,7 @@ import json
 import os
 import shutil
 import sys
+import time
 
 from streaming import Checks, check_report, fault_server, free_port, nginx_server, python_http_server, run, stream
 
@@ -120,6 +121,58 @@ with fault_server(bundles, "500", ["--fault-path", "/Maria-gltf/Maria.lod4.verti
 c.expect(code == 4 and r is not None and r["status"] == "source failed" and r["level"]["reached"] < r["level"]["wanted"]
          and any("level 4" in p for p in r["problems"]) and os.path.exists(path("level-500.glb")),
          f"a level that cannot be had: exit 4, a coarser level written, the report names it ({code}: {err})")
+
+# The client trusts no server: redirects are followed within the bundle's origin only.
+maria_url = lambda port: f"http://127.0.0.1:{port}/Maria-gltf/Maria.gltf"
+with fault_server(bundles, "redirect", ["--fault-path", "/Maria-gltf/Maria.bin", "--once", "--location", "/Maria-gltf/Maria.bin"]) as port:
+    code, err, r = stream(cli, maria_url(port), path("redirect-same.glb"), path("redirect-same.json"), ["--time-limit", f"{LIMIT}s"])
+c.expect(code == 0 and r is not None, f"a redirect within the bundle's origin is followed ({code}: {err})")
+for what, location in [("another port", "http://127.0.0.1:9/Maria-gltf/Maria.bin"), ("another scheme", "ftp://127.0.0.1/Maria-gltf/Maria.bin")]:
+    target = path("redirect-out.glb")
+    with fault_server(bundles, "redirect", ["--fault-path", "/Maria-gltf/Maria.bin", "--location", location]) as port:
+        code, outp, err = run([cli, "stream", maria_url(port), "-o", target, "--time-limit", f"{LIMIT}s"], timeout=60)
+    c.expect(code == 2 and "leaves the bundle's origin" in err and not os.path.exists(target),
+             f"a redirect to {what} is refused: exit 2, nothing written ({code}: {err.strip().splitlines()[-1:]})")
+
+# Bundles that reach outside their folder: a '../' buffer, the same with escapes, a link out, a FIFO.
+# Refused by every reader (inspect, extract, validate, stream from disk and over HTTP), quickly.
+hostile_root = path("hostile")
+shutil.rmtree(hostile_root, ignore_errors=True)
+shutil.copytree(os.path.join(bundles, "Maria-gltf"), os.path.join(hostile_root, "Maria-gltf"))
+with open(os.path.join(bundles, "Maria-gltf", "Maria.gltf")) as f:
+    maria_json = json.load(f)
+def hostile(name, buffer_uri, make=None):
+    """A copy of the Maria bundle whose core buffer is `buffer_uri`: the one thing wrong with it."""
+    folder = os.path.join(hostile_root, name)
+    shutil.copytree(os.path.join(bundles, "Maria-gltf"), folder, ignore=shutil.ignore_patterns("Maria.bin"))
+    doc = json.loads(json.dumps(maria_json))
+    doc["buffers"][0]["uri"] = buffer_uri
+    with open(os.path.join(folder, "Maria.gltf"), "w") as f:
+        json.dump(doc, f)
+    if make:
+        make(folder)
+    return os.path.join(folder, "Maria.gltf")
+# (what, the core, whether an HTTP host could serve it too: links and FIFOs are the disk's)
+cases = [
+    ("a '../' buffer", hostile("dotdot", "../Maria-gltf/Maria.bin"), True),
+    ("a '%2e%2e/' buffer", hostile("escaped", "%2e%2e/Maria-gltf/Maria.bin"), True),
+    ("a link out of the bundle", hostile("link", "Maria.bin", lambda d: os.symlink(os.path.join(hostile_root, "Maria-gltf", "Maria.bin"), os.path.join(d, "Maria.bin"))), False),
+    ("a FIFO", hostile("fifo", "Maria.bin", lambda d: os.mkfifo(os.path.join(d, "Maria.bin"))), False),
+]
+glb = path("hostile.glb")
+with fault_server(hostile_root, "none") as port:
+    for what, core, over_http in cases:
+        commands = [["inspect", core], ["extract", core, "--level", "0", "-o", glb], ["validate", core], ["stream", core, "-o", glb]]
+        if over_http:
+            commands.append(["stream", f"http://127.0.0.1:{port}/{os.path.relpath(core, hostile_root)}", "-o", glb])
+        for command in commands:
+            started = time.monotonic()
+            code, outp, err = run([cli, *command], timeout=30)
+            took = time.monotonic() - started
+            said = (outp + err).lower()
+            named = any(k in said for k in ("leaves the bundle", "outside the bundle", "not a regular file"))
+            c.expect(code in (1, 2) and named and not os.path.exists(glb) and took < 10,
+                     f"{what}: {command[0]}{' over HTTP' if 'http' in command[1] else ''} refuses it, saying why (exit {code} in {took:.1f} s: {err.strip().splitlines()[-1:]})")
 
 # Errors: exit 2, one line, and no output written.
 garbage = path("garbage.trace")

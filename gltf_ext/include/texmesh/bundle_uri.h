@@ -1,8 +1,9 @@
 // The URIs of a bundle (buffers, images, expanded tile templates) are relative references that stay inside
-// the bundle's folder (spec/README.md, rule 11). One check for every reader: validate, the streaming
-// client's local transports.
+// the bundle's folder (spec/README.md, rule 11). One check for every reader: validate, inspect, extract,
+// the streaming client's transports.
 #pragma once
 
+#include <filesystem>
 #include <string>
 
 namespace texmesh {
@@ -13,5 +14,10 @@ std::string uri_path(const std::string& uri);
 // Empty when `uri` is relative and stays inside the bundle's folder, else why not (e.g. "'../x' leaves
 // the bundle's folder"). data: URIs are not paths; callers treat them apart.
 std::string relative_uri_problem(const std::string& uri);
+
+// Empty when `file` (a path inside `folder` by its spelling) is, with every symbolic link resolved, a
+// regular file inside `folder`; else why not ("not found", "resolves to ..., outside the bundle's folder"
+// through '..' or a link, "is not a regular file": a FIFO or a device would hang or never end a read).
+std::string confined_file_problem(const std::filesystem::path& folder, const std::filesystem::path& file);
 
 }  // namespace texmesh
