@@ -1,7 +1,6 @@
 #include "atomic_output.h"
 
-#include <fstream>
-
+#include "texmesh/durable_write.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/user_error.h"
 
@@ -35,13 +34,12 @@ void save_glb_atomically(const tinygltf::Model& model, const std::filesystem::pa
 
 void write_text_atomically(const std::filesystem::path& target, const std::string& text) {
   const auto partial = partial_of(target);
-  {
-    std::ofstream out(partial, std::ios::binary);
-    if (!out || !out.write(text.data(), std::streamsize(text.size()))) {
-      std::error_code ec;
-      std::filesystem::remove(partial, ec);
-      throw UserError(target.string() + ": cannot write");
-    }
+  try {
+    write_file_durably(partial, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(partial, ec);
+    throw;
   }
   move_into_place(partial, target);
 }

@@ -3,6 +3,7 @@ add_library(texmesh_gltf_ext
   src/accessor_data.cpp
   src/bundle_rules.cpp
   src/bundle_uri.cpp
+  src/durable_write.cpp
   src/gltf_container.cpp
   src/bundle_validation.cpp
   src/extension.cpp
@@ -33,7 +34,7 @@ target_compile_definitions(texmesh_gltf_ext PRIVATE TEXMESH_VERSION="${PROJECT_V
 target_link_libraries(texmesh_gltf_ext PUBLIC TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PRIVATE libjpeg-turbo::turbojpeg)
 
 if(TEXMESH_BUILD_TESTS)
-  texmesh_unit_test(gltf_ext_tests SOURCES test/image_header_test.cpp test/gltf_container_test.cpp test/tile_addressing_test.cpp test/schema_check_test.cpp
+  texmesh_unit_test(gltf_ext_tests SOURCES test/image_header_test.cpp test/gltf_container_test.cpp test/durable_write_test.cpp test/tile_addressing_test.cpp test/schema_check_test.cpp
     test/bundle_validation_test.cpp test/bundle_uri_test.cpp LIBS texmesh::gltf_ext)
   target_include_directories(gltf_ext_tests PRIVATE src)
 endif()

@@ -3,10 +3,12 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "texmesh/bundle_uri.h"
+#include "texmesh/durable_write.h"
 #include "texmesh/gltf_container.h"
 #include "texmesh/user_error.h"
 
@@ -160,35 +162,43 @@ nlohmann::json to_json(const tinygltf::Value& v) {
   }
 }
 
-// tinygltf 2.7 does not write buffer views' extensions (EXT_meshopt_compression lives there): put them in.
-void add_buffer_view_extensions(const tinygltf::Model& model, const std::filesystem::path& path, bool glb) {
-  bool any = false;
-  for (const auto& v : model.bufferViews) any = any || !v.extensions.empty();
-  if (!any) return;
-  std::ifstream in(path, std::ios::binary);
-  std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  in.close();
-  nlohmann::json j = parse_gltf_json(split_gltf_container(bytes, path.string()).jsonText, path.string());
-  for (std::size_t i = 0; i < model.bufferViews.size(); ++i)
-    for (const auto& [name, value] : model.bufferViews[i].extensions) j["bufferViews"][i]["extensions"][name] = to_json(value);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (glb) {
-    const auto rebuilt = glb_with_json(bytes, j.dump());
-    out.write(reinterpret_cast<const char*>(rebuilt.data()), std::streamsize(rebuilt.size()));
-  } else {
-    out << j.dump(2);
+bool is_external(const tinygltf::Buffer& b) { return !b.uri.empty() && b.uri.rfind("data:", 0) != 0; }
+
+// The main file's bytes, serialised in memory: the JSON (and a GLB's BIN chunk) of `model` with its
+// external buffers named by their uri and length, and the buffer views' extensions, which tinygltf 2.7
+// does not write (EXT_meshopt_compression lives there).
+std::vector<std::uint8_t> main_file_bytes(const tinygltf::Model& model, bool glb, const std::string& name) {
+  // A copy without the external buffers' bytes: tinygltf's stream writer would inline them as data URIs.
+  tinygltf::Model shell = model;
+  for (tinygltf::Buffer& b : shell.buffers)
+    if (is_external(b)) b.data.clear();
+  tinygltf::TinyGLTF writer;
+  writer.SetImageWriter(nullptr, nullptr);  // images are files already placed, or views of a buffer
+  std::ostringstream out;
+  if (!writer.WriteGltfSceneToStream(&shell, out, !glb, glb)) throw UserError(name + ": cannot serialise glTF");
+  const std::string serialised = out.str();
+  std::vector<std::uint8_t> bytes(serialised.begin(), serialised.end());
+  nlohmann::json j = parse_gltf_json(split_gltf_container(bytes, name).jsonText, name);
+  for (std::size_t i = 0; i < model.buffers.size(); ++i) {
+    if (!is_external(model.buffers[i])) continue;
+    j["buffers"][i]["uri"] = model.buffers[i].uri;
+    j["buffers"][i]["byteLength"] = model.buffers[i].data.size();
   }
-  if (!out) throw UserError(path.string() + ": cannot write glTF");
+  for (std::size_t i = 0; i < model.bufferViews.size(); ++i)
+    for (const auto& [ext, value] : model.bufferViews[i].extensions) j["bufferViews"][i]["extensions"][ext] = to_json(value);
+  if (glb) return glb_with_json(bytes, j.dump());
+  const std::string text = j.dump(2);
+  return {text.begin(), text.end()};
 }
 
 }  // namespace
 
 void save_gltf(const tinygltf::Model& model, const std::filesystem::path& path, bool glb) {
-  tinygltf::TinyGLTF writer;
-  writer.SetImageWriter(nullptr, nullptr);  // images are files we already placed
-  if (!writer.WriteGltfSceneToFile(&model, path.string(), false, false, !glb, glb))
-    throw UserError(path.string() + ": cannot write glTF");
-  add_buffer_view_extensions(model, path, glb);
+  // Every file written once, every write checked and synced: a full disk is an error, never a short file
+  // reported as written (tinygltf's file writer checks none of its writes).
+  for (const tinygltf::Buffer& b : model.buffers)
+    if (is_external(b)) write_file_durably(path.parent_path() / uri_path(b.uri), b.data);
+  write_file_durably(path, main_file_bytes(model, glb, path.string()));
 }
 
 }  // namespace texmesh
