@@ -1,6 +1,7 @@
 // texmesh-gltf: a thin shell over the libraries. Exit codes: 0 success, 1 a check found problems
 // (validate), 2 bad input or usage, 3 internal error, 130 interrupted.
 #include <cstdio>
+#include <filesystem>
 
 #include "commands.h"
 #include "terminal_progress.h"
@@ -43,6 +44,11 @@ int main(int argc, char** argv) {
     return 130;
   } catch (const texmesh::UserError& e) {
     std::fprintf(stderr, "texmesh-gltf: error: %s\n", e.what());
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the system refuses (a name too long, a loop of links, no permission) is the user's input or
+    // machine, not a bug: one line naming it.
+    std::fprintf(stderr, "texmesh-gltf: error: %s: %s\n", e.path1().string().c_str(), e.code().message().c_str());
     return 2;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "texmesh-gltf: error: out of memory\n");

@@ -22,6 +22,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr int kMaxRedirects = 5;
+// A response whose size the bundle does not declare (the core file itself) is cut off here: no core needs
+// more, and an endless body must not take the machine's memory.
+constexpr std::uint64_t kMaxUndeclaredBytes = std::uint64_t(1) << 30;
 
 // "scheme://host:port" of an absolute URL, lowercased (what a redirect may not leave).
 std::string origin_of(const std::string& url) {
@@ -86,7 +89,7 @@ std::size_t on_data(char* data, std::size_t size, std::size_t n, void* user) {
       return 0;
     }
   }
-  if (r->expected && r->bytes->size() + size * n > r->expected) {  // more than declared: never stored
+  if (r->bytes->size() + size * n > (r->expected ? r->expected : kMaxUndeclaredBytes)) {  // more than declared: never stored
     r->oversized = true;
     return 0;
   }
@@ -166,7 +169,7 @@ class HttpTransport final : public Transport {
     if (rc != CURLE_OK) {
       r.error = rx.interrupted  ? std::string("interrupted")
                 : rx.hopeless  ? std::string("timed out: too slow to finish by the deadline")
-                : rx.oversized ? "longer than the declared " + std::to_string(expected) + " bytes"
+                : rx.oversized ? (expected ? "longer than the declared " + std::to_string(expected) + " bytes" : std::string("longer than 1 GiB, with no declared size"))
                 : rx.stalled   ? std::string("stalled: no bytes within the stall timeout")
                 : rc == CURLE_OPERATION_TIMEDOUT ? "timed out" : std::string(curl_easy_strerror(rc));
       r.bytes.clear();

@@ -92,6 +92,26 @@ TEST(Cli, EveryEdgeCaseConvertsOrFailsWithOneLineNamingFileAndLine) {
   EXPECT_EQ(entries(out.path()), 17u) << "17 bundles and no staging folders";
 }
 
+// Paths the system refuses are bad input, not internal errors: an mtllib name too long for the file
+// system, a loop of links.
+TEST(Cli, PathsTheSystemRefusesAreInputErrorsNamingThePath) {
+  TempDir dir;
+  const std::string triangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  std::ofstream(dir.path() / "long.obj") << "mtllib " << std::string(300, 'a') << ".mtl\n" << triangle;
+  fs::create_symlink(dir.path() / "loop2.mtl", dir.path() / "loop1.mtl");
+  fs::create_symlink(dir.path() / "loop1.mtl", dir.path() / "loop2.mtl");
+  std::ofstream(dir.path() / "loop.obj") << "mtllib loop1.mtl\n" << triangle;
+  for (const auto& [obj, why] : {std::pair<std::string, std::string>{"long.obj", "File name too long"}, {"loop.obj", "Too many levels of symbolic links"}}) {
+    const auto r = run({kCli, "-q", "convert", (dir.path() / obj).string(), "-o", (dir.path() / "out").string()});
+    EXPECT_EQ(r.exitCode, 2) << obj << ": " << r.err;
+    const auto err = lines(r.err);
+    ASSERT_EQ(err.size(), 1u) << r.err;
+    EXPECT_NE(err[0].find(why), std::string::npos) << err[0];
+    EXPECT_EQ(err[0].find("internal error"), std::string::npos) << err[0];
+    EXPECT_FALSE(fs::exists(dir.path() / "out"));
+  }
+}
+
 TEST(Cli, FailedRunLeavesAnExistingOutputAsItWas) {
   TEXMESH_REQUIRE_SHARED_DATA();
   TempDir out;

@@ -55,6 +55,9 @@ export class TexmeshStream {
         this.problem(`the core arrived ${(-this.secondsLeft()).toFixed(2)} s after the limit: nothing beyond it`);
         return this.finish(0);
       }
+      // The main thread's lateness is watched from the start: the frames the page draws while the mesh
+      // refines count toward the reserve kept back from the deadline.
+      this.lag.start();
       const wasm = await loadSchedulerModule(this.o.wasmOptions ?? {});
       this.scheduler = new TexmeshScheduler(wasm, this.coreBytes(), this.parser.options.path || 'the bundle');
       const level = await this.refineMesh();
@@ -237,6 +240,11 @@ export class TexmeshStream {
       this.targets.set(i, target);
       target.showOn(this.o.gltf.scene);
     }
+    // The first frame with the full-size textures is the costliest (their upload and mipmaps): the page
+    // draws it now, before the tiles' time is planned, so that its cost is measured and kept in reserve
+    // rather than met at the deadline (a short texture phase ended 0.3 s late when it came with a tile).
+    this.o.onTiles?.(0);
+    await new Promise((resolve) => (typeof requestAnimationFrame === 'function' ? requestAnimationFrame(() => setTimeout(resolve, 0)) : resolve()));
   }
 
   async sharedTables(quality, uri, deadlineMs) {
@@ -261,7 +269,6 @@ export class TexmeshStream {
     if (T0 === null) return this.finish(0);
     const beta0 = this.plannedBeta0();
     this.scheduler.start(level, this.o.policy, T0, beta0);
-    this.lag.start();
     const startMs = performance.now();
     let delivered = 0;
     const decodes = [];

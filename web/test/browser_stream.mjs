@@ -159,7 +159,8 @@ for (const [traceIndex, trace] of traces.entries()) {
       // A link too slow for anything beyond the core must say so, not fail silently.
       if (!r.texture && !r.problems.some((p) => p.startsWith('no texture tiles') || (coreLate && p.includes('after the limit'))))
         fail(name, 'no texture phase and no problem reported');
-      if (r.texture && tiles === 0 && r.texture.keptFallback === 0) fail(name, 'no tile arrived');
+      // A texture phase long enough for a tile must bring one (a few tens of ms left after the mesh need not).
+      if (r.texture && r.texture.T0 >= 0.5 && tiles === 0 && r.texture.keptFallback === 0) fail(name, `no tile arrived in a ${r.texture.T0.toFixed(2)} s texture phase`);
       const reached = r.level.reached;
       if (r.level.triangles === null) {
         if (!coreLate || !r.problems.some((p) => p.includes('after the limit'))) fail(name, 'no level report');

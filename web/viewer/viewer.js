@@ -80,6 +80,7 @@ loader.register(
       },
       onTiles: (n) => {
         requestRender();
+        if (n === 0) return; // the full-size texture in place, before any tile
         state.tileBatches.push({ tiles: n, at: (performance.now() - startedAt) / 1000, textures: renderer.info.memory.textures, geometries: renderer.info.memory.geometries });
       },
       onComplete: (report) => {
