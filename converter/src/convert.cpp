@@ -95,6 +95,11 @@ void verify_bundle(const fs::path& core, const LodSet& lods, std::size_t fallbac
 ConvertResult convert(const ConvertOptions& options, Progress& progress) {
   StagedDirectory staged(options.outputDir, options.force);  // refuses a non-empty target before any work
   const Scan scan = read_obj(options.input, options.read, progress);
+  // Checked before the work, not found by the read-back after it.
+  if (scan.mesh.primitives.size() > kMaxLevelPrimitives)
+    throw InputError(options.input.string(), 0,
+                     "uses " + std::to_string(scan.mesh.primitives.size()) + " materials; a bundle holds at most " + std::to_string(kMaxLevelPrimitives) +
+                         " (one glTF primitive each)");
 
   LodSet lods = build_lods(scan.mesh, options.lod, progress);
   if (options.meshopt) match_meshopt_rotation(lods);

@@ -167,7 +167,7 @@ Level read_level(const Value& v, const std::string& at) {
   if (!vertices.IsObject()) Reader::fail(at + "/vertices", "must be an object");
   for (const auto& key : vertices.Keys()) l.vertices[key] = Reader::get_index(vertices, key, at + "/vertices");
   if (!l.vertices.count("POSITION")) Reader::fail(at + "/vertices/POSITION", "is required");
-  const auto& prims = Reader::get_array(v, "primitives", at, 1, 4096);
+  const auto& prims = Reader::get_array(v, "primitives", at, 1, kMaxLevelPrimitives);
   for (std::size_t i = 0; i < prims.size(); ++i) {
     const std::string p = at + "/primitives/" + std::to_string(i);
     l.primitives.push_back({Reader::get_index(prims[i], "material", p), Reader::get_index(prims[i], "indices", p)});

@@ -112,6 +112,24 @@ TEST(Cli, PathsTheSystemRefusesAreInputErrorsNamingThePath) {
   }
 }
 
+TEST(Cli, MoreMaterialsThanABundleHoldsIsAnInputErrorNamingTheFile) {
+  TempDir dir;
+  std::ofstream mtl(dir.path() / "many.mtl"), obj(dir.path() / "many.obj");
+  obj << "mtllib many.mtl\n";
+  for (int i = 0; i < 4097; ++i) {
+    mtl << "newmtl m" << i << "\nKd 0.5 0.5 0.5\n";
+    obj << "v " << i << " 0 0\nv " << i + 1 << " 0 0\nv " << i << " 1 0\nusemtl m" << i << "\nf " << 3 * i + 1 << " " << 3 * i + 2 << " " << 3 * i + 3 << "\n";
+  }
+  mtl.close();
+  obj.close();
+  const auto r = run({kCli, "-q", "convert", (dir.path() / "many.obj").string(), "-o", (dir.path() / "out").string()});
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  const auto err = lines(r.err);
+  ASSERT_EQ(err.size(), 1u) << r.err;
+  EXPECT_EQ(err[0], "texmesh-gltf: error: " + (dir.path() / "many.obj").string() + ": uses 4097 materials; a bundle holds at most 4096 (one glTF primitive each)");
+  EXPECT_FALSE(fs::exists(dir.path() / "out"));
+}
+
 TEST(Cli, FailedRunLeavesAnExistingOutputAsItWas) {
   TEXMESH_REQUIRE_SHARED_DATA();
   TempDir out;

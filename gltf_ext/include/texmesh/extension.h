@@ -14,6 +14,8 @@
 namespace texmesh {
 
 inline constexpr const char* kExtensionName = "TEXMESH_adaptive_streaming";
+// A level holds at most this many primitives, one per material (spec/schema/level.schema.json).
+inline constexpr std::size_t kMaxLevelPrimitives = 4096;
 inline constexpr int kExtensionVersion = 1;
 
 struct GeometricError {
