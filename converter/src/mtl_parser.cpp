@@ -160,8 +160,9 @@ class MtlParser {
 
 }  // namespace
 
-MtlLibrary parse_mtl(std::string_view text, const std::string& file) {
+MtlLibrary parse_mtl(std::string_view text, const std::string& file, const ByteProgressReport& progress) {
   MtlParser parser(file);
+  ByteProgress reporter(progress);
   std::uint64_t line = 0;
   std::size_t pos = 0;
   while (pos < text.size()) {
@@ -170,6 +171,7 @@ MtlLibrary parse_mtl(std::string_view text, const std::string& file) {
     const std::string_view raw = text.substr(pos, eol - pos);
     pos = eol + 1;
     ++line;
+    reporter.at(pos);
     if (raw.find('\0') != std::string_view::npos) throw InputError(file, line, "contains a NUL byte (binary data, not MTL text)");
     parser.statement(trim(raw), line);
   }

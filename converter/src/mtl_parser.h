@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "byte_progress.h"
+
 namespace texmesh {
 
 struct MtlMaterial {
@@ -22,6 +24,7 @@ struct MtlLibrary {
   std::vector<std::string> notices;
 };
 
-MtlLibrary parse_mtl(std::string_view text, const std::string& file);
+// Parses UTF-8 MTL text; `progress` as for parse_obj.
+MtlLibrary parse_mtl(std::string_view text, const std::string& file, const ByteProgressReport& progress = {});
 
 }  // namespace texmesh

@@ -264,8 +264,10 @@ class Parser {
 
 }  // namespace
 
-ObjData parse_obj(std::string_view text, const std::string& file, const ObjLimits& limits) {
+ObjData parse_obj(std::string_view text, const std::string& file, const ObjLimits& limits,
+                  const ByteProgressReport& progress) {
   Parser parser(file, limits);
+  ByteProgress reporter(progress);
   parser.reserve(text);
   std::uint64_t line = 0;
   std::string joined;  // a statement continued with a trailing backslash
@@ -277,6 +279,7 @@ ObjData parse_obj(std::string_view text, const std::string& file, const ObjLimit
     std::string_view raw = text.substr(pos, eol - pos);
     pos = eol + 1;
     ++line;
+    reporter.at(pos);
     if (raw.find('\0') != std::string_view::npos) throw InputError(file, line, "contains a NUL byte (binary data, not OBJ text)");
     std::string_view content = trim(raw);
     if (!content.empty() && content.back() == '\\') {

@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "byte_progress.h"
+
 namespace texmesh {
 
 inline constexpr std::uint32_t kNoIndex = 0xFFFFFFFFu;
@@ -50,7 +52,9 @@ struct ObjLimits {
   std::uint32_t maxPolygonCorners = 4096;  // ear clipping is quadratic in the corner count
 };
 
-// Parses UTF-8 OBJ text. `file` names the source in errors ("file:line: problem").
-ObjData parse_obj(std::string_view text, const std::string& file, const ObjLimits& limits = {});
+// Parses UTF-8 OBJ text. `file` names the source in errors ("file:line: problem"); `progress` hears the
+// bytes parsed so far once per MiB (and may throw to stop).
+ObjData parse_obj(std::string_view text, const std::string& file, const ObjLimits& limits = {},
+                  const ByteProgressReport& progress = {});
 
 }  // namespace texmesh

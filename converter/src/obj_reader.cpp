@@ -1,6 +1,7 @@
 #include "texmesh/obj_reader.h"
 
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "mesh_builder.h"
@@ -41,8 +42,8 @@ class ObjReader {
     progress_.end();
     if (decoded.encoding == "Latin-1") progress_.notice(obj_.string() + ": not valid UTF-8; read as Latin-1");
     const std::string& text = decoded.text;
-    progress_.begin("parsing", 0);
-    ObjData data = parse_obj(text, obj_.string());
+    progress_.begin("parsing", text.size());
+    ObjData data = parse_obj(text, obj_.string(), {}, [this](std::size_t done) { progress_.advance(done); });
     progress_.end();
     for (const auto& n : data.notices) progress_.notice(obj_.string() + ": " + n);
     check_has_faces(data);
@@ -111,6 +112,8 @@ class ObjReader {
         for (char& c : name)
           if (c == '\\') c = '/';
         const fs::path path = resolve(name, obj_.parent_path(), obj_.string(), ref.line, "material library");
+        // A library named again adds nothing (the first definition of a material wins): read it once.
+        if (!loaded_libraries_.insert(path).second) continue;
         std::error_code ec;
         if (!fs::is_regular_file(path, ec)) {
           if (!options_.allowMissingTexture)
@@ -120,9 +123,12 @@ class ObjReader {
                            "' not found; its materials become flat grey");
           continue;
         }
+        progress_.begin("reading " + path.filename().string(), 0);
         const DecodedText decoded = decode_text(read_file_bytes(path.string(), 64ull << 20), path.string());
         if (decoded.encoding == "Latin-1") progress_.notice(path.string() + ": not valid UTF-8; read as Latin-1");
-        MtlLibrary lib = parse_mtl(decoded.text, path.string());
+        progress_.begin("parsing " + path.filename().string(), decoded.text.size());
+        MtlLibrary lib = parse_mtl(decoded.text, path.string(), [this](std::size_t done) { progress_.advance(done); });
+        progress_.end();
         for (const auto& n : lib.notices) progress_.notice(n);
         for (MtlMaterial& m : lib.materials) {
           std::string name_key = m.name;  // copied: the value below moves from m
@@ -198,6 +204,7 @@ class ObjReader {
 
   fs::path obj_;
   fs::path root_;
+  std::set<fs::path> loaded_libraries_;
   const ObjReadOptions& options_;
   Progress& progress_;
   std::map<std::string, LoadedMaterial> materials_;  // the first library that defines a name wins

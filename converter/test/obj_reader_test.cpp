@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -274,6 +275,59 @@ TEST(ObjReader, UndefinedMaterialIsFlatGreyWithANotice) {
   const Scan s = read_obj(obj, {}, progress);
   EXPECT_EQ(s.materials[0].name, "b");
   EXPECT_TRUE(progress.said("material 'b' is not defined"));
+}
+
+// Counts the steps begun, and throws Cancelled at the first advance once `cancelAfterAdvances` have passed
+// (what TerminalProgress does after Ctrl-C).
+class StepCountingProgress final : public Progress {
+ public:
+  void begin(std::string_view step, std::uint64_t) override { steps.emplace_back(step); }
+  void advance(std::uint64_t) override {
+    if (++advances > cancelAfterAdvances) throw Cancelled();
+  }
+  void end() override {}
+  void notice(std::string_view) override {}
+  std::size_t count(const std::string& step) const { return static_cast<std::size_t>(std::count(steps.begin(), steps.end(), step)); }
+  std::vector<std::string> steps;
+  std::uint64_t advances = 0;
+  std::uint64_t cancelAfterAdvances = ~std::uint64_t{0};
+};
+
+TEST(ObjReader, ALibraryNamedManyTimesIsReadOnce) {
+  TempDir dir;
+  dir.write("m.mtl", "newmtl m\nKd 1 0 0\n");
+  dir.write("sub/other.mtl", "newmtl m\nKd 0 1 0\n");
+  std::string obj_text;
+  for (int i = 0; i < 200; ++i) obj_text += i % 2 ? "mtllib ./m.mtl\n" : "mtllib m.mtl\n";
+  obj_text += "mtllib sub/../m.mtl sub/other.mtl\nusemtl m\n" + kTriangle + "f 1 2 3\n";
+  const auto obj = dir.write("s.obj", obj_text);
+  StepCountingProgress progress;
+  const Scan s = read_obj(obj, {}, progress);
+  EXPECT_EQ(progress.count("parsing m.mtl"), 1u) << "the same file under three spellings is one library";
+  EXPECT_EQ(progress.count("parsing other.mtl"), 1u);
+  EXPECT_FLOAT_EQ(s.materials[0].baseColorFactor[0], 1.0f) << "the first definition of a material still wins";
+}
+
+TEST(ObjReader, CancellingStopsInsideALongParse) {
+  TempDir dir;
+  std::string big;
+  for (int i = 0; i < 200000; ++i) big += "v 0.123456 0.654321 0.111111\n";  // about 6 MB
+  big += "f 1 2 3\n";
+  const auto obj = dir.write("big.obj", big);
+  StepCountingProgress progress;
+  progress.cancelAfterAdvances = 1;
+  EXPECT_THROW(read_obj(obj, {}, progress), Cancelled);
+  EXPECT_EQ(progress.steps.back(), "parsing") << "stopped while parsing the OBJ, not after it";
+  EXPECT_EQ(progress.advances, 2u) << "progress is reported per MiB, so a cancel lands within one";
+
+  std::string mtl = "newmtl m\n";
+  for (int i = 0; i < 200000; ++i) mtl += "Ka 0.123456 0.654321 0.111111\n";  // about 6 MB
+  dir.write("m.mtl", mtl);
+  const auto small = dir.write("s.obj", "mtllib m.mtl\n" + kTriangle + "f 1 2 3\n");
+  StepCountingProgress mtl_progress;
+  mtl_progress.cancelAfterAdvances = 2;
+  EXPECT_THROW(read_obj(small, {}, mtl_progress), Cancelled);
+  EXPECT_EQ(mtl_progress.steps.back(), "parsing m.mtl");
 }
 
 // --- Real scans ---
