@@ -7,9 +7,11 @@
 
 #include "core_model.h"
 #include "level_writer.h"
+#include "texmesh/bundle_validation.h"
 #include "texmesh/extension.h"
 #include "staged_directory.h"
 #include "texmesh/gltf_file.h"
+#include "texmesh/reader_limits.h"
 #include "texmesh/user_error.h"
 #include "texmesh/tile_tables.h"
 #include "texmesh/version.h"
@@ -100,6 +102,12 @@ ConvertResult convert(const ConvertOptions& options, Progress& progress) {
     throw InputError(options.input.string(), 0,
                      "uses " + std::to_string(scan.mesh.primitives.size()) + " materials; a bundle holds at most " + std::to_string(kMaxLevelPrimitives) +
                          " (one glTF primitive each)");
+  std::uint64_t texels = 0;
+  for (const TextureImage& t : scan.textures) texels += std::uint64_t(t.width) * std::uint64_t(t.height);
+  if (scan.textures.size() > kMaxTiledTextures || texels > kMaxBundleTexels)
+    throw InputError(options.input.string(), 0,
+                     "uses " + std::to_string(scan.textures.size()) + " textures of " + std::to_string(texels) + " texels in all; a bundle holds at most " +
+                         std::to_string(kMaxTiledTextures) + " textures and " + std::to_string(kMaxBundleTexels) + " texels");
 
   LodSet lods = build_lods(scan.mesh, options.lod, progress);
   if (options.meshopt) match_meshopt_rotation(lods);
@@ -176,6 +184,14 @@ ConvertResult convert(const ConvertOptions& options, Progress& progress) {
 
   progress.begin("checking the written bundle", 0);
   verify_bundle(core_file, lods, fallback, options.draco);
+  // Every rule of the spec, tiles decoded: a bundle that breaks one is a bug here, never moved into place.
+  const ValidationResult checked = validate_bundle(core_file, {true});
+  if (!checked.violations.empty()) {
+    const Violation& v = checked.violations.front();
+    throw std::runtime_error(core_file.filename().string() + ": the written bundle breaks rule " + std::to_string(v.rule) + " at " +
+                             (v.pointer.empty() ? "(document)" : v.pointer) + ": " + v.message + " (" + std::to_string(checked.violations.size()) +
+                             " violation(s); nothing was written)");
+  }
   progress.end();
 
   ConvertResult result;

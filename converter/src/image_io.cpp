@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 
+#include "texmesh/image_header.h"
 #include "texmesh/user_error.h"
 
 namespace texmesh {
@@ -71,6 +73,23 @@ std::unique_ptr<OIIO::ImageInput> open_as_stored(const std::filesystem::path& pa
   return OIIO::ImageInput::open(path.string(), &config);
 }
 
+// A PNG or JPEG whose declared size needs more bytes than the file has is cut short or forged: refused
+// before anything decodes it (a 1.5 KB JPEG claiming 16000x16000 took 100 s and 1.6 GB to decode to grey).
+void check_declared_size_fits_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::uint8_t> head(64 * 1024);
+  in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  const auto header = read_image_header(head);
+  std::error_code ec;
+  const std::uint64_t bytes = std::filesystem::file_size(path, ec);
+  if (!header || ec || bytes >= header->minimumFileBytes) return;
+  throw InputError(path.string(), 0,
+                   "image claims " + std::to_string(header->width) + "x" + std::to_string(header->height) + " pixels in " +
+                       std::to_string(bytes) + " bytes, where any " + header->mimeType.substr(6) + " of that size needs " +
+                       std::to_string(header->minimumFileBytes) + ": the file is cut short or lies about its size");
+}
+
 }  // namespace
 
 TextureImage probe_image(const std::filesystem::path& path, const std::string& referrer, std::uint64_t line,
@@ -96,6 +115,7 @@ TextureImage probe_image(const std::filesystem::path& path, const std::string& r
                          std::to_string(limits.maxPixels) + " in all");
   if (spec.nchannels > 4)
     throw InputError(path.string(), 0, "image has " + std::to_string(spec.nchannels) + " channels; at most 4 are supported");
+  check_declared_size_fits_file(path);
   TextureImage image;
   image.path = path;
   image.format = in->format_name();

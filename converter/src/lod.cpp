@@ -154,6 +154,14 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
       info.errorMax = e.max;
       info.errorRms = e.rms;
     }
+    // Sampled distances are noisy, and a finer level's triangulation can sample farther from the original
+    // than a coarser one's: each level reports at least what its finer levels report. The errors are then
+    // monotone (spec rule 3), and a client that chooses a level by them never gets one farther off than
+    // the figure it chose by.
+    if (l > 0) {
+      info.errorMax = std::max(info.errorMax, finest_first.back().errorMax);
+      info.errorRms = std::max(info.errorRms, finest_first.back().errorRms);
+    }
     finest_first.push_back(std::move(info));
     progress.advance(l + 1);
   }

@@ -232,6 +232,53 @@ void check_rate_distortion(const TiledTexture& tex, const TileTables& tables, st
 }
 
 // Rule 10: the tables against their definitions and against the stored files; rule 12 with `deep`.
+// Eq. 4 and 5 recomputed from the tables: eta of every used tile from featureCounts (min-max over the used
+// tiles), meanEta their mean, and every row's quality index the ladder entry nearest to
+// Q + (eta - Gamma_g) * dQ clamped to the bounds (a tie within 1e-9 may go either way); unused tiles sit at
+// the index of `low`. A row's qualities then never rise with Gamma.
+void check_eq5(const TiledTexture& tex, const TileTables& tables, const TileScale& sc, const ScaleTables& st, const std::string& sp, RuleSink& sink) {
+  const std::size_t tiles = tex.tileCount();
+  std::uint32_t f_min = UINT32_MAX, f_max = 0;
+  std::size_t used = 0;
+  for (std::size_t i = 0; i < tiles; ++i)
+    if (tables.used[i]) {
+      f_min = std::min(f_min, st.featureCounts[i]);
+      f_max = std::max(f_max, st.featureCounts[i]);
+      ++used;
+    }
+  std::vector<double> eta(tiles, 0.0);
+  double sum = 0;
+  for (std::size_t i = 0; i < tiles; ++i)
+    if (tables.used[i] && f_max > f_min) sum += eta[i] = double(st.featureCounts[i] - f_min) / double(f_max - f_min);
+  const double mean = used ? sum / double(used) : 0.0;
+  if (std::fabs(mean - sc.meanEta) > 1e-6)
+    sink.add(10, sp + "/meanEta", std::to_string(sc.meanEta) + ", but eq. 4 over featureCounts gives " + std::to_string(mean));
+  const std::vector<int>& ladder = tex.qualities;
+  const std::size_t low = ladder_index(tex, sc.qualityRange[0]);
+  for (std::size_t g = 0; g < sc.gamma.count; ++g) {
+    const double gamma = sc.gamma.first + sc.gamma.step * double(g);
+    for (std::size_t i = 0; i < tiles; ++i) {
+      const std::size_t stored = st.qualities[g * tiles + i];
+      if (stored >= ladder.size()) return;  // reported as out of bounds
+      bool fits = stored == low;
+      std::string want = "ladder index " + std::to_string(low) + " (an unused tile's)";
+      if (tables.used[i]) {
+        const double q = std::clamp(sc.defaultQuality + (eta[i] - gamma) * sc.deltaQ, double(sc.qualityRange[0]), double(sc.qualityRange[1]));
+        double nearest = 1e300;
+        std::size_t best = 0;
+        for (std::size_t k = 0; k < ladder.size(); ++k)
+          if (std::fabs(ladder[k] - q) < nearest) nearest = std::fabs(ladder[k] - q), best = k;
+        fits = std::fabs(ladder[stored] - q) <= nearest + 1e-9;
+        want = "eq. 5 gives quality " + std::to_string(q) + ", nearest ladder index " + std::to_string(best);
+      }
+      if (!fits) {
+        sink.add(10, sp + "/gamma/qualities", "row " + std::to_string(g) + ", tile " + std::to_string(i) + ": ladder index " + std::to_string(stored) + ", but " + want);
+        return;
+      }
+    }
+  }
+}
+
 void check_tables(const tinygltf::Model& m, const TiledTexture& tex, std::size_t t, const fs::path& folder, const ValidationOptions& options, RuleSink& sink) {
   const std::string at = texture_ptr(t);
   TileTables tables;
@@ -272,11 +319,8 @@ void check_tables(const tinygltf::Model& m, const TiledTexture& tex, std::size_t
                                                    std::to_string(total));
         reported_sum = true;
       }
-      if (g > 0 && st.totalSizes[g] > st.totalSizes[g - 1] && !reported_sum) {
-        sink.add(10, sp + "/gamma/totalSizes", "row " + std::to_string(g) + " grows: the totals must not increase with Gamma");
-        reported_sum = true;
-      }
     }
+    check_eq5(tex, tables, sc, st, sp, sink);
   }
   if (tables.rd) check_rate_distortion(tex, tables, t, sink);
   // Stored files: tables per quality, every tile file, every pack; sizes as the table says.

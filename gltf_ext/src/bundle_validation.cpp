@@ -12,6 +12,7 @@
 #include "texmesh/gltf_container.h"
 #include "schema_check.h"
 #include "texmesh/gltf_file.h"
+#include "texmesh/reader_limits.h"
 #include "texmesh/user_error.h"
 
 namespace texmesh {
@@ -67,6 +68,31 @@ std::uint64_t component_count(const std::string& type) {
 
 // Rule 11 for the core: buffer URIs and files, buffer views inside buffers, accessors inside views.
 // Returns false when the bundle's buffers cannot be loaded safely.
+// What a reader holds (texmesh/reader_limits.h), from the declared sizes alone, before anything is loaded:
+// the buffers' byteLengths together (rule 11), each tiled texture's texels and all of them (rule 8).
+bool check_reader_bounds(const json& root, const json& ext, RuleSink& sink) {
+  const std::size_t before = sink.result().violations.size();
+  if (root.contains("buffers") && root["buffers"].is_array()) {
+    std::uint64_t total = 0;
+    for (const json& b : root["buffers"]) {
+      std::uint64_t length = 0;
+      if (b.is_object() && get_count(b, "byteLength", length)) total = length > kMaxBufferBytes - std::min(total, kMaxBufferBytes) ? kMaxBufferBytes + 1 : total + length;
+    }
+    if (total > kMaxBufferBytes)
+      sink.add(11, "/buffers", "the buffers declare more than a reader holds (" + std::to_string(kMaxBufferBytes >> 30) + " GiB in all)");
+  }
+  std::uint64_t texels = 0;
+  const json& textures = ext.value("textures", json::array());
+  for (std::size_t i = 0; i < textures.size(); ++i) {
+    const std::uint64_t n = textures[i].value("width", std::uint64_t(0)) * textures[i].value("height", std::uint64_t(0));
+    texels += n;
+    const std::string at = kExtensionPointer + "/textures/" + std::to_string(i);
+    if (n > kMaxTexturePixels) sink.add(8, at, std::to_string(n) + " texels, more than a reader holds (" + std::to_string(kMaxTexturePixels) + ")");
+    else if (texels > kMaxBundleTexels) sink.add(8, at, "the textures hold more than " + std::to_string(kMaxBundleTexels) + " texels together, more than a reader holds");
+  }
+  return sink.result().violations.size() == before;
+}
+
 bool check_byte_ranges(const json& root, const GltfContainer& doc, const fs::path& folder, RuleSink& sink) {
   const std::size_t before = sink.result().violations.size();
   std::vector<std::uint64_t> buffer_lengths;
@@ -190,11 +216,14 @@ void check_templates(const json& ext, RuleSink& sink) {
       const json& tex = ext["textures"][t];
       if (!tex.contains(key)) continue;
       // The placeholders expand to digits: check the template with digits in their place.
-      std::string probe = tex[key].get<std::string>();
+      const std::string written = tex[key].get<std::string>();
+      std::string probe = written;
       for (const char* ph : {"{q}", "{x}", "{y}"})
         for (std::size_t p; (p = probe.find(ph)) != std::string::npos;) probe.replace(p, 3, "0");
-      if (const std::string p = relative_uri_problem(probe); !p.empty())
-        sink.add(11, kExtensionPointer + "/textures/" + std::to_string(t) + "/" + key, p);
+      std::string problem = relative_uri_problem(probe);
+      // The message quotes the template as written, not the probe.
+      for (std::size_t p; (p = problem.find("'" + probe + "'")) != std::string::npos;) problem.replace(p, probe.size() + 2, "'" + written + "'");
+      if (!problem.empty()) sink.add(11, kExtensionPointer + "/textures/" + std::to_string(t) + "/" + key, problem);
     }
 }
 
@@ -222,12 +251,16 @@ ValidationResult validate_bundle_bytes(const std::vector<std::uint8_t>& bytes, c
     return result;
   }
   if (!used) sink.add(1, "/extensionsUsed", std::string("must list ") + kExtensionName);
+  if (root.contains("extensionsRequired") && root["extensionsRequired"].is_array() &&
+      std::find(root["extensionsRequired"].begin(), root["extensionsRequired"].end(), json(kExtensionName)) != root["extensionsRequired"].end())
+    sink.add(1, "/extensionsRequired", std::string("must not list ") + kExtensionName + ": a loader without it shows the core");
   const json& ext = root["extensions"][kExtensionName];
   for (const SchemaViolation& v : check_schema(ext, "glTF.TEXMESH_adaptive_streaming.schema.json", kExtensionPointer)) sink.add(1, v.pointer, v.message);
   if (!result.violations.empty()) return result;  // the rules below assume the schema's types
 
   check_templates(ext, sink);
-  if (!check_byte_ranges(root, doc, folder, sink) || !result.violations.empty()) return result;
+  const bool bounded = check_reader_bounds(root, ext, sink);
+  if (!check_byte_ranges(root, doc, folder, sink) || !bounded || !result.violations.empty()) return result;
 
   tinygltf::Model model;
   StreamingExtension typed;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "texmesh/reader_limits.h"
 #include "texmesh/user_error.h"
 
 namespace texmesh {
@@ -222,6 +223,9 @@ TiledTexture read_texture(const Value& v, const std::string& at) {
   t.texture = Reader::get_index(v, "texture", at);
   t.width = static_cast<std::uint32_t>(Reader::get_integer(v, "width", at, 1, 65536));
   t.height = static_cast<std::uint32_t>(Reader::get_integer(v, "height", at, 1, 65536));
+  if (std::uint64_t(t.width) * t.height > kMaxTexturePixels)
+    Reader::fail(at + "/width", std::to_string(t.width) + "x" + std::to_string(t.height) + " texels, more than a reader holds (" +
+                                    std::to_string(kMaxTexturePixels) + ")");
   t.tileWidth = static_cast<std::uint32_t>(Reader::get_integer(v, "tileWidth", at, 1, 65536));
   t.tileHeight = static_cast<std::uint32_t>(Reader::get_integer(v, "tileHeight", at, 1, 65536));
   t.columns = static_cast<std::uint32_t>(Reader::get_integer(v, "columns", at, 1, 16));
@@ -276,9 +280,14 @@ StreamingExtension extension_from_value(const tinygltf::Value& v) {
   const auto& levels = Reader::get_array(v, "levels", kRoot, 1, 64);
   for (std::size_t i = 0; i < levels.size(); ++i) ext.levels.push_back(read_level(levels[i], kRoot + "/levels/" + std::to_string(i)));
   if (v.Has("textures")) {
-    const auto& textures = Reader::get_array(v, "textures", kRoot, 0, 256);
-    for (std::size_t i = 0; i < textures.size(); ++i)
+    const auto& textures = Reader::get_array(v, "textures", kRoot, 0, kMaxTiledTextures);
+    std::uint64_t texels = 0;
+    for (std::size_t i = 0; i < textures.size(); ++i) {
       ext.textures.push_back(read_texture(textures[i], kRoot + "/textures/" + std::to_string(i)));
+      texels += std::uint64_t(ext.textures.back().width) * ext.textures.back().height;
+      if (texels > kMaxBundleTexels)
+        Reader::fail(kRoot + "/textures/" + std::to_string(i), "the textures hold more than " + std::to_string(kMaxBundleTexels) + " texels together, more than a reader holds");
+    }
     ext.tables = Reader::get_index(v, "tables", kRoot);
   }
   return ext;

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -10,6 +11,7 @@
 #include "texmesh/bundle_uri.h"
 #include "texmesh/durable_write.h"
 #include "texmesh/gltf_container.h"
+#include "texmesh/reader_limits.h"
 #include "texmesh/user_error.h"
 
 namespace texmesh {
@@ -29,16 +31,14 @@ std::string first_line(std::string s) {
 
 // tinygltf refuses a primitive whose index accessor has no buffer view, which is exactly how
 // KHR_draco_mesh_compression primitives are written. Such primitives lose their "indices" for the parse
-// and get them back afterwards.
+// and get them back afterwards. True when `doc` was changed.
 struct DracoIndices {
   std::size_t mesh, primitive;
   int accessor;
 };
 
-std::string hide_draco_indices(const std::string& json_text, std::vector<DracoIndices>& hidden, const std::string& file) {
-  if (json_text.find("KHR_draco_mesh_compression") == std::string::npos) return json_text;
-  nlohmann::json j = nlohmann::json::parse(json_text, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("meshes") || !j["meshes"].is_array()) return json_text;  // tinygltf reports it
+bool hide_draco_indices(nlohmann::json& j, std::vector<DracoIndices>& hidden) {
+  if (!j.is_object() || !j.contains("meshes") || !j["meshes"].is_array()) return false;  // tinygltf reports it
   for (std::size_t m = 0; m < j["meshes"].size(); ++m) {
     auto& mesh = j["meshes"][m];
     if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
@@ -50,8 +50,7 @@ std::string hide_draco_indices(const std::string& json_text, std::vector<DracoIn
       prim.erase("indices");
     }
   }
-  (void)file;
-  return j.dump();
+  return !hidden.empty();
 }
 
 std::vector<std::uint8_t> glb_with_json(const std::vector<std::uint8_t>& glb, const std::string& json) {
@@ -73,24 +72,52 @@ std::vector<std::uint8_t> glb_with_json(const std::vector<std::uint8_t>& glb, co
   return out;
 }
 
-// tinygltf's file callbacks for a bundle on disk: every file it opens is confined to the bundle's folder.
+// tinygltf's file callbacks for a bundle on disk: every file it opens is confined to the bundle's folder,
+// a buffer's file is read only as far as its byteLength declares (checked before reading: a 5 GB file
+// behind a 100-byte buffer is never loaded), and all files read together stay within kMaxBufferBytes.
+struct ConfinedReads {
+  std::filesystem::path folder;
+  std::map<std::filesystem::path, std::uint64_t> declared;  // buffer file -> byteLength
+  std::uint64_t budget = kMaxBufferBytes;
+};
+
+ConfinedReads confined_reads(const std::filesystem::path& folder, const nlohmann::json& doc) {
+  ConfinedReads reads{folder, {}, kMaxBufferBytes};
+  if (!doc.contains("buffers") || !doc["buffers"].is_array()) return reads;
+  for (const auto& b : doc["buffers"])
+    if (b.is_object() && b.contains("uri") && b["uri"].is_string() && b.contains("byteLength") && b["byteLength"].is_number_unsigned() &&
+        b["uri"].get<std::string>().rfind("data:", 0) != 0)
+      reads.declared[(folder / uri_path(b["uri"].get<std::string>())).lexically_normal()] = b["byteLength"].get<std::uint64_t>();
+  return reads;
+}
+
 // Whatever exists "exists", so that confined_read, not a bare "File not found", says what is wrong.
 bool confined_exists(const std::string& path, void*) {
   std::error_code ec;
   return std::filesystem::exists(std::filesystem::symlink_status(path, ec));
 }
 std::string expand_nothing(const std::string& path, void*) { return path; }
-bool confined_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* folder) {
-  if (const std::string problem = confined_file_problem(*static_cast<const std::filesystem::path*>(folder), path); !problem.empty()) {
-    if (err) *err += problem;  // tinygltf names the file
+bool confined_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* context) {
+  ConfinedReads& reads = *static_cast<ConfinedReads*>(context);
+  auto refuse = [&](const std::string& why) {
+    if (err) *err += why;  // tinygltf names the file
     return false;
+  };
+  if (const std::string problem = confined_file_problem(reads.folder, path); !problem.empty()) return refuse(problem);
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  if (ec) return refuse(path + ": " + ec.message());
+  // A buffer's file may run past its byteLength (glTF allows it): only the declared bytes are read.
+  std::uint64_t wanted = size;
+  if (const auto declared = reads.declared.find(std::filesystem::absolute(path).lexically_normal()); declared != reads.declared.end()) {
+    if (size < declared->second) return refuse(path + ": " + std::to_string(size) + " bytes, but its buffer declares " + std::to_string(declared->second));
+    wanted = declared->second;
   }
+  if (wanted > reads.budget) return refuse(path + ": " + std::to_string(wanted) + " bytes, more than a reader holds (" + std::to_string(kMaxBufferBytes >> 30) + " GiB in all)");
+  reads.budget -= wanted;
   std::ifstream in(path, std::ios::binary);
-  out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  if (!in.eof() && in.fail()) {
-    if (err) *err += path + ": read failed\n";
-    return false;
-  }
+  out->resize(static_cast<std::size_t>(wanted));
+  if (!in.read(reinterpret_cast<char*>(out->data()), std::streamsize(wanted))) return refuse(path + ": read failed\n");
   return true;
 }
 bool refuse_writes(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
@@ -100,20 +127,25 @@ bool refuse_writes(std::string*, const std::string&, const std::vector<unsigned 
 tinygltf::Model load_gltf_bytes(std::vector<std::uint8_t> bytes, const std::string& base_dir, const tinygltf::FsCallbacks* fs,
                                 const std::string& name) {
   if (bytes.size() > 0xFFFFFFF0u) throw UserError(name + ": too large for a glTF file (" + std::to_string(bytes.size()) + " bytes)");
-  // The container checked and the JSON's depth bounded before tinygltf (which recurses) sees either.
+  // The container checked, the JSON's depth bounded and its declared buffers held to the budget before
+  // tinygltf (which recurses, and allocates what buffers declare) sees any of it.
   GltfContainer container = split_gltf_container(bytes, name);
-  check_json_depth(container.jsonText, name);
-  const bool glb = container.glb;
+  nlohmann::json doc = parse_gltf_json(container.jsonText, name);
+  check_declared_buffer_bytes(doc, name);
+  ConfinedReads reads;  // for a bundle on disk, when the caller brings no file callbacks of its own
+  if (!fs) reads = confined_reads(std::filesystem::absolute(base_dir.empty() ? "." : base_dir), doc);
+  const tinygltf::FsCallbacks confined{confined_exists, expand_nothing, confined_read, refuse_writes, &reads};
   std::vector<DracoIndices> hidden;
+  const bool glb = container.glb;
   std::string text;
-  if (glb) {
-    const std::string shown = hide_draco_indices(container.jsonText, hidden, name);
-    if (!hidden.empty()) bytes = glb_with_json(bytes, shown);
-  } else {
-    text = hide_draco_indices(container.jsonText, hidden, name);
+  if (hide_draco_indices(doc, hidden)) {
+    if (glb) bytes = glb_with_json(bytes, doc.dump());
+    else text = doc.dump();
+  } else if (!glb) {
+    text = std::move(container.jsonText);
   }
   tinygltf::TinyGLTF loader;
-  if (fs) loader.SetFsCallbacks(*fs);
+  loader.SetFsCallbacks(fs ? *fs : confined);
   loader.SetImageLoader(skip_image_decoding, nullptr);
   tinygltf::Model model;
   std::string err, warn;
@@ -135,9 +167,7 @@ tinygltf::Model load_gltf(const std::filesystem::path& path) {
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
   if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size))) throw UserError(path.string() + ": read failed");
   // External buffers are read only inside the file's folder (links resolved, regular files only).
-  std::filesystem::path folder = std::filesystem::absolute(path).parent_path();
-  const tinygltf::FsCallbacks confined{confined_exists, expand_nothing, confined_read, refuse_writes, &folder};
-  return load_gltf_bytes(std::move(bytes), folder.string(), &confined, path.string());
+  return load_gltf_bytes(std::move(bytes), std::filesystem::absolute(path).parent_path().string(), nullptr, path.string());
 }
 
 namespace {

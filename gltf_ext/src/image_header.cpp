@@ -1,5 +1,7 @@
 #include "texmesh/image_header.h"
 
+#include <algorithm>
+
 namespace texmesh {
 namespace {
 
@@ -16,7 +18,11 @@ std::optional<ImageHeader> png(std::span<const std::uint8_t> b) {
   if (b[12] != 'I' || b[13] != 'H' || b[14] != 'D' || b[15] != 'R') return std::nullopt;
   static const int channels_of_color_type[7] = {1, 0, 3, 1, 2, 0, 4};
   const std::uint8_t color_type = b[25];
-  return ImageHeader{"image/png", int(be32(b, 16)), int(be32(b, 20)), color_type < 7 ? channels_of_color_type[color_type] : 0};
+  ImageHeader h{"image/png", int(be32(b, 16)), int(be32(b, 20)), color_type < 7 ? channels_of_color_type[color_type] : 0};
+  const std::uint64_t bits_per_row = std::uint64_t(be32(b, 16)) * std::uint64_t(std::max(h.channels, 1)) * b[24];
+  constexpr std::uint64_t kDeflateMaxRatio = 1032;
+  h.minimumFileBytes = (bits_per_row + 7) / 8 * be32(b, 20) / kDeflateMaxRatio;
+  return h;
 }
 
 std::optional<ImageHeader> jpeg(std::span<const std::uint8_t> b) {
@@ -37,7 +43,11 @@ std::optional<ImageHeader> jpeg(std::span<const std::uint8_t> b) {
     const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
     if (sof) {
       if (at + 10 > b.size()) return std::nullopt;
-      return ImageHeader{"image/jpeg", int(be16(b, at + 7)), int(be16(b, at + 5)), int(b[at + 9])};
+      ImageHeader h{"image/jpeg", int(be16(b, at + 7)), int(be16(b, at + 5)), int(b[at + 9])};
+      const bool arithmetic = marker >= 0xC9;
+      const std::uint64_t blocks = (std::uint64_t(h.width) + 7) / 8 * ((std::uint64_t(h.height) + 7) / 8);
+      h.minimumFileBytes = arithmetic ? 0 : blocks / 2 / 8;
+      return h;
     }
     if (marker == 0xDA || length < 2) return std::nullopt;  // scan data before any frame header
     at += 2 + length;

@@ -97,6 +97,7 @@ TEST(ValidateHostile, OutOfRangeNumbersNeverOverflow) {
   EXPECT_TRUE(has(r, 11, "/buffers/0/uri", "does not exist")) << dump(r);
   EXPECT_TRUE(has(r, 11, "/bufferViews/0", "lie outside buffer 0")) << dump(r);
   EXPECT_TRUE(has(r, 11, "/accessors/1", "must be valid")) << dump(r);
+  EXPECT_TRUE(has(r, 11, "/buffers", "more than a reader holds")) << dump(r);
 }
 
 TEST(ValidateHostile, NegativeAndFractionalIndicesAreSchemaViolations) {

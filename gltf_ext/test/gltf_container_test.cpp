@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include "texmesh/gltf_file.h"
 #include "texmesh/user_error.h"
@@ -81,6 +85,46 @@ TEST(GltfContainer, TinygltfNeverSeesDeeplyNestedJson) {
   const std::string json = R"({"asset":{"version":"2.0"},"extras":)" + std::string(20000, '[') + std::string(20000, ']') + "}";
   EXPECT_NE(message_of([&] { load_gltf_bytes(bytes_of(json), ".", nullptr, "x.gltf"); }).find("nested deeper"), std::string::npos);
   EXPECT_NE(message_of([&] { load_gltf_bytes(glb_of(json), ".", nullptr, "x.glb"); }).find("nested deeper"), std::string::npos);
+}
+
+// --- The readers' bounds (texmesh/reader_limits.h), checked on what a file declares ---
+
+TEST(ReaderLimits, JsonLongerThanAReaderTakesIsRefusedBeforeParsing) {
+  const std::string json = R"({"asset":{"version":"2.0"}})" + std::string(kMaxJsonBytes, ' ');
+  EXPECT_NE(message_of([&] { split_gltf_container(bytes_of(json), "x.gltf"); }).find("more than a reader takes (64 MiB)"), std::string::npos);
+  EXPECT_NE(message_of([&] { split_gltf_container(glb_of(json), "x.glb"); }).find("more than a reader takes"), std::string::npos);
+  EXPECT_NO_THROW(split_gltf_container(bytes_of(json.substr(0, kMaxJsonBytes)), "x.gltf"));
+}
+
+TEST(ReaderLimits, DeclaredBuffersAreHeldToTheBudgetTogether) {
+  auto doc_with = [](const std::string& lengths) { return nlohmann::json::parse(R"({"buffers":[)" + lengths + "]}"); };
+  EXPECT_NO_THROW(check_declared_buffer_bytes(doc_with(R"({"byteLength":2147483648},{"byteLength":2147483648})"), "x.gltf"));
+  EXPECT_EQ(message_of([&] { check_declared_buffer_bytes(doc_with(R"({"byteLength":2147483648},{"byteLength":2147483649})"), "x.gltf"); }),
+            "x.gltf: /buffers/1/byteLength: the buffers declare more than a reader holds (4 GiB in all)");
+  EXPECT_NE(message_of([&] { check_declared_buffer_bytes(doc_with(R"({"byteLength":18446744073709551615})"), "x.gltf"); }).find("more than a reader holds"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] { check_declared_buffer_bytes(doc_with(R"({"byteLength":-1})"), "x.gltf"); }).find("non-negative integer"), std::string::npos);
+  EXPECT_NE(message_of([&] { check_declared_buffer_bytes(doc_with(R"({"byteLength":1.5})"), "x.gltf"); }).find("non-negative integer"), std::string::npos);
+}
+
+TEST(ReaderLimits, ABufferIsReadOnlyAsFarAsItsByteLength) {
+  const auto folder = std::filesystem::temp_directory_path() / ("texmesh-limits-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  { std::ofstream(folder / "x.bin", std::ios::binary).put('\x2a'); }
+  std::filesystem::resize_file(folder / "x.bin", std::uintmax_t(5) << 30);  // sparse: 5 GiB, no disk
+  auto core = [&](std::uint64_t length) {
+    std::ofstream(folder / "x.gltf") << R"({"asset":{"version":"2.0"},"buffers":[{"uri":"x.bin","byteLength":)" << length << "}]}";
+    return folder / "x.gltf";
+  };
+  const tinygltf::Model m = load_gltf(core(100));
+  ASSERT_EQ(m.buffers.size(), 1u);
+  EXPECT_EQ(m.buffers[0].data.size(), 100u) << "the declared bytes, not the file";
+  EXPECT_EQ(m.buffers[0].data[0], 0x2a);
+  EXPECT_NE(message_of([&] { load_gltf(core(std::uint64_t(5) << 30)); }).find("more than a reader holds"), std::string::npos)
+      << "a buffer beyond the budget is refused from its declaration, never read";
+  std::filesystem::resize_file(folder / "x.bin", 50);
+  EXPECT_NE(message_of([&] { load_gltf(core(100)); }).find("50 bytes, but its buffer declares 100"), std::string::npos);
+  std::filesystem::remove_all(folder);
 }
 
 }  // namespace

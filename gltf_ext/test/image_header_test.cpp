@@ -18,6 +18,7 @@ TEST(ImageHeader, Png) {
   EXPECT_EQ(h->width, 256);
   EXPECT_EQ(h->height, 128);
   EXPECT_EQ(h->channels, 4);
+  EXPECT_EQ(h->minimumFileBytes, 256u * 4 * 128 / 1032) << "deflate packs at most 1032 bytes into one";
 }
 
 TEST(ImageHeader, JpegAfterApplicationSegments) {
@@ -31,6 +32,10 @@ TEST(ImageHeader, JpegAfterApplicationSegments) {
   EXPECT_EQ(h->width, 640);
   EXPECT_EQ(h->height, 480);
   EXPECT_EQ(h->channels, 3);
+  EXPECT_EQ(h->minimumFileBytes, 80u * 60 / 16) << "half a bit per 8x8 block at least";
+  std::vector<std::uint8_t> arithmetic = jpeg;
+  arithmetic[21] = 0xC9;
+  EXPECT_EQ(read_image_header(arithmetic)->minimumFileBytes, 0u) << "arithmetic coding has no useful floor";
 }
 
 TEST(ImageHeader, GarbageAndTruncation) {

@@ -79,6 +79,7 @@ CoreDocument read_core(std::vector<std::uint8_t> file, const std::string& core) 
   d.glb = container.glb;
   d.doc = parse_gltf_json(container.jsonText, core);
   if (!d.doc.is_object()) throw UserError(core + ": not a glTF file (its JSON is not an object)");
+  check_declared_buffer_bytes(d.doc, core);  // before any buffer is fetched or made room for
   try {
     if (!d.doc.contains("extensions") || !d.doc["extensions"].contains(kExtensionName))
       throw UserError(core + ": the bundle has no " + std::string(kExtensionName) + " extension: nothing to stream");

@@ -167,11 +167,41 @@ TEST_F(BadImages, CorruptAndLyingFilesAreErrors) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
   }
+  // The same JPEG with its frame header claiming 16000x16000: refused from its size, before decoding
+  // 256 megapixels of grey.
+  std::string forged = jpeg;
+  const std::size_t sof = forged.find("\xFF\xC0");
+  ASSERT_NE(sof, std::string::npos);
+  forged[sof + 5] = forged[sof + 7] = char(16000 >> 8);
+  forged[sof + 6] = forged[sof + 8] = char(16000 & 0xFF);
+  dir_.write("forged.jpg", forged);
+  try {
+    run(scan_with("forged.jpg"));
+    ADD_FAILURE() << "a JPEG claiming 16000x16000 in " << forged.size() << " bytes converted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("16000x16000 pixels in " + std::to_string(forged.size()) + " bytes"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lies about its size"), std::string::npos) << e.what();
+  }
   dir_.write("huge.png", std::string("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\x01\x86\xa0\0\x01\x86\xa0\x08\x02\0\0\0\0\0\0\0", 33));
   EXPECT_THROW(run(scan_with("huge.png")), InputError);
   dir_.write("text.jpg", "not a jpeg");
   EXPECT_THROW(run(scan_with("text.jpg")), InputError);
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir_.path()), fs::directory_iterator()), 8) << "failed runs left no output";
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_.path()), fs::directory_iterator()), 9) << "failed runs left no output";
+}
+
+// The size floor holds for the most compressible files there are: one flat colour, at the lowest JPEG
+// quality (grey and 4:2:0 colour) and as a PNG.
+TEST_F(BadImages, FlatImagesPassTheSizeFloor) {
+  const int side = 4096;
+  const std::vector<std::uint8_t> flat(std::size_t(side) * side * 3, 200);
+  JpegEncoder encoder;
+  for (int channels : {1, 3}) {
+    const auto bytes = encoder.encode({flat.data(), side, side, side * channels, channels}, 1);
+    const fs::path p = dir_.write("flat" + std::to_string(channels) + ".jpg", std::string(bytes.begin(), bytes.end()));
+    EXPECT_EQ(probe_image(p, "m.mtl", 1).width, side) << bytes.size() << " bytes";
+  }
+  write_image(dir_.path() / "flat.png", side, side, 1, false, [](int, int, int) { return 0.5; });
+  EXPECT_EQ(probe_image(dir_.path() / "flat.png", "m.mtl", 1).width, side) << fs::file_size(dir_.path() / "flat.png") << " bytes";
 }
 
 }  // namespace

@@ -282,3 +282,44 @@ TEST_F(CompressedLevels, DracoCoreIsTheFallbackLevelWithinItsQuantisation) {
 
 }  // namespace
 }  // namespace texmesh
+
+namespace texmesh {
+namespace {
+
+// Small random height fields: noisy surfaces where sampled errors vary most from level to level. Each
+// converts (convert checks its output against every rule of the spec, so a bundle breaking one, such as
+// a finer level reporting more error than a coarser one, fails the run) with monotone errors.
+TEST(RandomSurfaces, HeightFieldsConvertToBundlesWithMonotoneErrors) {
+  test::TempDir dir;
+  std::uint32_t state = 12345;
+  auto uniform = [&] {
+    state = state * 1664525u + 1013904223u;
+    return double(state >> 8) / double(1u << 24);
+  };
+  for (int run = 0; run < 40; ++run) {
+    const int n = 8 + run % 17;
+    std::string obj;
+    for (int y = 0; y <= n; ++y)
+      for (int x = 0; x <= n; ++x) obj += "v " + std::to_string(double(x) / n) + " " + std::to_string(double(y) / n) + " " + std::to_string(0.2 * uniform()) + "\n";
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const int a = y * (n + 1) + x + 1, b = a + 1, c = a + n + 1, d = c + 1;
+        obj += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(d) + "\nf " + std::to_string(a) + " " +
+               std::to_string(d) + " " + std::to_string(c) + "\n";
+      }
+    ConvertOptions o;
+    o.input = dir.write("grid" + std::to_string(run) + ".obj", obj);
+    o.outputDir = dir.path() / ("out" + std::to_string(run));
+    SilentProgress quiet;
+    ConvertResult r;
+    ASSERT_NO_THROW(r = convert(o, quiet)) << "run " << run << ", a " << n << "x" << n << " grid";
+    const StreamingExtension ext = read_extension(load_gltf(r.coreFile));
+    for (std::size_t l = 1; l < ext.levels.size(); ++l) {
+      EXPECT_LE(ext.levels[l].error.max, ext.levels[l - 1].error.max) << "run " << run << ", level " << l;
+      EXPECT_LE(ext.levels[l].error.rms, ext.levels[l - 1].error.rms) << "run " << run << ", level " << l;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace texmesh

@@ -174,6 +174,50 @@ with fault_server(hostile_root, "none") as port:
             c.expect(code in (1, 2) and named and not os.path.exists(glb) and took < 10,
                      f"{what}: {command[0]}{' over HTTP' if 'http' in command[1] else ''} refuses it, saying why (exit {code} in {took:.1f} s: {err.strip().splitlines()[-1:]})")
 
+# Bundles that declare more than a reader holds (texmesh/reader_limits.h): buffers of 4 GiB and more in
+# all (behind them a real 5 GB sparse file), a byteLength of 2^64-1, a texture of 40000x40000 texels.
+# Refused by every reader, from what the JSON declares, before anything is allocated or fetched.
+def oversized(name, change, make=None):
+    folder = os.path.join(hostile_root, name)
+    shutil.copytree(os.path.join(bundles, "Maria-gltf"), folder)
+    doc = json.loads(json.dumps(maria_json))
+    change(doc)
+    with open(os.path.join(folder, "Maria.gltf"), "w") as f:
+        json.dump(doc, f)
+    if make:
+        make(folder)
+    return os.path.join(folder, "Maria.gltf")
+def sparse_file(folder, size):
+    with open(os.path.join(folder, "unused.bin"), "wb") as f:
+        f.truncate(size)
+def texture_of(doc):
+    return doc["extensions"]["TEXMESH_adaptive_streaming"]["textures"][0]
+cases = [
+    ("an unused 5 GB buffer", oversized("huge-buffer", lambda d: d["buffers"].append({"uri": "unused.bin", "byteLength": 5 * 10**9}),
+                                        lambda f: sparse_file(f, 5 * 10**9)), "more than a reader holds"),
+    ("a byteLength of 2^64-1", oversized("max-buffer", lambda d: d["buffers"].append({"uri": "unused.bin", "byteLength": 2**64 - 1}),
+                                         lambda f: sparse_file(f, 100)), "more than a reader holds"),
+    ("a 40000x40000 texture", oversized("huge-texture", lambda d: texture_of(d).update(width=40000, height=40000)), "more than a reader holds"),
+]
+with fault_server(hostile_root, "none") as port:
+    for what, core, needle in cases:
+        http = f"http://127.0.0.1:{port}/{os.path.relpath(core, hostile_root)}"
+        for command in [["inspect", core], ["extract", core, "--level", "0", "-o", glb], ["validate", core], ["stream", core, "-o", glb], ["stream", http, "-o", glb]]:
+            started = time.monotonic()
+            code, outp, err = run([cli, *command], timeout=60)
+            took = time.monotonic() - started
+            c.expect(code in (1, 2) and needle in outp + err and not os.path.exists(glb) and took < 5,
+                     f"{what}: {command[0]}{' over HTTP' if 'http' in command[1] else ''} refuses it before allocating (exit {code} in {took:.1f} s: {(outp + err).strip().splitlines()[-1:]})")
+# A buffer's file may be longer than its byteLength (glTF allows it): a reader reads the declared bytes only.
+core = oversized("long-file", lambda d: d["buffers"].append({"uri": "unused.bin", "byteLength": 100}), lambda f: sparse_file(f, 5 * 10**9))
+for command in [["inspect", core], ["validate", core], ["extract", core, "--level", "0", "-o", glb]]:
+    started = time.monotonic()
+    code, outp, err = run([cli, *command], timeout=60)
+    took = time.monotonic() - started
+    c.expect(code == 0 and took < 5, f"a 100-byte buffer in a 5 GB file: {command[0]} reads its 100 bytes (exit {code} in {took:.1f} s: {err.strip().splitlines()[-1:]})")
+    if os.path.exists(glb):
+        os.remove(glb)
+
 # Errors: exit 2, one line, and no output written.
 garbage = path("garbage.trace")
 with open(garbage, "w") as f:

@@ -37,6 +37,7 @@ add_executable(texmesh_scheduler
   ${root}/gltf_ext/src/extension.cpp
   ${root}/gltf_ext/src/gltf_file.cpp
   ${root}/gltf_ext/src/gltf_container.cpp
+  ${root}/gltf_ext/src/bundle_uri.cpp
   ${root}/gltf_ext/src/durable_write.cpp
   ${root}/gltf_ext/src/rate_distortion.cpp
   ${root}/gltf_ext/src/tile_addressing.cpp

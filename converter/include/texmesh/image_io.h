@@ -7,13 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "texmesh/reader_limits.h"
+
 #include "texmesh/scan.h"
 
 namespace texmesh {
 
 struct ImageLimits {
   int maxSide = 32768;
-  std::uint64_t maxPixels = 16384ull * 16384ull;
+  std::uint64_t maxPixels = kMaxTexturePixels;  // what every reader of the bundle holds
 };
 
 // 8-bit interleaved pixels, `channels` per texel (1 grey, 2 grey+alpha, 3 RGB, 4 RGBA), rows top to bottom.

@@ -12,10 +12,9 @@
 #include <string>
 #include <string_view>
 
-namespace texmesh {
+#include "texmesh/reader_limits.h"
 
-// Deeper JSON is refused (glTF files nest a few levels; extras a few more).
-inline constexpr std::size_t kMaxJsonDepth = 256;
+namespace texmesh {
 
 struct GltfContainer {
   bool glb = false;
@@ -25,7 +24,8 @@ struct GltfContainer {
   std::uint64_t binLength = 0;
 };
 
-// `name` names the file in messages. Throws UserError ("<name>: not a valid GLB: <why>").
+// `name` names the file in messages. Throws UserError ("<name>: not a valid GLB: <why>", or a JSON text
+// longer than kMaxJsonBytes).
 GltfContainer split_gltf_container(std::span<const std::uint8_t> bytes, const std::string& name);
 
 // Throws UserError when `text` nests arrays and objects deeper than kMaxJsonDepth (strings skipped).
@@ -33,5 +33,9 @@ void check_json_depth(std::string_view text, const std::string& name);
 
 // The JSON of a glTF file, depth checked first. Throws UserError naming the byte where parsing failed.
 nlohmann::json parse_gltf_json(const std::string& text, const std::string& name);
+
+// Throws UserError when the buffers `doc` declares exceed kMaxBufferBytes together, or one declares a
+// byteLength that is not a non-negative integer; before any reader allocates or fetches them.
+void check_declared_buffer_bytes(const nlohmann::json& doc, const std::string& name);
 
 }  // namespace texmesh

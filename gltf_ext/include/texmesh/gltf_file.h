@@ -11,11 +11,13 @@
 
 namespace texmesh {
 
-// Loads a .gltf (with its external buffers) or .glb, chosen by content. Throws UserError.
+// Loads a .gltf (with its external buffers) or .glb, chosen by content, within the readers' bounds
+// (texmesh/reader_limits.h). Throws UserError.
 tinygltf::Model load_gltf(const std::filesystem::path& path);
 
 // The same from bytes already in memory: external resources resolve against `base_dir` through `fs`
-// (tinygltf's file system callbacks; nullptr = the real file system).
+// (tinygltf's file system callbacks; nullptr = the files of `base_dir`, confined to it: links resolved,
+// regular files only, each buffer's file of the size it declares).
 tinygltf::Model load_gltf_bytes(std::vector<std::uint8_t> bytes, const std::string& base_dir, const tinygltf::FsCallbacks* fs,
                                 const std::string& name);
 

@@ -13,6 +13,12 @@ struct ImageHeader {
   int width = 0;
   int height = 0;
   int channels = 0;
+  // The fewest bytes any valid file with these dimensions can hold (0 when the coding has no useful floor:
+  // arithmetic-coded JPEG). A file smaller than this is cut short or lies about its size, which a reader
+  // can tell before allocating width x height pixels. PNG: deflate packs at most 1032 bytes of rows into
+  // one. Huffman JPEG: every 8x8 block of the full-resolution components costs at least one bit (its DC
+  // code), and at least half the image's blocks belong to such components.
+  std::uint64_t minimumFileBytes = 0;
 };
 
 // nullopt when the bytes are neither a PNG nor a JPEG with a frame header.
