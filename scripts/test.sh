@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every test, on a fresh machine: installs what it needs, builds, runs the whole ctest suite (unit,
 # integration, Khronos validator, browser, network), then an ASan+UBSan build of the unit and integration
-# tests, then the libFuzzer target of validate for a bounded time.
+# tests, then the libFuzzer targets for a bounded time each.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
@@ -24,9 +24,12 @@ cmake --build build/asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_odr_violation=0:intercept_tls_get_addr=0 LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j "$jobs" -L "unit|integration" -LE js
 
-echo "== libFuzzer: validate and the extension readers on mutated bundles, 90 s (clang, ASan+UBSan)"
+echo "== libFuzzer (clang, ASan+UBSan), 60 s each: validate, the bundle reader of inspect/extract, the stream client's handling of responses, the OBJ/MTL parser"
 CC=clang CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTEXMESH_FUZZ=ON -DTEXMESH_BUILD_TESTS=OFF -DTEXMESH_BUILD_BENCH=OFF -DTEXMESH_WASM=OFF >/dev/null
-cmake --build build/fuzz -j "$jobs" --target validate_fuzz
-tests/fuzz/run_fuzz.sh build/fuzz/gltf_ext/validate_fuzz build/release/cli/texmesh-gltf build/release/tools/make_test_scan/make_test_scan build/fuzz/run 90
+cmake --build build/fuzz -j "$jobs" --target validate_fuzz bundle_reader_fuzz stream_response_fuzz obj_mtl_fuzz
+for fuzzer in build/fuzz/gltf_ext/validate_fuzz build/fuzz/streamer/bundle_reader_fuzz build/fuzz/streamer/stream_response_fuzz build/fuzz/converter/obj_mtl_fuzz; do
+  name=$(basename "$fuzzer")
+  tests/fuzz/run_fuzz.sh "$name" "$fuzzer" build/release/cli/texmesh-gltf build/release/tools/make_test_scan/make_test_scan "build/fuzz/run-$name" 60 "$root/../shared/data"
+done
 
 echo "== all tests passed"

@@ -1,10 +1,12 @@
 #include "texmesh/tile_tables.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 
 #include "texmesh/accessor_data.h"
+#include "texmesh/rate_distortion.h"
 #include "texmesh/user_error.h"
 
 namespace texmesh {
@@ -96,6 +98,22 @@ TileTables read_tile_tables(const tinygltf::Model& model, const TiledTexture& t,
     out.rd = std::move(r);
   }
   return out;
+}
+
+std::string tile_tables_problem(const TiledTexture& texture, const TileTables& tables) {
+  const std::size_t ladder = texture.qualities.size();
+  for (std::size_t s = 0; s < tables.scales.size(); ++s)
+    for (std::uint8_t q : tables.scales[s].qualities)
+      if (q >= ladder) return "scale " + std::to_string(s) + ": a Gamma choice " + std::to_string(q) + " past the ladder of " + std::to_string(ladder);
+  if (!tables.rd) return {};
+  for (std::uint8_t q : tables.rd->qualities)
+    if (q >= ladder && q != kKeepFallback) return "a rate-distortion choice " + std::to_string(q) + " past the ladder of " + std::to_string(ladder);
+  for (const std::vector<float>* d : {&tables.rd->distortions, &tables.rd->fallbackDistortions})
+    for (float e : *d)
+      if (!std::isfinite(e) || e < 0) return "a distortion that is not a finite value >= 0";
+  for (double l : tables.rd->lambdas)
+    if (!std::isfinite(l)) return "a slope that is not finite";
+  return {};
 }
 
 }  // namespace texmesh

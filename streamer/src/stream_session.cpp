@@ -289,7 +289,17 @@ bool Session::fetch_tables() {
     }
     tables_report_ = {{"bytes", got}, {"of", core_.bufferLengths[std::size_t(b)]}, {"byRange", !whole}};
   }
-  for (std::size_t t = 0; t < ext.textures.size(); ++t) tables_.push_back(read_tile_tables(model_, ext.textures[t], t));
+  // Tables a server garbled leave the texture at the fallback; past the core nothing throws.
+  try {
+    for (std::size_t t = 0; t < ext.textures.size(); ++t) {
+      tables_.push_back(read_tile_tables(model_, ext.textures[t], t));
+      if (const std::string why = tile_tables_problem(ext.textures[t], tables_.back()); !why.empty()) throw UserError("texture " + std::to_string(t) + ": " + why);
+    }
+  } catch (const UserError& e) {
+    tables_.clear();
+    problem("tile tables", e.what());
+    return false;
+  }
   return true;
 }
 

@@ -124,6 +124,42 @@ TEST_F(StreamSession, ASourceThatFailsAfterTheCoreStillGivesTheCoreModel) {
   EXPECT_EQ(r.received.images.size(), 1u);
 }
 
+// Answers every request for the tables buffer with bytes of `fill`, as a server that garbled them would.
+class GarblingTablesTransport final : public Transport {
+ public:
+  GarblingTablesTransport(std::unique_ptr<Transport> inner, std::uint8_t fill) : inner_(std::move(inner)), fill_(fill) {}
+  FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double deadline, std::uint64_t expected, bool early) override {
+    FetchResult r = inner_->fetch(uri, range, deadline, expected, early);
+    if (uri.ends_with(".tables.bin")) std::fill(r.bytes.begin(), r.bytes.end(), fill_);
+    return r;
+  }
+  double now() const override { return inner_->now(); }
+  void wait(double seconds) override { inner_->wait(seconds); }
+  std::string location(const std::string& uri) const override { return inner_->location(uri); }
+
+ private:
+  std::unique_ptr<Transport> inner_;
+  std::uint8_t fill_;
+};
+
+// Choices past the ladder were used as indices (a read after free, found by stream_response_fuzz): now
+// the tables are refused, the texture stays at the fallback, and the mesh that arrived is kept.
+TEST_F(StreamSession, GarbledTablesLeaveTheFallbackTextureAndKeepTheMesh) {
+  for (const SchedulePolicy policy : {SchedulePolicy::RateDistortion, SchedulePolicy::Deadline}) {
+    auto transport = std::make_unique<GarblingTablesTransport>(make_trace_transport(core_.parent_path(), BandwidthTrace::constant(1e6), 0, 0.01), 200);
+    StreamOptions o;
+    o.timeLimit = 10;
+    o.policy = policy;
+    SilentProgress quiet;
+    const StreamResult r = stream_bundle(*transport, core_.filename().string(), o, quiet);
+    EXPECT_EQ(r.texture.delivered, 0u);
+    EXPECT_EQ(r.received.images.size(), 1u);
+    EXPECT_GT(r.level, 0u) << "the levels arrived before the tables";
+    ASSERT_FALSE(r.problems.empty());
+    EXPECT_NE(r.problems.front().find("past the ladder"), std::string::npos) << r.problems.front();
+  }
+}
+
 TEST_F(StreamSession, ASourceThatFailsBeforeTheCoreIsAnError) {
   auto transport = std::make_unique<FailingTransport>(make_trace_transport(core_.parent_path(), BandwidthTrace::constant(1e6), 0, 0.01), 2);
   StreamOptions o;

@@ -55,4 +55,9 @@ std::vector<std::uint8_t> table_bytes(const std::vector<double>& values);
 // Reads and size-checks every table of `texture` (throws UserError "<json pointer>: reason").
 TileTables read_tile_tables(const tinygltf::Model& model, const TiledTexture& texture, std::size_t texture_index);
 
+// Empty when every table value a client uses as an index or a cost is usable: Gamma choices within the
+// ladder, rate-distortion choices within the ladder or kKeepFallback, distortions finite and >= 0; else
+// what is not, for a client to refuse tables a server garbled (validate checks more, rule 10).
+std::string tile_tables_problem(const TiledTexture& texture, const TileTables& tables);
+
 }  // namespace texmesh
