@@ -4,7 +4,9 @@
 #include <memory>
 
 #include "commands.h"
+#include "terminal_progress.h"
 #include "texmesh/bundle_validation.h"
+#include "texmesh/user_error.h"
 
 namespace texmesh::cli {
 
@@ -21,7 +23,9 @@ Command add_validate_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_flag("--deep", o->deep, "Also decode every tile at every quality (rule 12; e.g. --deep)");
   sub->add_flag("--json", o->json, "Print the result as JSON (e.g. --json)");
   return {sub, [o, &global]() {
-            const ValidationResult r = validate_bundle(o->file, {o->deep});
+            const ValidationResult r = validate_bundle(o->file, {o->deep, [](std::size_t) {
+              if (cancel_requested()) throw Cancelled();  // Ctrl-C during a long --deep check
+            }});
             if (o->json) {
               nlohmann::json j{{"file", o->file}, {"valid", r.violations.empty()}, {"deep", o->deep}, {"filesChecked", r.filesChecked},
                                {"tilesDecoded", r.tilesDecoded}, {"violations", nlohmann::json::array()}};

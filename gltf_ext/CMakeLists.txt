@@ -13,6 +13,7 @@ add_library(texmesh_gltf_ext
   src/jpeg_codec.cpp
   src/inspect.cpp
   src/level_reader.cpp
+  src/meshopt_copy.cpp
   src/schema_check.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/schema_files.cpp
   src/tile_addressing.cpp
@@ -31,7 +32,7 @@ add_library(texmesh::gltf_ext ALIAS texmesh_gltf_ext)
 texmesh_target_defaults(texmesh_gltf_ext)
 target_include_directories(texmesh_gltf_ext PUBLIC include PRIVATE src)
 target_compile_definitions(texmesh_gltf_ext PRIVATE TEXMESH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(texmesh_gltf_ext PUBLIC TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PRIVATE libjpeg-turbo::turbojpeg)
+target_link_libraries(texmesh_gltf_ext PUBLIC TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PRIVATE libjpeg-turbo::turbojpeg meshoptimizer::meshoptimizer)
 
 if(TEXMESH_BUILD_TESTS)
   texmesh_unit_test(gltf_ext_tests SOURCES test/image_header_test.cpp test/gltf_container_test.cpp test/durable_write_test.cpp test/tile_addressing_test.cpp test/schema_check_test.cpp

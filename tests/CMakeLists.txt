@@ -14,7 +14,7 @@ texmesh_integration_test(cli_tests SOURCES integration/cli_test.cpp LIBS texmesh
 texmesh_integration_test(tiles_tests SOURCES integration/tiles_test.cpp LIBS texmesh::converter libjpeg-turbo::turbojpeg)
 texmesh_integration_test(bad_images_tests SOURCES integration/bad_images_test.cpp LIBS texmesh::converter libjpeg-turbo::turbojpeg PkgConfig::OIIO)
 texmesh_integration_test(stream_session_tests SOURCES integration/stream_session_test.cpp LIBS texmesh::converter texmesh::streamer)
-texmesh_integration_test(lod_bundle_tests SOURCES integration/lod_bundle_test.cpp LIBS texmesh::converter draco::draco meshoptimizer::meshoptimizer)
+texmesh_integration_test(lod_bundle_tests SOURCES integration/lod_bundle_test.cpp LIBS texmesh::converter draco::draco)
 
 # Bundles of every real scan (.gltf and .glb), made once by the CLI and judged by the tools below.
 set(TEXMESH_TEST_BUNDLES ${CMAKE_BINARY_DIR}/test-bundles)

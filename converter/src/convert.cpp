@@ -185,7 +185,8 @@ ConvertResult convert(const ConvertOptions& options, Progress& progress) {
   progress.begin("checking the written bundle", 0);
   verify_bundle(core_file, lods, fallback, options.draco);
   // Every rule of the spec, tiles decoded: a bundle that breaks one is a bug here, never moved into place.
-  const ValidationResult checked = validate_bundle(core_file, {true});
+  ValidationOptions every_rule{true, [&](std::size_t tiles) { progress.advance(tiles); }};
+  const ValidationResult checked = validate_bundle(core_file, every_rule);
   if (!checked.violations.empty()) {
     const Violation& v = checked.violations.front();
     throw std::runtime_error(core_file.filename().string() + ": the written bundle breaks rule " + std::to_string(v.rule) + " at " +

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 
 #include "texmesh/image_header.h"
 #include "texmesh/user_error.h"
@@ -160,7 +161,7 @@ void write_png(const std::filesystem::path& path, const Pixels& pixels) {
     throw UserError(path.string() + ": cannot write PNG: " + out->geterror());
 }
 
-Pixels resize_to_fit(const Pixels& pixels, int max_side) {
+Pixels resize_to_fit(const Pixels& pixels, int max_side, const std::function<void(int rows_done, int rows)>& progress) {
   const int longer = std::max(pixels.width, pixels.height);
   if (longer <= max_side) return pixels;
   const double scale = double(max_side) / longer;
@@ -170,10 +171,15 @@ Pixels resize_to_fit(const Pixels& pixels, int max_side) {
   out.channels = pixels.channels;
   const OIIO::ImageSpec spec(pixels.width, pixels.height, pixels.channels, OIIO::TypeDesc::UINT8);
   const OIIO::ImageBuf src(spec, const_cast<std::uint8_t*>(pixels.data.data()));
-  const OIIO::ImageBuf dst = OIIO::ImageBufAlgo::resize(src, "", 0, OIIO::ROI(0, out.width, 0, out.height, 0, 1, 0, out.channels));
-  if (dst.has_error()) throw std::runtime_error("resize failed: " + dst.geterror());
   out.data.resize(std::size_t(out.width) * std::size_t(out.height) * std::size_t(out.channels));
-  dst.get_pixels(OIIO::ROI(0, out.width, 0, out.height, 0, 1, 0, out.channels), OIIO::TypeDesc::UINT8, out.data.data());
+  OIIO::ImageBuf dst(OIIO::ImageSpec(out.width, out.height, out.channels, OIIO::TypeDesc::UINT8), out.data.data());
+  // In bands of rows, so that a large reduction reports progress (and a Ctrl-C lands) between them.
+  constexpr int kBand = 64;
+  for (int y = 0; y < out.height; y += kBand) {
+    const OIIO::ROI band(0, out.width, y, std::min(out.height, y + kBand), 0, 1, 0, out.channels);
+    if (!OIIO::ImageBufAlgo::resize(dst, src, "", 0, band)) throw std::runtime_error("resize failed: " + dst.geterror());
+    if (progress) progress(band.yend, out.height);
+  }
   return out;
 }
 

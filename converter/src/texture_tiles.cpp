@@ -187,8 +187,10 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
   }
 
   // The core's texture: the whole image, reduced, as one ordinary JPEG.
-  progress.begin("fallback texture", 0);
-  const Pixels reduced = resize_to_fit(px, o.fallbackSize);
+  progress.begin("fallback texture", 100);
+  const Pixels reduced = resize_to_fit(px, o.fallbackSize, [&](int done, int rows) {
+    if (done == rows || done % 256 == 0) progress.advance(std::uint64_t(done) * 100 / std::uint64_t(rows));
+  });
   JpegEncoder encoder;
   const std::vector<std::uint8_t> jpeg =
       encoder.encode({reduced.data.data(), reduced.width, reduced.height, reduced.width * reduced.channels, reduced.channels}, o.fallbackQuality);

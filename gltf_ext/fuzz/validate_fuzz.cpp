@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }();
   const std::vector<std::uint8_t> bytes(data, data + size);
   try {
-    texmesh::validate_bundle_bytes(bytes, "fuzz.gltf", folder, {false});
+    texmesh::validate_bundle_bytes(bytes, "fuzz.gltf", folder, {false, {}});
   } catch (const texmesh::UserError&) {
   }
   return 0;

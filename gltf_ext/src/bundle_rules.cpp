@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <span>
 
 #include "texmesh/accessor_data.h"
 #include "texmesh/bundle_uri.h"
@@ -279,6 +281,43 @@ void check_eq5(const TiledTexture& tex, const TileTables& tables, const TileScal
   }
 }
 
+// The quantisation tables of a JPEG stream's DQT segments, by table id, in the order stored (zigzag).
+std::map<int, std::vector<std::uint16_t>> quant_tables(std::span<const std::uint8_t> jpeg) {
+  std::map<int, std::vector<std::uint16_t>> out;
+  for (std::size_t at = 2; at + 4 <= jpeg.size() && jpeg[at] == 0xFF;) {
+    const std::uint8_t marker = jpeg[at + 1];
+    const std::size_t length = (std::size_t(jpeg[at + 2]) << 8) | jpeg[at + 3];
+    if (marker == 0xDA || marker == 0xD9 || length < 2 || at + 2 + length > jpeg.size()) break;
+    if (marker == 0xDB)
+      for (std::size_t p = at + 4; p < at + 2 + length;) {
+        const int precision = jpeg[p] >> 4, id = jpeg[p] & 15;
+        const std::size_t bytes = precision ? 128 : 64;
+        if (p + 1 + bytes > at + 2 + length) break;
+        std::vector<std::uint16_t>& table = out[id];
+        table.clear();
+        for (std::size_t i = 0; i < 64; ++i) table.push_back(precision ? std::uint16_t((jpeg[p + 1 + 2 * i] << 8) | jpeg[p + 2 + 2 * i]) : jpeg[p + 1 + i]);
+        p += 1 + bytes;
+      }
+    at += 2 + length;
+  }
+  return out;
+}
+
+// A quality's tables file holds that quality's quantisation tables: the IJG (libjpeg) standard tables
+// scaled to it, as any encoder given that quality writes them. Empty when it does, else what differs.
+std::string quality_tables_problem(std::span<const std::uint8_t> tables_file, int quality) {
+  const std::vector<std::uint8_t> grey(16 * 16 * 3, 128);
+  const JpegParts reference = split_jpeg_tables(JpegEncoder().encode({grey.data(), 16, 16, 16 * 3, 3}, quality));
+  const auto want = quant_tables(reference.tables), have = quant_tables(tables_file);
+  if (have.empty()) return "holds no quantisation table";
+  for (const auto& [id, table] : have) {
+    const auto expected = want.find(id);
+    if (expected == want.end()) return "holds quantisation table " + std::to_string(id) + ", which no baseline encoder writes";
+    if (table != expected->second) return "holds quantisation table " + std::to_string(id) + " of another quality than " + std::to_string(quality);
+  }
+  return {};
+}
+
 void check_tables(const tinygltf::Model& m, const TiledTexture& tex, std::size_t t, const fs::path& folder, const ValidationOptions& options, RuleSink& sink) {
   const std::string at = texture_ptr(t);
   TileTables tables;
@@ -360,6 +399,10 @@ void check_tables(const tinygltf::Model& m, const TiledTexture& tex, std::size_t
     if (!options.deep) continue;
     // Rule 12: every tile, spliced with its quality's tables, decodes at its rectangle's size.
     const std::vector<std::uint8_t> jpeg_tables = read_all(folder / tables_uri);
+    if (const std::string why = quality_tables_problem(jpeg_tables, quality); !why.empty()) {
+      sink.add(12, at + "/jpegTablesUri", "'" + tables_uri + "' " + why);
+      return;
+    }
     const std::vector<std::uint8_t> pack = tex.packUri.empty() ? std::vector<std::uint8_t>{} : read_all(folder / expand_uri_template(tex.packUri, quality));
     std::uint64_t offset = 0;
     for (std::size_t i = 0; i < tiles; ++i) {
@@ -369,6 +412,7 @@ void check_tables(const tinygltf::Model& m, const TiledTexture& tex, std::size_t
                                                           : std::vector<std::uint8_t>(pack.begin() + std::ptrdiff_t(offset), pack.begin() + std::ptrdiff_t(offset + length));
       offset += length;
       ++sink.result().tilesDecoded;
+      if (options.checkpoint) options.checkpoint(sink.result().tilesDecoded);
       try {
         int w = 0, h = 0;
         decode_jpeg(splice_jpeg_tables(jpeg_tables, tile), 3, w, h, std::uint64_t(r.width) * r.height);

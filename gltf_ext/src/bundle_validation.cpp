@@ -12,6 +12,7 @@
 #include "texmesh/gltf_container.h"
 #include "schema_check.h"
 #include "texmesh/gltf_file.h"
+#include "texmesh/meshopt_copy.h"
 #include "texmesh/reader_limits.h"
 #include "texmesh/user_error.h"
 
@@ -273,6 +274,11 @@ ValidationResult validate_bundle_bytes(const std::vector<std::uint8_t>& bytes, c
   }
   check_level_rules(model, typed, sink);
   check_texture_rules(model, typed, folder, options, sink);
+  // Rule 12, level copies: every EXT_meshopt_compression copy decodes to its view's bytes.
+  if (options.deep)
+    for (std::size_t v = 0; v < model.bufferViews.size(); ++v)
+      if (const std::string why = meshopt_copy_problem(model, v); !why.empty())
+        sink.add(12, "/bufferViews/" + std::to_string(v) + "/extensions/EXT_meshopt_compression", why);
   return result;
 }
 

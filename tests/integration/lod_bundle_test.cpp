@@ -2,7 +2,6 @@
 // streaming client reads them; the properties the extension promises are checked on those bytes.
 #include <draco/compression/decode.h>
 #include <gtest/gtest.h>
-#include <meshoptimizer.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,6 +15,7 @@
 #include "texmesh/extension.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/level_reader.h"
+#include "texmesh/meshopt_copy.h"
 #include "texmesh/obj_reader.h"
 
 namespace texmesh {
@@ -214,15 +214,10 @@ TEST_F(CompressedLevels, MeshoptDecodesToTheSameBytesInTheSameOrder) {
     const auto& source = m.buffers.at(std::size_t(e.Get("buffer").GetNumberAsInt())).data;
     const auto offset = std::size_t(e.Get("byteOffset").GetNumberAsInt()), length = std::size_t(e.Get("byteLength").GetNumberAsInt());
     const auto stride = std::size_t(e.Get("byteStride").GetNumberAsInt()), count = std::size_t(e.Get("count").GetNumberAsInt());
-    const std::string mode = e.Get("mode").Get<std::string>();
-    ASSERT_LE(offset + length, source.size());
-    std::vector<std::uint8_t> decoded(count * stride);
-    const int rc = mode == "TRIANGLES" ? meshopt_decodeIndexBuffer(decoded.data(), count, stride, source.data() + offset, length)
-                                       : meshopt_decodeVertexBuffer(decoded.data(), count, stride, source.data() + offset, length);
-    ASSERT_EQ(rc, 0) << "view " << i;
+    EXPECT_EQ(meshopt_copy_problem(m, i), "") << "view " << i;
     const auto fallback = buffer_view_bytes(m, int(i));
-    ASSERT_EQ(decoded.size(), fallback.size()) << "view " << i;
-    EXPECT_TRUE(std::equal(decoded.begin(), decoded.end(), fallback.begin())) << "view " << i << " (" << mode << ") decodes differently";
+    EXPECT_EQ(count * stride, fallback.size()) << "view " << i;
+    EXPECT_LE(offset + length, source.size());
     packed += length;
     plain += fallback.size();
   }

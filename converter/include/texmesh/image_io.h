@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,7 @@ Pixels load_pixels(const TextureImage& image);
 void write_png(const std::filesystem::path& path, const Pixels& pixels);
 
 // A filtered reduction so the longer side is at most `max_side` (a copy when it already is).
-Pixels resize_to_fit(const Pixels& pixels, int max_side);
+// `progress` hears the output rows done, band by band (and may throw to stop).
+Pixels resize_to_fit(const Pixels& pixels, int max_side, const std::function<void(int rows_done, int rows)>& progress = {});
 
 }  // namespace texmesh

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,8 @@ struct Violation {
 
 struct ValidationOptions {
   bool deep = false;  // also decode every tile at every quality (rule 12)
+  // Called after each tile decoded, with the count so far: for progress, and a place to stop (it may throw).
+  std::function<void(std::size_t tiles_decoded)> checkpoint;
 };
 
 struct ValidationResult {
