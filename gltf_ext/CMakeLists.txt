@@ -19,6 +19,7 @@ add_library(texmesh_gltf_ext
   src/tile_addressing.cpp
   src/rate_distortion.cpp
   src/tile_tables.cpp
+  src/uv_coverage.cpp
   src/version.cpp
 )
 # The spec's schema files, compiled in: `validate` checks against exactly what the spec publishes.

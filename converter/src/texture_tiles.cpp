@@ -11,6 +11,7 @@
 #include "tile_previews.h"
 #include "texmesh/image_io.h"
 #include "texmesh/user_error.h"
+#include "texmesh/uv_coverage.h"
 
 namespace texmesh {
 namespace fs = std::filesystem;
@@ -117,11 +118,11 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
   if (o.packs) rec.packUri = tiles_folder + "/q{q}.pack";
   // A tile is used when a triangle of any level reaches it (spec, usedTiles): a coarse triangle can span
   // a gutter its finer triangles leave, and a client showing that level needs the tile.
-  out.tables.used = tiles_reached(grid, lods.mesh.texcoords, triangles);
+  out.tables.used = tiles_reached(rec, lods.mesh.texcoords, triangles);
   for (std::size_t l = 0; l + 1 < lods.levels.size(); ++l) {
     std::vector<std::uint32_t> coarse;
     for (std::size_t p : primitives) coarse.insert(coarse.end(), lods.levels[l].indices[p].begin(), lods.levels[l].indices[p].end());
-    const std::vector<std::uint8_t> reached = tiles_reached(grid, lods.mesh.texcoords, coarse);
+    const std::vector<std::uint8_t> reached = tiles_reached(rec, lods.mesh.texcoords, coarse);
     for (std::size_t t = 0; t < reached.size(); ++t) out.tables.used[t] |= reached[t];
   }
 

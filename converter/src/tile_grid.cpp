@@ -5,6 +5,7 @@
 #include <string>
 
 #include "texmesh/user_error.h"
+#include "texmesh/uv_coverage.h"
 
 namespace texmesh {
 namespace {
@@ -14,39 +15,6 @@ int round_up16(int v) { return (v + 15) / 16 * 16; }
 float wrap(float t) {
   const float f = t - std::floor(t);
   return f >= 1.0f ? 0.0f : f;
-}
-
-// A triangle's UV corners, translated by whole tiles of the texture so the first corner lies in
-// [0, 1): a triangle that crosses a wrap boundary is then tested as the texture repeating.
-struct UvTriangle {
-  double u[3], v[3];
-};
-
-UvTriangle uv_triangle(std::span<const float> tc, const std::uint32_t* tri) {
-  UvTriangle t;
-  const double du = std::floor(tc[2 * std::size_t(tri[0])]), dv = std::floor(tc[2 * std::size_t(tri[0]) + 1]);
-  for (int k = 0; k < 3; ++k) {
-    t.u[k] = tc[2 * std::size_t(tri[k])] - du;
-    t.v[k] = tc[2 * std::size_t(tri[k]) + 1] - dv;
-  }
-  return t;
-}
-
-// Separating-axis test of a triangle against the box [x0, x1] x [y0, y1].
-bool overlaps(const UvTriangle& t, double x0, double y0, double x1, double y1) {
-  const double minu = std::min({t.u[0], t.u[1], t.u[2]}), maxu = std::max({t.u[0], t.u[1], t.u[2]});
-  const double minv = std::min({t.v[0], t.v[1], t.v[2]}), maxv = std::max({t.v[0], t.v[1], t.v[2]});
-  if (maxu < x0 || minu > x1 || maxv < y0 || minv > y1) return false;
-  for (int e = 0; e < 3; ++e) {
-    const int a = e, b = (e + 1) % 3, c = (e + 2) % 3;
-    const double nx = t.v[b] - t.v[a], ny = t.u[a] - t.u[b];  // edge normal
-    const double side = nx * (t.u[c] - t.u[a]) + ny * (t.v[c] - t.v[a]);
-    double best = -INFINITY;
-    for (double x : {x0, x1})
-      for (double y : {y0, y1}) best = std::max(best, (side >= 0 ? 1 : -1) * (nx * (x - t.u[a]) + ny * (y - t.v[a])));
-    if (best < 0) return false;  // the whole box is outside this edge
-  }
-  return true;
 }
 
 }  // namespace
@@ -81,28 +49,6 @@ TileGrid plan_tile_grid(int width, int height, const TileGridRequest& r) {
     throw UserError("tile size " + std::to_string(g.tileWidth) + " cuts the " + std::to_string(width) + "x" + std::to_string(height) +
                     " texture into " + std::to_string(g.columns) + "x" + std::to_string(g.rows) + " tiles; at most 16x16 are allowed");
   return g;
-}
-
-std::vector<std::uint8_t> tiles_reached(const TileGrid& g, std::span<const float> tc, std::span<const std::uint32_t> tris) {
-  std::vector<std::uint8_t> used(std::size_t(g.count()), 0);
-  for (std::size_t i = 0; i + 2 < tris.size(); i += 3) {
-    const UvTriangle t = uv_triangle(tc, &tris[i]);
-    const double minu = std::min({t.u[0], t.u[1], t.u[2]}), maxu = std::max({t.u[0], t.u[1], t.u[2]});
-    const double minv = std::min({t.v[0], t.v[1], t.v[2]}), maxv = std::max({t.v[0], t.v[1], t.v[2]});
-    // Tiles in texel units, the triangle possibly spanning the texture's repetition.
-    const int x_lo = static_cast<int>(std::floor(minu * g.width / g.tileWidth)), x_hi = static_cast<int>(std::floor(maxu * g.width / g.tileWidth));
-    const int y_lo = static_cast<int>(std::floor(minv * g.height / g.tileHeight)), y_hi = static_cast<int>(std::floor(maxv * g.height / g.tileHeight));
-    for (int y = y_lo; y <= std::min(y_hi, y_lo + 2 * g.rows); ++y)
-      for (int x = x_lo; x <= std::min(x_hi, x_lo + 2 * g.columns); ++x) {
-        const int wx = ((x % g.columns) + g.columns) % g.columns, wy = ((y % g.rows) + g.rows) % g.rows;
-        if (used[std::size_t(wy * g.columns + wx)]) continue;
-        // the tile's box in UV units of this repetition
-        const double bx0 = double(x / g.columns * g.width + g.x0(wx)) / g.width, bx1 = bx0 + double(g.w(wx)) / g.width;
-        const double by0 = double(y / g.rows * g.height + g.y0(wy)) / g.height, by1 = by0 + double(g.h(wy)) / g.height;
-        if (overlaps(t, bx0, by0, bx1, by1)) used[std::size_t(wy * g.columns + wx)] = 1;
-      }
-  }
-  return used;
 }
 
 namespace {

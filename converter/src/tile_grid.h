@@ -1,6 +1,7 @@
 // The fragment map (paper, section V-A): the texture cut into columns x rows tiles whose nominal sides
 // are multiples of 16 (JPEG's 4:2:0 macroblock), at most 16 x 16; the last column and row are narrower
-// when the texture is not a multiple of the tile size. Plus which tiles and texels the UVs reach.
+// when the texture is not a multiple of the tile size. Plus which texels the UVs reach (which tiles:
+// texmesh/uv_coverage.h).
 #pragma once
 
 #include <cstdint>
@@ -29,9 +30,6 @@ struct TileGrid {
 // Automatic: tiles of at least 128 texels a side and at most 16 x 16 of them (the paper's finding).
 // Throws UserError for a tile size that is not a multiple of 16 or a grid of more than 16 x 16.
 TileGrid plan_tile_grid(int width, int height, const TileGridRequest& request);
-
-// Per tile: 1 when some triangle (UV corners in glTF orientation) overlaps it, wrapping UVs that leave [0, 1).
-std::vector<std::uint8_t> tiles_reached(const TileGrid& grid, std::span<const float> texcoords, std::span<const std::uint32_t> triangles);
 
 // Per texel (row-major, width x height): 1 when some triangle covers the texel's centre or one of its
 // corners lies in it; what a renderer can sample, short of filtering across edges.

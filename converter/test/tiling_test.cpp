@@ -9,6 +9,7 @@
 #include "texmesh/user_error.h"
 #include "texture_tiles.h"
 #include "tile_grid.h"
+#include "texmesh/uv_coverage.h"
 
 namespace texmesh {
 namespace {
@@ -64,7 +65,11 @@ TEST(TileGrid, TilesAndTexelsTheUvsReach) {
   // One small triangle inside tile (1, 2), one crossing the u = 1 seam into tiles (3, 0) and (0, 0).
   const std::vector<float> uv = {0.30f, 0.55f, 0.40f, 0.55f, 0.30f, 0.70f, 0.95f, 0.10f, 1.05f, 0.10f, 0.95f, 0.20f};
   const std::vector<std::uint32_t> tris = {0, 1, 2, 3, 4, 5};
-  const auto used = tiles_reached(g, uv, tris);
+  TiledTexture record;
+  record.width = record.height = 512;
+  record.tileWidth = record.tileHeight = std::uint32_t(g.tileWidth);
+  record.columns = record.rows = std::uint32_t(g.columns);
+  const auto used = tiles_reached(record, uv, tris);
   std::vector<int> on;
   for (int t = 0; t < g.count(); ++t)
     if (used[std::size_t(t)]) on.push_back(t);

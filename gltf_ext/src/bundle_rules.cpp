@@ -14,6 +14,7 @@
 #include "texmesh/tile_addressing.h"
 #include "texmesh/tile_tables.h"
 #include "texmesh/user_error.h"
+#include "texmesh/uv_coverage.h"
 
 namespace texmesh {
 namespace {
@@ -234,6 +235,33 @@ void check_rate_distortion(const TiledTexture& tex, const TileTables& tables, st
 }
 
 // Rule 10: the tables against their definitions and against the stored files; rule 12 with `deep`.
+// A tile some level's triangles reach (through a material showing this texture) must be marked used: a
+// client skips unused tiles, and a level would show that region in the tile's flat mean colour.
+void check_used_tiles(const tinygltf::Model& m, const StreamingExtension& ext, const TiledTexture& tex, const TileTables& tables, const std::string& at,
+                      RuleSink& sink) {
+  auto shows_texture = [&](int material) {
+    return material >= 0 && std::size_t(material) < m.materials.size() && m.materials[std::size_t(material)].pbrMetallicRoughness.baseColorTexture.index == tex.texture;
+  };
+  for (std::size_t l = 0; l < ext.levels.size(); ++l) {
+    LevelGeometry level;
+    try {
+      level = read_level_geometry(m, ext, l);
+    } catch (const UserError&) {
+      return;  // rules 4 and 5 say what is wrong with the level
+    }
+    if (level.texcoords.size() != 2 * level.vertexCount()) return;
+    std::vector<std::uint32_t> triangles;
+    for (const LevelGeometry::Part& part : level.primitives)
+      if (shows_texture(part.material)) triangles.insert(triangles.end(), part.indices.begin(), part.indices.end());
+    const std::vector<std::uint8_t> reached = tiles_reached(tex, level.texcoords, triangles);
+    for (std::size_t i = 0; i < reached.size(); ++i)
+      if (reached[i] && !tables.used[i]) {
+        sink.add(10, at + "/usedTiles", "tile " + std::to_string(i) + " is marked unused, but level " + std::to_string(l) + "'s triangles reach it");
+        return;
+      }
+  }
+}
+
 // Eq. 4 and 5 recomputed from the tables: eta of every used tile from featureCounts (min-max over the used
 // tiles), meanEta their mean, and every row's quality index the ladder entry nearest to
 // Q + (eta - Gamma_g) * dQ clamped to the bounds (a tie within 1e-9 may go either way); unused tiles sit at
@@ -318,7 +346,8 @@ std::string quality_tables_problem(std::span<const std::uint8_t> tables_file, in
   return {};
 }
 
-void check_tables(const tinygltf::Model& m, const TiledTexture& tex, std::size_t t, const fs::path& folder, const ValidationOptions& options, RuleSink& sink) {
+void check_tables(const tinygltf::Model& m, const StreamingExtension& ext, const TiledTexture& tex, std::size_t t, const fs::path& folder,
+                  const ValidationOptions& options, RuleSink& sink) {
   const std::string at = texture_ptr(t);
   TileTables tables;
   try {
@@ -333,6 +362,7 @@ void check_tables(const tinygltf::Model& m, const TiledTexture& tex, std::size_t
       sink.add(10, at + "/usedTiles", "tile " + std::to_string(i) + " is marked " + std::to_string(tables.used[i]) + ", not 0 or 1");
       break;
     }
+  check_used_tiles(m, ext, tex, tables, at, sink);
   for (std::size_t s = 0; s < tex.scales.size() && s < tables.scales.size(); ++s) {
     const TileScale& sc = tex.scales[s];
     const ScaleTables& st = tables.scales[s];
@@ -454,7 +484,7 @@ void check_texture_rules(const tinygltf::Model& m, const StreamingExtension& ext
     if (tex.tileHeight && tex.rows != (tex.height + tex.tileHeight - 1) / tex.tileHeight)
       sink.add(8, at + "/rows", std::to_string(tex.rows) + " rows of " + std::to_string(tex.tileHeight) + " do not cover height " + std::to_string(tex.height) + " exactly");
     check_ladder(tex, t, ext.levels.size(), sink);
-    if (sink.result().violations.size() == before && ext.tables >= 0) check_tables(m, tex, t, folder, options, sink);
+    if (sink.result().violations.size() == before && ext.tables >= 0) check_tables(m, ext, tex, t, folder, options, sink);
   }
 }
 
