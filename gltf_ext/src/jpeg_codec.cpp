@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "texmesh/image_header.h"
+
 namespace texmesh {
 
 JpegEncoder::JpegEncoder() : handle_(tjInitCompress()) {
@@ -74,6 +76,11 @@ const std::vector<std::uint8_t>& JpegDecoder::decode(std::span<const std::uint8_
     throw std::runtime_error(std::string("TurboJPEG: ") + tjGetErrorStr2(handle_));
   if (std::uint64_t(width) * std::uint64_t(height) > max_pixels)
     throw std::runtime_error("JPEG claims " + std::to_string(width) + "x" + std::to_string(height) + " texels, more than expected");
+  // A stream smaller than any JPEG of its declared size is cut short or forged: refused before the
+  // pixels are allocated (and decoded to grey).
+  if (const auto header = read_image_header(jpeg); header && jpeg.size() < header->minimumFileBytes)
+    throw std::runtime_error("JPEG claims " + std::to_string(width) + "x" + std::to_string(height) + " texels in " + std::to_string(jpeg.size()) +
+                             " bytes, fewer than any JPEG that size holds");
   pixels_.resize(std::size_t(width) * std::size_t(height) * std::size_t(channels));
   const int format = channels == 1 ? TJPF_GRAY : TJPF_RGB;
   if (tjDecompress2(handle_, jpeg.data(), static_cast<unsigned long>(jpeg.size()), pixels_.data(), width, width * channels, height, format,

@@ -2,11 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "texmesh/jpeg_codec.h"
+
 namespace texmesh {
 namespace {
+
+const std::vector<std::uint8_t> kSof0 = {0xFF, 0xC0};
 
 std::span<const std::uint8_t> span_of(const std::string& s) { return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()}; }
 
@@ -42,6 +48,24 @@ TEST(ImageHeader, GarbageAndTruncation) {
   EXPECT_FALSE(read_image_header(span_of("not an image")));
   EXPECT_FALSE(read_image_header(span_of(std::string("\xFF\xD8\xFF\xE0\x00\x10JF", 8))));
   EXPECT_FALSE(read_image_header(span_of(std::string("\x89PNG\r\n\x1a\n", 8))));
+}
+
+// A decoder given a stream that claims more texels than its bytes can hold refuses it before allocating.
+TEST(ImageHeader, ForgedJpegSizeIsRefusedBeforeDecoding) {
+  const std::vector<std::uint8_t> rgb(64 * 64 * 3, 90);
+  std::vector<std::uint8_t> jpeg = JpegEncoder().encode({rgb.data(), 64, 64, 64 * 3, 3}, 80);
+  int w = 0, h = 0;
+  EXPECT_EQ(decode_jpeg(jpeg, 3, w, h).size(), rgb.size());
+  const std::size_t sof = std::size_t(std::search(jpeg.begin(), jpeg.end(), kSof0.begin(), kSof0.end()) - jpeg.begin());
+  ASSERT_LT(sof, jpeg.size());
+  jpeg[sof + 5] = jpeg[sof + 7] = 16000 >> 8;
+  jpeg[sof + 6] = jpeg[sof + 8] = 16000 & 0xFF;
+  try {
+    decode_jpeg(jpeg, 3, w, h);
+    ADD_FAILURE() << "decoded a " << jpeg.size() << "-byte JPEG claiming 16000x16000";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("fewer than any JPEG that size holds"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

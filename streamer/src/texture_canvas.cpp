@@ -15,7 +15,7 @@ TextureCanvas::TextureCanvas(int width, int height, std::span<const std::uint8_t
   int fw = 0, fh = 0;
   std::vector<std::uint8_t> small;
   try {
-    small = decode_jpeg(fallback, 3, fw, fh);
+    small = decode_jpeg(fallback, 3, fw, fh, std::uint64_t(width) * std::uint64_t(height));  // a fallback is never larger than its texture
   } catch (const std::exception&) {
     return;  // a broken fallback is no reason to lose the tiles
   }
