@@ -100,6 +100,9 @@ def apply(bundle, edits):
             with open(os.path.join(bundle, e["overwrite"]), "r+b") as f:
                 f.seek(e["offset"])
                 f.write(bytes.fromhex(e["hex"]))
+        elif "append" in e:
+            with open(os.path.join(bundle, e["append"]), "ab") as f:
+                f.write(bytes.fromhex(e["hex"]))
         elif "duplicate" in e:
             shutil.copyfile(os.path.join(bundle, e["duplicate"]), os.path.join(bundle, e["over"]))
         elif "delete" in e:
