@@ -9,7 +9,7 @@ Tile files (paths with a /q<quality>/ folder, tables excepted) whose name hashes
 
 Faults: 404, 500, reset (the connection is cut mid-body), stall (half the body, then silence),
 truncate (a shorter body with a matching Content-Length), corrupt (the JPEG's first bytes overwritten),
-redirect (302 to --location).
+redirect (302 to --location), endless (the file's bytes and then more, forever, with no length).
 
 Writes its port to --port-file once listening; log lines of every fault go to stderr.
 """
@@ -32,7 +32,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--root", required=True)
     ap.add_argument("--port-file", required=True)
-    ap.add_argument("--fault", choices=["none", "404", "500", "reset", "stall", "truncate", "corrupt", "redirect"], default="none")
+    ap.add_argument("--fault", choices=["none", "404", "500", "reset", "stall", "truncate", "corrupt", "redirect", "endless"], default="none")
     ap.add_argument("--location", help="where --fault redirect sends the client")
     ap.add_argument("--every", type=int, default=5, help="one tile in this many is faulty")
     ap.add_argument("--once", action="store_true", help="only the first request of a faulty tile fails")
@@ -73,6 +73,19 @@ def main():
                 self.send_header("Content-Length", "0")
                 self.end_headers()
                 return
+            if args.fault == "endless":
+                # The file's bytes, then more, forever, with no length to stop at: the client must.
+                self.send_response(200)
+                self.send_header("Content-Type", "application/octet-stream")
+                self.end_headers()
+                self.close_connection = True
+                chunk = (body * (1 + 65536 // max(1, len(body))))[:65536]
+                try:
+                    self.wfile.write(body)
+                    while True:
+                        self.wfile.write(chunk)
+                except (BrokenPipeError, ConnectionResetError):
+                    return
             if args.fault == "truncate":
                 return self.answer(200, body[: len(body) // 2])
             if args.fault == "corrupt":

@@ -89,6 +89,7 @@ FAULTS = [
     ("stall", ["--every", "60", "--once"], "", True),
     ("truncate", ["--every", "4", "--once"], "", True),
     ("corrupt", ["--every", "5"], "", False),
+    ("endless", ["--every", "5"], "longer than the declared", False),
 ]
 for fault, args, message, recovers in FAULTS:
     with fault_server(bundles, fault, args) as port:
@@ -121,6 +122,17 @@ with fault_server(bundles, "500", ["--fault-path", "/Maria-gltf/Maria.lod4.verti
 c.expect(code == 4 and r is not None and r["status"] == "source failed" and r["level"]["reached"] < r["level"]["wanted"]
          and any("level 4" in p for p in r["problems"]) and os.path.exists(path("level-500.glb")),
          f"a level that cannot be had: exit 4, a coarser level written, the report names it ({code}: {err})")
+
+# The client trusts no server: an answer that never ends (no length, bytes forever) is cut off at the
+# size the bundle declares, for a tile (above, with the faults) as for the core buffer, in bounded memory.
+with fault_server(bundles, "endless", ["--fault-path", "/Maria-gltf/Maria.bin"]) as port:
+    started = time.monotonic()
+    code, outp, err = run(["/usr/bin/time", "-f", "peak %M KB", cli, "stream", f"http://127.0.0.1:{port}/Maria-gltf/Maria.gltf", "-o", path("endless.glb"),
+                           "--time-limit", f"{LIMIT}s"], timeout=60)
+    took = time.monotonic() - started
+peak_kb = int(err.strip().splitlines()[-1].split()[1]) if err.strip().splitlines()[-1:] and err.strip().splitlines()[-1].startswith("peak") else 0
+c.expect(code == 2 and "longer than the declared" in err and not os.path.exists(path("endless.glb")) and took < 10 and 0 < peak_kb < 300_000,
+         f"an endless core buffer: exit 2 naming it, nothing written, {took:.1f} s, peak {peak_kb // 1000} MB ({code}: {err.strip().splitlines()[:1]})")
 
 # The client trusts no server: redirects are followed within the bundle's origin only.
 maria_url = lambda port: f"http://127.0.0.1:{port}/Maria-gltf/Maria.gltf"
