@@ -409,6 +409,13 @@ Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, co
     if (bound >= max_bound || cheapest > max_bound) break;
     bound = std::min(std::max(bound * 1.5, cheapest), max_bound);
   }
+  // A target the error bound (or the seams) keeps out of reach still gets a level: the closest count
+  // reached, when it is clearly coarser than the last level saved (a near copy of it would cost a client
+  // an index buffer for nothing). The caller tells the user it fell short.
+  if (next < targets.size() && double(d.alive_triangles()) <= 0.8 * double(out.levels.back().triangles)) {
+    d.mark_used(out.levelsUsed, static_cast<std::uint32_t>(out.levels.size() + 1));
+    out.levels.push_back(d.snapshot(targets[next], bound));
+  }
   progress.end();
   out.lastUse = d.last_use();
   return out;

@@ -40,6 +40,20 @@ TEST(Decimation, LevelsAreNestedAndReachTheirTargets) {
   }
 }
 
+// A target the error bound keeps out of reach still gets a level, at the closest count reached (before,
+// no coarser level was written at all when the one target asked for could not be met).
+TEST(Decimation, AnUnreachableTargetGetsTheClosestLevel) {
+  const TriangleMesh mesh = test::height_grid(60, kBumps);
+  DecimationOptions tight;
+  tight.targets = {0.001};
+  tight.maxError = 0.002;  // of the diagonal: far from 0.1% of the triangles
+  const Decimation d = run(mesh, tight);
+  ASSERT_EQ(d.levels.size(), 2u);
+  EXPECT_GT(d.levels[1].triangles, 0.001 * double(mesh.triangleCount()));
+  EXPECT_LE(double(d.levels[1].triangles), 0.8 * double(mesh.triangleCount()));
+  for (std::uint32_t v : used_vertices(d.levels[1])) EXPECT_GE(d.levelsUsed[v], 2u);
+}
+
 TEST(Decimation, NoFaceFlipsAndNoUvFoldsOnAHeightField) {
   const TriangleMesh mesh = test::height_grid(60, kBumps);
   const Decimation d = run(mesh);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <span>
 
 #include "texmesh/accessor_data.h"
@@ -235,25 +236,41 @@ void check_rate_distortion(const TiledTexture& tex, const TileTables& tables, st
 }
 
 // Rule 10: the tables against their definitions and against the stored files; rule 12 with `deep`.
+// Every level's geometry, read once for all textures (nullopt: unreadable, which rules 4 and 5 report).
+class LevelsOnce {
+ public:
+  LevelsOnce(const tinygltf::Model& m, const StreamingExtension& ext) : m_(m), ext_(ext), levels_(ext.levels.size()) {}
+  const LevelGeometry* get(std::size_t l) {
+    if (!levels_[l]) {
+      try {
+        levels_[l] = read_level_geometry(m_, ext_, l);
+      } catch (const UserError&) {
+        levels_[l] = LevelGeometry{};
+      }
+    }
+    return levels_[l]->texcoords.size() == 2 * levels_[l]->vertexCount() && levels_[l]->vertexCount() ? &*levels_[l] : nullptr;
+  }
+
+ private:
+  const tinygltf::Model& m_;
+  const StreamingExtension& ext_;
+  std::vector<std::optional<LevelGeometry>> levels_;
+};
+
 // A tile some level's triangles reach (through a material showing this texture) must be marked used: a
 // client skips unused tiles, and a level would show that region in the tile's flat mean colour.
-void check_used_tiles(const tinygltf::Model& m, const StreamingExtension& ext, const TiledTexture& tex, const TileTables& tables, const std::string& at,
-                      RuleSink& sink) {
+void check_used_tiles(const tinygltf::Model& m, LevelsOnce& levels, std::size_t level_count, const TiledTexture& tex, const TileTables& tables,
+                      const std::string& at, RuleSink& sink) {
   auto shows_texture = [&](int material) {
     return material >= 0 && std::size_t(material) < m.materials.size() && m.materials[std::size_t(material)].pbrMetallicRoughness.baseColorTexture.index == tex.texture;
   };
-  for (std::size_t l = 0; l < ext.levels.size(); ++l) {
-    LevelGeometry level;
-    try {
-      level = read_level_geometry(m, ext, l);
-    } catch (const UserError&) {
-      return;  // rules 4 and 5 say what is wrong with the level
-    }
-    if (level.texcoords.size() != 2 * level.vertexCount()) return;
+  for (std::size_t l = 0; l < level_count; ++l) {
+    const LevelGeometry* level = levels.get(l);
+    if (!level) return;
     std::vector<std::uint32_t> triangles;
-    for (const LevelGeometry::Part& part : level.primitives)
+    for (const LevelGeometry::Part& part : level->primitives)
       if (shows_texture(part.material)) triangles.insert(triangles.end(), part.indices.begin(), part.indices.end());
-    const std::vector<std::uint8_t> reached = tiles_reached(tex, level.texcoords, triangles);
+    const std::vector<std::uint8_t> reached = tiles_reached(tex, level->texcoords, triangles);
     for (std::size_t i = 0; i < reached.size(); ++i)
       if (reached[i] && !tables.used[i]) {
         sink.add(10, at + "/usedTiles", "tile " + std::to_string(i) + " is marked unused, but level " + std::to_string(l) + "'s triangles reach it");
@@ -346,7 +363,7 @@ std::string quality_tables_problem(std::span<const std::uint8_t> tables_file, in
   return {};
 }
 
-void check_tables(const tinygltf::Model& m, const StreamingExtension& ext, const TiledTexture& tex, std::size_t t, const fs::path& folder,
+void check_tables(const tinygltf::Model& m, LevelsOnce& levels, std::size_t level_count, const TiledTexture& tex, std::size_t t, const fs::path& folder,
                   const ValidationOptions& options, RuleSink& sink) {
   const std::string at = texture_ptr(t);
   TileTables tables;
@@ -362,7 +379,7 @@ void check_tables(const tinygltf::Model& m, const StreamingExtension& ext, const
       sink.add(10, at + "/usedTiles", "tile " + std::to_string(i) + " is marked " + std::to_string(tables.used[i]) + ", not 0 or 1");
       break;
     }
-  check_used_tiles(m, ext, tex, tables, at, sink);
+  check_used_tiles(m, levels, level_count, tex, tables, at, sink);
   for (std::size_t s = 0; s < tex.scales.size() && s < tables.scales.size(); ++s) {
     const TileScale& sc = tex.scales[s];
     const ScaleTables& st = tables.scales[s];
@@ -471,6 +488,7 @@ void check_level_rules(const tinygltf::Model& m, const StreamingExtension& ext, 
 }
 
 void check_texture_rules(const tinygltf::Model& m, const StreamingExtension& ext, const fs::path& folder, const ValidationOptions& options, RuleSink& sink) {
+  LevelsOnce levels(m, ext);
   for (std::size_t t = 0; t < ext.textures.size(); ++t) {
     const TiledTexture& tex = ext.textures[t];
     const std::string at = texture_ptr(t);
@@ -484,7 +502,7 @@ void check_texture_rules(const tinygltf::Model& m, const StreamingExtension& ext
     if (tex.tileHeight && tex.rows != (tex.height + tex.tileHeight - 1) / tex.tileHeight)
       sink.add(8, at + "/rows", std::to_string(tex.rows) + " rows of " + std::to_string(tex.tileHeight) + " do not cover height " + std::to_string(tex.height) + " exactly");
     check_ladder(tex, t, ext.levels.size(), sink);
-    if (sink.result().violations.size() == before && ext.tables >= 0) check_tables(m, ext, tex, t, folder, options, sink);
+    if (sink.result().violations.size() == before && ext.tables >= 0) check_tables(m, levels, ext.levels.size(), tex, t, folder, options, sink);
   }
 }
 

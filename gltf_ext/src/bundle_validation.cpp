@@ -67,8 +67,6 @@ std::uint64_t component_count(const std::string& type) {
   return 0;
 }
 
-// Rule 11 for the core: buffer URIs and files, buffer views inside buffers, accessors inside views.
-// Returns false when the bundle's buffers cannot be loaded safely.
 // What a reader holds (texmesh/reader_limits.h), from the declared sizes alone, before anything is loaded:
 // the buffers' byteLengths together (rule 11), each tiled texture's texels and all of them (rule 8).
 bool check_reader_bounds(const json& root, const json& ext, RuleSink& sink) {
@@ -94,6 +92,8 @@ bool check_reader_bounds(const json& root, const json& ext, RuleSink& sink) {
   return sink.result().violations.size() == before;
 }
 
+// Rule 11 for the core: buffer URIs and files, buffer views inside buffers, accessors inside views.
+// Returns false when the bundle's buffers cannot be loaded safely.
 bool check_byte_ranges(const json& root, const GltfContainer& doc, const fs::path& folder, RuleSink& sink) {
   const std::size_t before = sink.result().violations.size();
   std::vector<std::uint64_t> buffer_lengths;

@@ -92,7 +92,8 @@ TilePlan plan_tiles(const StreamingExtension& ext, const std::vector<TileTables>
   if (plan.items.empty()) throw UserError("the bundle has no used texture tiles to stream");
   std::stable_sort(plan.items.begin(), plan.items.end(), [](const TileItem& a, const TileItem& b) { return a.eta > b.eta; });
   plan.gammaCount = grid;
-  // D(Gamma) over every texture at each grid point; it does not increase with the index.
+  // D(Gamma) over every texture at each grid point: the first row that fits (totals usually fall with
+  // Gamma, but need not: a JPEG at a lower quality can be larger).
   std::size_t best = grid - 1;
   for (std::size_t g = 0; g < grid; ++g) {
     std::uint64_t total = 0;

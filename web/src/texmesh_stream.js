@@ -213,7 +213,7 @@ export class TexmeshStream {
         break;
       }
       if (got.error) return this.problem(`no texture tiles: tile tables ${want.uri}: ${got.error}`);
-      buffer.set(got.bytes, offset);
+      buffer.set(got.bytes.subarray(0, length), offset);
       this.tablesBytes += got.bytes.length;
     }
     if (whole) {
@@ -222,7 +222,11 @@ export class TexmeshStream {
       buffer.set(got.bytes.subarray(0, want.byteLength));
       this.tablesBytes = got.bytes.length;
     }
-    this.scheduler.setTables(buffer);
+    try {
+      this.scheduler.setTables(buffer);
+    } catch (e) {  // tables a server garbled: the texture stays at its fallback, the mesh is kept
+      return this.problem(`no texture tiles: tile tables ${want.uri}: ${e.message}`);
+    }
     return true;
   }
 
