@@ -59,22 +59,30 @@ std::uint32_t triangles(const tinygltf::Model& m) {
   return n;
 }
 
-// Fails every request after the first `good` ones, as a server that went away would.
-class FailingTransport final : public Transport {
+// A transport that passes everything to `inner` but what a subclass changes in fetch.
+class WrappedTransport : public Transport {
  public:
-  FailingTransport(std::unique_ptr<Transport> inner, int good) : inner_(std::move(inner)), good_(good) {}
+  explicit WrappedTransport(std::unique_ptr<Transport> inner) : inner_(std::move(inner)) {}
+  double now() const override { return inner_->now(); }
+  void wait(double seconds) override { inner_->wait(seconds); }
+  std::string location(const std::string& uri) const override { return inner_->location(uri); }
+
+ protected:
+  std::unique_ptr<Transport> inner_;
+};
+
+// Fails every request after the first `good` ones, as a server that went away would.
+class FailingTransport final : public WrappedTransport {
+ public:
+  FailingTransport(std::unique_ptr<Transport> inner, int good) : WrappedTransport(std::move(inner)), good_(good) {}
   FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double deadline, std::uint64_t expected, bool early) override {
     if (good_-- > 0) return inner_->fetch(uri, range, deadline, expected, early);
     FetchResult r;
     r.error = "connection refused";
     return r;
   }
-  double now() const override { return inner_->now(); }
-  void wait(double seconds) override { inner_->wait(seconds); }
-  std::string location(const std::string& uri) const override { return inner_->location(uri); }
 
  private:
-  std::unique_ptr<Transport> inner_;
   int good_;
 };
 
@@ -125,20 +133,16 @@ TEST_F(StreamSession, ASourceThatFailsAfterTheCoreStillGivesTheCoreModel) {
 }
 
 // Answers every request for the tables buffer with bytes of `fill`, as a server that garbled them would.
-class GarblingTablesTransport final : public Transport {
+class GarblingTablesTransport final : public WrappedTransport {
  public:
-  GarblingTablesTransport(std::unique_ptr<Transport> inner, std::uint8_t fill) : inner_(std::move(inner)), fill_(fill) {}
+  GarblingTablesTransport(std::unique_ptr<Transport> inner, std::uint8_t fill) : WrappedTransport(std::move(inner)), fill_(fill) {}
   FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double deadline, std::uint64_t expected, bool early) override {
     FetchResult r = inner_->fetch(uri, range, deadline, expected, early);
     if (uri.ends_with(".tables.bin")) std::fill(r.bytes.begin(), r.bytes.end(), fill_);
     return r;
   }
-  double now() const override { return inner_->now(); }
-  void wait(double seconds) override { inner_->wait(seconds); }
-  std::string location(const std::string& uri) const override { return inner_->location(uri); }
 
  private:
-  std::unique_ptr<Transport> inner_;
   std::uint8_t fill_;
 };
 
