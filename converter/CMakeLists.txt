@@ -16,12 +16,16 @@ add_library(texmesh_converter
   src/tile_grid.cpp
   src/tile_previews.cpp
   src/gltf_builder.cpp
+  src/gltf_compression.cpp
+  src/gltf_reader.cpp
+  src/gltf_scene.cpp
   src/image_io.cpp
   src/mesh_builder.cpp
   src/mtl_parser.cpp
   src/obj_parser.cpp
   src/obj_reader.cpp
   src/rate_distortion_tables.cpp
+  src/scan_reader.cpp
   src/staged_directory.cpp
   src/text_decoding.cpp
   src/triangulate.cpp

@@ -96,7 +96,9 @@ void verify_bundle(const fs::path& core, const LodSet& lods, std::size_t fallbac
 
 ConvertResult convert(const ConvertOptions& options, Progress& progress) {
   StagedDirectory staged(options.outputDir, options.force);  // refuses a non-empty target before any work
-  const Scan scan = read_obj(options.input, options.read, progress);
+  // Images a glTF embeds become files here for the tiler, and leave before the bundle is checked.
+  const fs::path embedded_images = staged.path() / ".embedded-images";
+  const Scan scan = read_scan(options.input, options.read, progress, embedded_images);
   // Checked before the work, not found by the read-back after it.
   if (scan.mesh.primitives.size() > kMaxLevelPrimitives)
     throw InputError(options.input.string(), 0,
@@ -152,6 +154,7 @@ ConvertResult convert(const ConvertOptions& options, Progress& progress) {
     }
     images.push_back(std::move(image));
   }
+  fs::remove_all(embedded_images);
 
   progress.begin("writing glTF", 0);
   CoreModelOptions core;

@@ -31,7 +31,7 @@ bool is_inside(const fs::path& path, const fs::path& root) {
 
 class ObjReader {
  public:
-  ObjReader(const fs::path& obj, const ObjReadOptions& options, Progress& progress)
+  ObjReader(const fs::path& obj, const ScanReadOptions& options, Progress& progress)
       : obj_(fs::absolute(obj)), options_(options), progress_(progress) {
     root_ = fs::weakly_canonical(obj_.parent_path());
   }
@@ -205,7 +205,7 @@ class ObjReader {
   fs::path obj_;
   fs::path root_;
   std::set<fs::path> loaded_libraries_;
-  const ObjReadOptions& options_;
+  const ScanReadOptions& options_;
   Progress& progress_;
   std::map<std::string, LoadedMaterial> materials_;  // the first library that defines a name wins
   std::map<fs::path, int> texture_ids_;
@@ -213,7 +213,7 @@ class ObjReader {
 
 }  // namespace
 
-Scan read_obj(const std::filesystem::path& objPath, const ObjReadOptions& options, Progress& progress) {
+Scan read_obj(const std::filesystem::path& objPath, const ScanReadOptions& options, Progress& progress) {
   return ObjReader(objPath, options, progress).read();
 }
 

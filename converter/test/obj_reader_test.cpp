@@ -31,12 +31,12 @@ class RecordingProgress final : public Progress {
   std::vector<std::string> notices;
 };
 
-Scan read(const std::filesystem::path& p, ObjReadOptions options = {}) {
+Scan read(const std::filesystem::path& p, ScanReadOptions options = {}) {
   SilentProgress progress;
   return read_obj(p, options, progress);
 }
 
-std::string error_of(const std::filesystem::path& p, ObjReadOptions options = {}) {
+std::string error_of(const std::filesystem::path& p, ScanReadOptions options = {}) {
   try {
     read(p, options);
   } catch (const InputError& e) {
@@ -173,7 +173,7 @@ TEST(EdgeCases, ConcavePolygonKeepsItsArea) {
 
 TEST(EdgeCases, MissingLibraryAllowedBecomesFlat) {
   TEXMESH_REQUIRE_SHARED_DATA();
-  ObjReadOptions allow;
+  ScanReadOptions allow;
   allow.allowMissingTexture = true;
   RecordingProgress progress;
   const Scan s = read_obj(test::shared_data() / "obj-edge-cases" / "cube_mtllib_after_g.obj", allow, progress);
@@ -208,7 +208,7 @@ TEST(ObjReader, PathsOutsideTheInputFolderAreRefusedUnlessAllowed) {
   const auto obj = dir.write("in/s.obj", "mtllib ../lib.mtl\nusemtl m\n" + kTriangle + "f 1 2 3\n");
   EXPECT_EQ(error_of(obj), obj.string() + ":1: material library '../lib.mtl' is outside the input's folder " +
                                std::filesystem::weakly_canonical(dir.path() / "in").string() + " (pass --allow-outside-paths to allow it)");
-  ObjReadOptions allow;
+  ScanReadOptions allow;
   allow.allowOutsidePaths = true;
   EXPECT_FLOAT_EQ(read(obj, allow).materials[0].baseColorFactor[1], 0.0f);
 
@@ -223,7 +223,7 @@ TEST(ObjReader, MissingTextureIsAnErrorUnlessAllowed) {
   const auto obj = dir.write("s.obj", "mtllib m.mtl\nusemtl m\n" + kTriangle + "f 1/1 2/2 3/3\n");
   EXPECT_EQ(error_of(obj), (dir.path() / "m.mtl").string() +
                                ":3: texture 'gone.jpg' not found (pass --allow-missing-texture to use a flat material)");
-  ObjReadOptions allow;
+  ScanReadOptions allow;
   allow.allowMissingTexture = true;
   RecordingProgress progress;
   const Scan s = read_obj(obj, allow, progress);
@@ -262,7 +262,7 @@ TEST(ObjReader, FileWithoutFacesOrMissing) {
   EXPECT_EQ(error_of(obj), obj.string() + ": no faces to convert (1 vertices; points and lines are not supported)");
   const auto degenerate = dir.write("d.obj", "v 0 0 0\nv 1 0 0\nf 1 2 2\n");
   EXPECT_EQ(error_of(degenerate), degenerate.string() + ": every face is degenerate (repeats a vertex); nothing to convert");
-  ObjReadOptions small;
+  ScanReadOptions small;
   small.maxFileBytes = 5;
   EXPECT_EQ(error_of(obj, small), obj.string() + ": file is 8 bytes, more than the limit of 5");
 }

@@ -29,16 +29,40 @@ std::string first_line(std::string s) {
 }
 
 
-// tinygltf refuses a primitive whose index accessor has no buffer view, which is exactly how
-// KHR_draco_mesh_compression primitives are written. Such primitives lose their "indices" for the parse
-// and get them back afterwards. True when `doc` was changed.
-struct DracoIndices {
-  std::size_t mesh, primitive;
-  int accessor;
+// Two things glTF allows that tinygltf 2.7 refuses, hidden from its parse and put back afterwards:
+// - a primitive whose index accessor has no buffer view, which is exactly how KHR_draco_mesh_compression
+//   primitives are written: its "indices" are removed for the parse;
+// - a buffer with no uri that only stands in for EXT_meshopt_compression data ("fallback": true, as
+//   gltfpack -c writes): it gets a 3-byte data URI for the parse and comes back with no bytes, for a
+//   reader that decodes the compressed views to fill (buffer_view_bytes refuses it until then).
+struct TinygltfWorkarounds {
+  struct DracoIndices {
+    std::size_t mesh, primitive;
+    int accessor;
+  };
+  std::vector<DracoIndices> dracoIndices;
+  std::vector<std::size_t> fallbackBuffers;
+  bool any() const { return !dracoIndices.empty() || !fallbackBuffers.empty(); }
 };
 
-bool hide_draco_indices(nlohmann::json& j, std::vector<DracoIndices>& hidden) {
-  if (!j.is_object() || !j.contains("meshes") || !j["meshes"].is_array()) return false;  // tinygltf reports it
+bool is_fallback_only(const nlohmann::json& buffer) {
+  if (!buffer.is_object() || buffer.contains("uri") || !buffer.contains("extensions") || !buffer["extensions"].is_object()) return false;
+  const auto ext = buffer["extensions"].find("EXT_meshopt_compression");
+  return ext != buffer["extensions"].end() && ext->is_object() && ext->value("fallback", false) == true;
+}
+
+// In a GLB, the first buffer without a uri is the BIN chunk, whatever it is marked.
+TinygltfWorkarounds work_around_tinygltf(nlohmann::json& j, bool glb) {
+  TinygltfWorkarounds w;
+  if (!j.is_object()) return w;  // tinygltf reports it
+  if (j.contains("buffers") && j["buffers"].is_array())
+    for (std::size_t b = 0; b < j["buffers"].size(); ++b) {
+      if (!is_fallback_only(j["buffers"][b]) || (glb && b == 0)) continue;
+      w.fallbackBuffers.push_back(b);
+      j["buffers"][b]["uri"] = "data:application/octet-stream;base64,AAAA";
+      j["buffers"][b]["byteLength"] = 3;
+    }
+  if (!j.contains("meshes") || !j["meshes"].is_array()) return w;
   for (std::size_t m = 0; m < j["meshes"].size(); ++m) {
     auto& mesh = j["meshes"][m];
     if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
@@ -46,11 +70,22 @@ bool hide_draco_indices(nlohmann::json& j, std::vector<DracoIndices>& hidden) {
       auto& prim = mesh["primitives"][p];
       if (!prim.is_object() || !prim.contains("indices") || !prim["indices"].is_number_integer()) continue;
       if (!prim.contains("extensions") || !prim["extensions"].is_object() || !prim["extensions"].contains("KHR_draco_mesh_compression")) continue;
-      hidden.push_back({m, p, prim["indices"].get<int>()});
+      w.dracoIndices.push_back({m, p, prim["indices"].get<int>()});
       prim.erase("indices");
     }
   }
-  return !hidden.empty();
+  return w;
+}
+
+void undo_workarounds(const TinygltfWorkarounds& w, tinygltf::Model& model) {
+  for (const auto& h : w.dracoIndices)
+    if (h.mesh < model.meshes.size() && h.primitive < model.meshes[h.mesh].primitives.size())
+      model.meshes[h.mesh].primitives[h.primitive].indices = h.accessor;
+  for (std::size_t b : w.fallbackBuffers)
+    if (b < model.buffers.size()) {
+      model.buffers[b].data.clear();
+      model.buffers[b].uri.clear();
+    }
 }
 
 std::vector<std::uint8_t> glb_with_json(const std::vector<std::uint8_t>& glb, const std::string& json) {
@@ -135,10 +170,10 @@ tinygltf::Model load_gltf_bytes(std::vector<std::uint8_t> bytes, const std::stri
   ConfinedReads reads;  // for a bundle on disk, when the caller brings no file callbacks of its own
   if (!fs) reads = confined_reads(std::filesystem::absolute(base_dir.empty() ? "." : base_dir), doc);
   const tinygltf::FsCallbacks confined{confined_exists, expand_nothing, confined_read, refuse_writes, &reads};
-  std::vector<DracoIndices> hidden;
   const bool glb = container.glb;
+  const TinygltfWorkarounds workarounds = work_around_tinygltf(doc, glb);
   std::string text;
-  if (hide_draco_indices(doc, hidden)) {
+  if (workarounds.any()) {
     if (glb) bytes = glb_with_json(bytes, doc.dump());
     else text = doc.dump();
   } else if (!glb) {
@@ -152,9 +187,7 @@ tinygltf::Model load_gltf_bytes(std::vector<std::uint8_t> bytes, const std::stri
   const bool ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), base_dir)
                       : loader.LoadASCIIFromString(&model, &err, &warn, text.data(), static_cast<unsigned>(text.size()), base_dir);
   if (!ok) throw UserError(name + ": cannot read glTF: " + first_line(err.empty() ? warn : err));
-  for (const DracoIndices& h : hidden)
-    if (h.mesh < model.meshes.size() && h.primitive < model.meshes[h.mesh].primitives.size())
-      model.meshes[h.mesh].primitives[h.primitive].indices = h.accessor;
+  undo_workarounds(workarounds, model);
   return model;
 }
 

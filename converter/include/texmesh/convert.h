@@ -1,4 +1,4 @@
-// The converter pipeline: an OBJ scan in, a glTF bundle folder out, assembled aside and moved into place
+// The converter pipeline: a scan (OBJ, glTF or GLB) in, a glTF bundle folder out, assembled aside and moved into place
 // only once complete and checked.
 #pragma once
 
@@ -8,19 +8,19 @@
 #include <vector>
 
 #include "texmesh/lod.h"
-#include "texmesh/obj_reader.h"
+#include "texmesh/scan_reader.h"
 #include "texmesh/tile_options.h"
 #include "texmesh/progress.h"
 
 namespace texmesh {
 
 struct ConvertOptions {
-  std::filesystem::path input;      // the .obj file
+  std::filesystem::path input;      // the .obj, .gltf or .glb file
   std::filesystem::path outputDir;  // the bundle folder
   bool glb = false;                 // one .glb for the core instead of .gltf + .bin + images
   bool force = false;               // replace a non-empty output folder
   bool doubleSided = true;
-  ObjReadOptions read;
+  ScanReadOptions read;
   LodOptions lod;
   int fallbackLevel = 0;  // the level the core glTF shows, counted from the coarsest
   bool draco = false;     // core primitives with KHR_draco_mesh_compression (lossy; loaders need a Draco decoder)

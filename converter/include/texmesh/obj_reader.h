@@ -9,18 +9,13 @@
 #include <filesystem>
 
 #include "texmesh/image_io.h"
+#include "texmesh/scan_reader.h"
 #include "texmesh/progress.h"
 #include "texmesh/scan.h"
 
 namespace texmesh {
 
-struct ObjReadOptions {
-  bool allowMissingTexture = false;  // a missing MTL library or texture falls back to a flat material
-  bool allowOutsidePaths = false;    // let mtllib/map_Kd point outside the OBJ's folder
-  std::uint64_t maxFileBytes = 1ull << 32;
-  ImageLimits imageLimits;
-};
 
-Scan read_obj(const std::filesystem::path& objPath, const ObjReadOptions& options, Progress& progress);
+Scan read_obj(const std::filesystem::path& objPath, const ScanReadOptions& options, Progress& progress);
 
 }  // namespace texmesh
