@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <string>
 
 #include "texmesh/user_error.h"
@@ -123,7 +124,8 @@ std::vector<float> read_accessor_values(const tinygltf::Model& m, int index) {
   if (components <= 0) throw UserError("accessor " + std::to_string(index) + " has an unknown type");
   const std::size_t size = component_size(a.componentType);
   if (size == 0) throw UserError("accessor " + std::to_string(index) + " has an unknown component type");
-  if (a.count > (std::size_t(1) << 32)) throw UserError("accessor " + std::to_string(index) + " declares more elements than a reader holds");
+  if (std::uint64_t(a.count) > (std::uint64_t(1) << 32) || std::uint64_t(a.count) * components * sizeof(float) > std::numeric_limits<std::size_t>::max() / 2)
+    throw UserError("accessor " + std::to_string(index) + " declares more elements than a reader holds");
   const auto n = std::size_t(components);
   std::vector<float> out(a.count * n, 0.0f);  // an accessor without a buffer view starts as zeros (spec, 3.6.2.3)
   if (a.bufferView >= 0) {
