@@ -5,8 +5,11 @@
 #include <cstring>
 #include <unordered_map>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
+
+#include <nlohmann/json.hpp>
 
 #include "gltf_compression.h"
 #include "gltf_scene.h"
@@ -135,7 +138,9 @@ class GltfReader {
     if (size > options_.maxFileBytes)
       throw InputError(path_.string(), 0, "file is " + std::to_string(size) + " bytes, more than the limit of " + std::to_string(options_.maxFileBytes));
     try {
-      model_ = load_gltf(path_);
+      std::vector<std::uint8_t> bytes = read_file_bytes(path_);
+      keep_image_data_uris(bytes);
+      model_ = load_gltf_bytes(std::move(bytes), path_.parent_path().string(), nullptr, path_.string());
     } catch (const UserError& e) {
       throw InputError(path_.string(), 0, strip_name(e.what()));
     }
@@ -157,6 +162,24 @@ class GltfReader {
   }
 
  private:
+  static std::vector<std::uint8_t> read_file_bytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    if (!in.eof() && in.fail()) throw UserError(p.string() + ": read failed");
+    return bytes;
+  }
+
+  // tinygltf hands an image's data: URI to its image loader and keeps neither; the scan needs the bytes.
+  void keep_image_data_uris(const std::vector<std::uint8_t>& bytes) {
+    const nlohmann::json doc = parse_gltf_json(split_gltf_container(bytes, path_.string()).jsonText, path_.string());
+    if (!doc.is_object() || !doc.contains("images") || !doc["images"].is_array()) return;
+    for (std::size_t i = 0; i < doc["images"].size(); ++i) {
+      const auto& image = doc["images"][i];
+      if (image.is_object() && image.contains("uri") && image["uri"].is_string() && image["uri"].get<std::string>().rfind("data:", 0) == 0)
+        image_data_uris_[i] = image["uri"].get<std::string>();
+    }
+  }
+
   // load_gltf's messages start with the path; InputError adds it again.
   std::string strip_name(const std::string& message) const {
     const std::string prefix = path_.string() + ": ";
@@ -414,10 +437,10 @@ class GltfReader {
       return p;
     }
     std::vector<std::uint8_t> bytes;
-    if (!image.uri.empty()) {
+    if (const auto data_uri = image_data_uris_.find(index); data_uri != image_data_uris_.end()) {
       std::string mime;
       std::vector<unsigned char> decoded;
-      if (!tinygltf::DecodeDataURI(&decoded, mime, image.uri, 0, false) || decoded.empty())
+      if (!tinygltf::DecodeDataURI(&decoded, mime, data_uri->second, 0, false) || decoded.empty())
         throw InputError(path_.string(), 0, "image " + std::to_string(index) + ": its data: URI does not decode");
       bytes.assign(decoded.begin(), decoded.end());
     } else if (image.bufferView >= 0) {
@@ -448,6 +471,7 @@ class GltfReader {
   fs::path scratch_;
   tinygltf::Model model_;
   std::map<int, int> image_ids_;
+  std::map<std::size_t, std::string> image_data_uris_;
   std::set<std::string> dropped_maps_;
   std::set<std::string> scratch_names_;
 };

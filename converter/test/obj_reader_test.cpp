@@ -14,22 +14,9 @@
 namespace texmesh {
 namespace {
 
+using test::RecordingProgress;
 using test::TempDir;
 
-// A progress sink that keeps notices, to assert on what the user is told.
-class RecordingProgress final : public Progress {
- public:
-  void begin(std::string_view, std::uint64_t) override {}
-  void advance(std::uint64_t) override {}
-  void end() override {}
-  void notice(std::string_view m) override { notices.emplace_back(m); }
-  bool said(const std::string& part) const {
-    for (const auto& n : notices)
-      if (n.find(part) != std::string::npos) return true;
-    return false;
-  }
-  std::vector<std::string> notices;
-};
 
 Scan read(const std::filesystem::path& p, ScanReadOptions options = {}) {
   SilentProgress progress;

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "texmesh/progress.h"
+
 namespace texmesh::test {
 
 inline std::filesystem::path shared_data() { return std::filesystem::path(TEXMESH_SHARED_DATA); }
@@ -27,6 +29,21 @@ inline std::vector<std::uint8_t> file_bytes(const std::filesystem::path& p) {
       GTEST_SKIP() << "needs the shared test data at " << ::texmesh::test::shared_data().string()     \
                    << " (../shared beside the checkout); skipped";                                    \
   } while (0)
+
+// A progress sink that keeps notices, to assert on what the user is told.
+class RecordingProgress final : public ::texmesh::Progress {
+ public:
+  void begin(std::string_view, std::uint64_t) override {}
+  void advance(std::uint64_t) override {}
+  void end() override {}
+  void notice(std::string_view m) override { notices.emplace_back(m); }
+  bool said(const std::string& part) const {
+    for (const auto& n : notices)
+      if (n.find(part) != std::string::npos) return true;
+    return false;
+  }
+  std::vector<std::string> notices;
+};
 
 class TempDir {
  public:

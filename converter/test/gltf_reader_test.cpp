@@ -1,0 +1,455 @@
+#include "texmesh/gltf_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "test_files.h"
+#include "texmesh/extension.h"
+#include "texmesh/image_io.h"
+#include "texmesh/obj_reader.h"
+#include "texmesh/user_error.h"
+
+namespace texmesh {
+namespace {
+
+using nlohmann::json;
+using test::RecordingProgress;
+using test::TempDir;
+
+constexpr int kFloat = 5126, kUShort = 5123, kUInt = 5125;
+
+// A glTF written by hand: one external buffer, views and accessors appended as the test needs them.
+class HandMadeGltf {
+ public:
+  HandMadeGltf() {
+    doc_ = {{"asset", {{"version", "2.0"}}}, {"scene", 0}, {"scenes", {{{"nodes", json::array()}}}}, {"nodes", json::array()},
+            {"meshes", json::array()}, {"accessors", json::array()}, {"bufferViews", json::array()}};
+  }
+  json& doc() { return doc_; }
+
+  int view(const void* data, std::size_t bytes) {
+    while (bin_.size() % 4) bin_.push_back(0);
+    doc_["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", bin_.size()}, {"byteLength", bytes}});
+    bin_.insert(bin_.end(), static_cast<const std::uint8_t*>(data), static_cast<const std::uint8_t*>(data) + bytes);
+    return int(doc_["bufferViews"].size() - 1);
+  }
+  int accessor(json a) {
+    doc_["accessors"].push_back(std::move(a));
+    return int(doc_["accessors"].size() - 1);
+  }
+  int floats(const std::vector<float>& v, const char* type, int components) {
+    return accessor({{"bufferView", view(v.data(), v.size() * 4)}, {"componentType", kFloat}, {"count", v.size() / std::size_t(components)}, {"type", type}});
+  }
+  int indices(const std::vector<std::uint32_t>& v) {
+    return accessor({{"bufferView", view(v.data(), v.size() * 4)}, {"componentType", kUInt}, {"count", v.size()}, {"type", "SCALAR"}});
+  }
+  // A mesh of one primitive; returns the mesh index.
+  int mesh(json primitive) {
+    doc_["meshes"].push_back({{"primitives", {std::move(primitive)}}});
+    return int(doc_["meshes"].size() - 1);
+  }
+  int node(json n, bool root = true) {
+    doc_["nodes"].push_back(std::move(n));
+    const int index = int(doc_["nodes"].size() - 1);
+    if (root) doc_["scenes"][0]["nodes"].push_back(index);
+    return index;
+  }
+  std::filesystem::path write(const TempDir& dir, const std::string& name = "scan.gltf") {
+    json d = doc_;
+    d["buffers"] = {{{"uri", "scan.bin"}, {"byteLength", bin_.size()}}};
+    dir.write("scan.bin", std::string(bin_.begin(), bin_.end()));
+    return dir.write(name, d.dump());
+  }
+
+ private:
+  json doc_;
+  std::vector<std::uint8_t> bin_;
+};
+
+// The unit triangle in z = 0 with +z normals and UVs (0,0), (1,0), (0,1).
+json triangle_primitive(HandMadeGltf& g) {
+  const int pos = g.floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3);
+  const int nrm = g.floats({0, 0, 1, 0, 0, 1, 0, 0, 1}, "VEC3", 3);
+  const int uv = g.floats({0, 0, 1, 0, 0, 1}, "VEC2", 2);
+  return {{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}}}, {"indices", g.indices({0, 1, 2})}};
+}
+
+Scan read(const std::filesystem::path& p, const TempDir& dir, RecordingProgress& progress, ScanReadOptions options = {}) {
+  return read_gltf(p, options, progress, dir.path() / "scratch");
+}
+
+std::string error_of(const std::filesystem::path& p, const TempDir& dir, ScanReadOptions options = {}) {
+  RecordingProgress progress;
+  try {
+    read(p, dir, progress, options);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::array<float, 3> position(const Scan& s, std::uint32_t v) { return {s.mesh.positions[3 * v], s.mesh.positions[3 * v + 1], s.mesh.positions[3 * v + 2]}; }
+
+bool has_position(const Scan& s, std::array<float, 3> p, float tol = 1e-5f) {
+  for (std::uint32_t v = 0; v < s.mesh.vertexCount(); ++v) {
+    const auto q = position(s, v);
+    if (std::abs(q[0] - p[0]) < tol && std::abs(q[1] - p[1]) < tol && std::abs(q[2] - p[2]) < tol) return true;
+  }
+  return false;
+}
+
+// The winding's normal of every triangle, dotted with its corners' stored normals: positive = agree.
+double worst_winding_agreement(const Scan& s) {
+  double worst = 1;
+  for (const Primitive& p : s.mesh.primitives)
+    for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
+      const auto a = position(s, p.indices[t]), b = position(s, p.indices[t + 1]), c = position(s, p.indices[t + 2]);
+      const float e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+      const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      for (int k = 0; k < 3; ++k) {
+        const float* sn = &s.mesh.normals[3 * p.indices[t + std::size_t(k)]];
+        worst = std::min(worst, (n[0] * sn[0] + n[1] * sn[1] + n[2] * sn[2]) / len);
+      }
+    }
+  return worst;
+}
+
+TEST(GltfReader, NodeTransformsPlaceEveryInstanceOfAMesh) {
+  TempDir dir;
+  HandMadeGltf g;
+  const int mesh = g.mesh(triangle_primitive(g));
+  // Parent moved by +10 x; its child turned 90 degrees about z and scaled 2: (1,0,0) lands at (10,2,0).
+  const double h = std::sqrt(0.5);
+  const int child = g.node({{"mesh", mesh}, {"rotation", {0, 0, h, h}}, {"scale", {2, 2, 2}}}, false);
+  g.node({{"translation", {10, 0, 0}}, {"children", {child}}});
+  // A second instance by matrix (column-major): translated by (0, 0, 5).
+  g.node({{"mesh", mesh}, {"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 5, 1}}});
+  RecordingProgress progress;
+  const Scan s = read(g.write(dir), dir, progress);
+  EXPECT_EQ(s.mesh.triangleCount(), 2u);
+  EXPECT_TRUE(has_position(s, {10, 0, 0}));
+  EXPECT_TRUE(has_position(s, {10, 2, 0}));
+  EXPECT_TRUE(has_position(s, {8, 0, 0}));
+  EXPECT_TRUE(has_position(s, {1, 0, 5}));
+  EXPECT_FALSE(has_position(s, {1, 0, 0}));
+  EXPECT_GT(worst_winding_agreement(s), 0.99);
+}
+
+TEST(GltfReader, AMirroringTransformTurnsTheWindingSoFacesStayOutward) {
+  TempDir dir;
+  HandMadeGltf g;
+  g.node({{"mesh", g.mesh(triangle_primitive(g))}, {"scale", {-1, 1, 1}}});
+  RecordingProgress progress;
+  const Scan s = read(g.write(dir), dir, progress);
+  EXPECT_TRUE(has_position(s, {-1, 0, 0}));
+  EXPECT_GT(worst_winding_agreement(s), 0.99);  // without the turn, every face would point against its normals
+}
+
+TEST(GltfReader, StripsAndFansBecomeTriangleListsWithTheirWinding) {
+  for (const int mode : {5, 6}) {
+    TempDir dir;
+    HandMadeGltf g;
+    // Five points in z = 0: a zigzag for the strip, a half disc around the origin for the fan.
+    const std::vector<float> pos = mode == 5 ? std::vector<float>{0, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0, 2, 0, 0}
+                                             : std::vector<float>{0, 0, 0, 1, 0, 0, 0.7f, 0.7f, 0, 0, 1, 0, -0.7f, 0.7f, 0};
+    std::vector<float> nrm;
+    for (int i = 0; i < 5; ++i) nrm.insert(nrm.end(), {0, 0, mode == 5 ? -1.0f : 1.0f});  // the zigzag as listed faces -z
+    g.node({{"mesh", g.mesh({{"attributes", {{"POSITION", g.floats(pos, "VEC3", 3)}, {"NORMAL", g.floats(nrm, "VEC3", 3)}}}, {"mode", mode}})}});
+    RecordingProgress progress;
+    const Scan s = read(g.write(dir), dir, progress);
+    EXPECT_EQ(s.mesh.triangleCount(), 3u) << "mode " << mode;
+    EXPECT_GT(worst_winding_agreement(s), 0.99) << "mode " << mode;
+  }
+}
+
+TEST(GltfReader, PointsAndLinesAreLeftOutWithANoticeAndAloneAreAnError) {
+  TempDir dir;
+  HandMadeGltf g;
+  const int points = g.mesh({{"attributes", {{"POSITION", g.floats({0, 0, 0, 1, 1, 1}, "VEC3", 3)}}}, {"mode", 0}});
+  g.node({{"mesh", points}});
+  EXPECT_NE(error_of(g.write(dir), dir).find("no triangles to convert"), std::string::npos);
+  g.node({{"mesh", g.mesh(triangle_primitive(g))}});
+  RecordingProgress progress;
+  const Scan s = read(g.write(dir), dir, progress);
+  EXPECT_EQ(s.mesh.triangleCount(), 1u);
+  EXPECT_TRUE(progress.said("ignored 1 point or line primitive(s)"));
+}
+
+TEST(GltfReader, QuantizedAndSparseAccessorsReadAsTheirValues) {
+  TempDir dir;
+  HandMadeGltf g;
+  // KHR_mesh_quantization: positions as whole unsigned shorts, scaled by the node; UVs normalized.
+  const std::vector<std::uint16_t> pos{0, 0, 0, 100, 0, 0, 0, 100, 0};
+  const std::vector<std::uint16_t> uv{0, 0, 65535, 0, 0, 65535};
+  const int p = g.accessor({{"bufferView", g.view(pos.data(), 18)}, {"componentType", kUShort}, {"count", 3}, {"type", "VEC3"}});
+  const int t = g.accessor({{"bufferView", g.view(uv.data(), 12)}, {"componentType", kUShort}, {"count", 3}, {"type", "VEC2"}, {"normalized", true}});
+  // A sparse accessor: no view of its own (zeros), elements 1 and 2 substituted.
+  const std::vector<std::uint32_t> which{1, 2};
+  const std::vector<float> value{0, 1, 3, 0, 0, 7};
+  const int offsets = g.accessor({{"componentType", kFloat}, {"count", 3}, {"type", "VEC3"},
+                                  {"sparse", {{"count", 2}, {"indices", {{"bufferView", g.view(which.data(), 8)}, {"componentType", kUInt}}},
+                                              {"values", {{"bufferView", g.view(value.data(), 24)}}}}}});
+  g.doc()["extensionsUsed"] = {"KHR_mesh_quantization"};
+  g.doc()["extensionsRequired"] = {"KHR_mesh_quantization"};
+  g.node({{"mesh", g.mesh({{"attributes", {{"POSITION", p}, {"TEXCOORD_0", t}}}})}, {"scale", {0.01, 0.01, 0.01}}});
+  g.node({{"mesh", g.mesh({{"attributes", {{"POSITION", offsets}}}})}});
+  RecordingProgress progress;
+  const Scan s = read(g.write(dir), dir, progress);
+  EXPECT_TRUE(has_position(s, {1, 0, 0}));
+  EXPECT_TRUE(has_position(s, {0, 1, 0}));
+  EXPECT_TRUE(has_position(s, {0, 0, 7}));
+  EXPECT_TRUE(has_position(s, {0, 1, 3}));
+  EXPECT_TRUE(progress.said("no normals; computed smooth ones"));
+}
+
+TEST(GltfReader, TextureTransformAndItsUvSetAreApplied) {
+  TempDir dir;
+  HandMadeGltf g;
+  Pixels px{4, 4, 3, std::vector<std::uint8_t>(48, 128)};
+  write_png(dir.path() / "base.png", px);
+  json prim = triangle_primitive(g);
+  prim["attributes"]["TEXCOORD_1"] = g.floats({0, 0, 1, 0, 0, 1}, "VEC2", 2);
+  prim["attributes"].erase("TEXCOORD_0");
+  prim["material"] = 0;
+  // uv' = offset + R(rotation) S uv, on set 1 (the transform's texCoord wins over the reference's).
+  g.doc()["materials"] = {{{"pbrMetallicRoughness",
+                            {{"baseColorTexture",
+                              {{"index", 0}, {"texCoord", 0},
+                               {"extensions", {{"KHR_texture_transform", {{"offset", {0.5, 0.25}}, {"scale", {0.5, 0.5}}, {"rotation", M_PI / 2}, {"texCoord", 1}}}}}}}}}}};
+  g.doc()["textures"] = {{{"source", 0}}};
+  g.doc()["images"] = {{{"uri", "base.png"}}};
+  g.doc()["extensionsUsed"] = {"KHR_texture_transform"};
+  g.node({{"mesh", g.mesh(prim)}});
+  RecordingProgress progress;
+  const Scan s = read(g.write(dir), dir, progress);
+  ASSERT_EQ(s.textures.size(), 1u);
+  ASSERT_EQ(s.mesh.texcoords.size(), 6u);
+  // (1,0) -> scale (0.5,0) -> rotate by 90 degrees as glTF's matrix does: (0,-0.5) -> + offset (0.5,-0.25).
+  std::vector<std::array<float, 2>> uvs;
+  for (std::size_t i = 0; i < 6; i += 2) uvs.push_back({s.mesh.texcoords[i], s.mesh.texcoords[i + 1]});
+  auto has_uv = [&](float u, float v) {
+    for (const auto& q : uvs)
+      if (std::abs(q[0] - u) < 1e-5f && std::abs(q[1] - v) < 1e-5f) return true;
+    return false;
+  };
+  EXPECT_TRUE(has_uv(0.5f, 0.25f));
+  EXPECT_TRUE(has_uv(0.5f, -0.25f));
+  EXPECT_TRUE(has_uv(1.0f, 0.25f));
+}
+
+TEST(GltfReader, EmbeddedImagesBecomeFilesWithTheSamePixels) {
+  TempDir dir;
+  Pixels px{8, 4, 3, {}};
+  for (int i = 0; i < 8 * 4 * 3; ++i) px.data.push_back(std::uint8_t(i * 7));
+  write_png(dir.path() / "source.png", px);
+  const std::vector<std::uint8_t> png = test::file_bytes(dir.path() / "source.png");
+  std::filesystem::remove(dir.path() / "source.png");
+  for (const bool data_uri : {false, true}) {
+    HandMadeGltf g;
+    json prim = triangle_primitive(g);
+    prim["material"] = 0;
+    g.doc()["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+    g.doc()["textures"] = {{{"source", 0}}};
+    if (data_uri) {
+      static const char* b64 = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+      std::string text;
+      for (std::size_t i = 0; i < png.size(); i += 3) {
+        const std::uint32_t n = (std::uint32_t(png[i]) << 16) | (i + 1 < png.size() ? std::uint32_t(png[i + 1]) << 8 : 0) | (i + 2 < png.size() ? png[i + 2] : 0);
+        text += b64[(n >> 18) & 63];
+        text += b64[(n >> 12) & 63];
+        text += i + 1 < png.size() ? b64[(n >> 6) & 63] : '=';
+        text += i + 2 < png.size() ? b64[n & 63] : '=';
+      }
+      g.doc()["images"] = {{{"uri", "data:image/png;base64," + text}}};
+    } else {
+      g.doc()["images"] = {{{"bufferView", g.view(png.data(), png.size())}, {"mimeType", "image/png"}, {"name", "albedo"}}};
+    }
+    g.node({{"mesh", g.mesh(prim)}});
+    RecordingProgress progress;
+    const Scan s = read(g.write(dir), dir, progress);
+    ASSERT_EQ(s.textures.size(), 1u) << (data_uri ? "data: URI" : "buffer view");
+    EXPECT_EQ(s.textures[0].path.parent_path(), dir.path() / "scratch");
+    if (!data_uri) {
+      EXPECT_EQ(s.textures[0].path.filename(), "albedo.png");
+    }
+    EXPECT_EQ(load_pixels(s.textures[0]).data, px.data);
+  }
+}
+
+TEST(GltfReader, RefusesWhatItCannotReadWithOneLine) {
+  TempDir dir;
+  auto base = [&] {
+    HandMadeGltf g;
+    g.node({{"mesh", g.mesh(triangle_primitive(g))}});
+    return g;
+  };
+  {
+    HandMadeGltf g = base();
+    g.doc()["extensionsUsed"] = {kExtensionName};
+    g.doc()["extensions"] = {{kExtensionName, json::object()}};
+    EXPECT_NE(error_of(g.write(dir), dir).find("is already a texmesh bundle"), std::string::npos);
+  }
+  {
+    HandMadeGltf g = base();
+    g.doc()["extensionsUsed"] = {"KHR_texture_basisu"};
+    g.doc()["extensionsRequired"] = {"KHR_texture_basisu"};
+    EXPECT_NE(error_of(g.write(dir), dir).find("requires extension KHR_texture_basisu"), std::string::npos);
+  }
+  {
+    HandMadeGltf g = base();
+    g.doc()["nodes"][0]["children"] = {0};  // a node that is its own child
+    EXPECT_NE(error_of(g.write(dir), dir).find("node 0 is reached twice"), std::string::npos);
+  }
+  {
+    HandMadeGltf g;
+    json prim = triangle_primitive(g);
+    prim["indices"] = g.indices({0, 1, 3});
+    g.node({{"mesh", g.mesh(prim)}});
+    EXPECT_NE(error_of(g.write(dir), dir).find("index 3 is past its 3 vertices"), std::string::npos);
+  }
+  for (const std::string uri : {"../outside.png", "missing.png"}) {
+    HandMadeGltf g;
+    json prim = triangle_primitive(g);
+    prim["material"] = 0;
+    g.doc()["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+    g.doc()["textures"] = {{{"source", 0}}};
+    g.doc()["images"] = {{{"uri", uri}}};
+    g.node({{"mesh", g.mesh(prim)}});
+    const auto file = g.write(dir);
+    const std::string e = error_of(file, dir);
+    EXPECT_NE(e.find(uri == "missing.png" ? "not found (pass --allow-missing-texture" : "is outside the input's folder"), std::string::npos) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos);
+    if (uri == "missing.png") {
+      ScanReadOptions lenient;
+      lenient.allowMissingTexture = true;
+      RecordingProgress progress;
+      const Scan s = read(file, dir, progress, lenient);
+      EXPECT_TRUE(s.textures.empty());
+      EXPECT_TRUE(progress.said("becomes flat"));
+    }
+  }
+  {
+    HandMadeGltf g = base();
+    const auto file = g.write(dir);
+    dir.write("scan.bin", "short");  // the buffer's file is shorter than it declares
+    const std::string e = error_of(file, dir);
+    EXPECT_EQ(e.rfind(file.string() + ": ", 0), 0u) << e;
+    EXPECT_NE(e.find("bytes, but its buffer declares"), std::string::npos) << e;
+  }
+}
+
+// --- Scans as another tool exports them: gltfpack's GLB and glTF of the shared OBJ scans. ---
+
+// Every vertex of `b` has one in `a` within `position_tol` whose UV is within `uv_tol`.
+::testing::AssertionResult every_vertex_matches(const Scan& a, const Scan& b, double position_tol, double uv_tol) {
+  std::map<std::array<long, 3>, std::vector<std::uint32_t>> cells;
+  auto cell = [&](const float* p, int dx, int dy, int dz) {
+    return std::array<long, 3>{long(std::floor(p[0] / position_tol)) + dx, long(std::floor(p[1] / position_tol)) + dy, long(std::floor(p[2] / position_tol)) + dz};
+  };
+  for (std::uint32_t v = 0; v < a.mesh.vertexCount(); ++v) cells[cell(&a.mesh.positions[3 * v], 0, 0, 0)].push_back(v);
+  for (std::uint32_t v = 0; v < b.mesh.vertexCount(); ++v) {
+    const float* p = &b.mesh.positions[3 * v];
+    bool found = false;
+    for (int dx = -1; dx <= 1 && !found; ++dx)
+      for (int dy = -1; dy <= 1 && !found; ++dy)
+        for (int dz = -1; dz <= 1 && !found; ++dz) {
+          const auto it = cells.find(cell(p, dx, dy, dz));
+          if (it == cells.end()) continue;
+          for (std::uint32_t w : it->second) {
+            const float* q = &a.mesh.positions[3 * w];
+            if (std::abs(p[0] - q[0]) > position_tol || std::abs(p[1] - q[1]) > position_tol || std::abs(p[2] - q[2]) > position_tol) continue;
+            if (!b.mesh.texcoords.empty() &&
+                (std::abs(b.mesh.texcoords[2 * v] - a.mesh.texcoords[2 * w]) > uv_tol || std::abs(b.mesh.texcoords[2 * v + 1] - a.mesh.texcoords[2 * w + 1]) > uv_tol))
+              continue;
+            found = true;
+            break;
+          }
+        }
+    if (!found)
+      return ::testing::AssertionFailure() << "vertex " << v << " at (" << p[0] << ", " << p[1] << ", " << p[2] << ") has no counterpart within " << position_tol;
+  }
+  return ::testing::AssertionSuccess();
+}
+
+double diagonal(const Scan& s) {
+  float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
+  for (std::size_t i = 0; i < s.mesh.positions.size(); ++i) lo[i % 3] = std::min(lo[i % 3], s.mesh.positions[i]), hi[i % 3] = std::max(hi[i % 3], s.mesh.positions[i]);
+  return std::sqrt(double(hi[0] - lo[0]) * (hi[0] - lo[0]) + double(hi[1] - lo[1]) * (hi[1] - lo[1]) + double(hi[2] - lo[2]) * (hi[2] - lo[2]));
+}
+
+double uv_range(const Scan& s) {
+  double range = 0;
+  for (int c = 0; c < 2; ++c) {
+    float lo = 1e30f, hi = -1e30f;
+    for (std::size_t i = std::size_t(c); i < s.mesh.texcoords.size(); i += 2) lo = std::min(lo, s.mesh.texcoords[i]), hi = std::max(hi, s.mesh.texcoords[i]);
+    range = std::max(range, double(hi - lo));
+  }
+  return range;
+}
+
+class ExportedByGltfpack : public testing::TestWithParam<const char*> {};
+
+TEST_P(ExportedByGltfpack, ReadsAsTheObjItCameFrom) {
+  TEXMESH_REQUIRE_SHARED_DATA();
+  if (std::system("gltfpack -v >/dev/null 2>&1") != 0) GTEST_SKIP() << "gltfpack is not installed (scripts/install-deps.sh installs it)";
+  const std::filesystem::path obj = test::shared_data() / "meshes" / GetParam();
+  SilentProgress quiet;
+  const Scan reference = read_obj(obj, {}, quiet);
+  // Default (14-bit positions, 12-bit UVs, KHR_mesh_quantization + KHR_texture_transform), meshopt-compressed, and plain.
+  for (const std::string flags : {"", "-c", "-noq"}) {
+    for (const std::string extension : {".glb", ".gltf"}) {
+      TempDir dir;
+      const auto out = dir.path() / ("exported" + extension);
+      const std::string command = "gltfpack -i '" + obj.string() + "' -o '" + out.string() + "' " + flags + " >/dev/null 2>&1";
+      ASSERT_EQ(std::system(command.c_str()), 0) << command;
+      // gltfpack's .gltf names the OBJ's texture by its file name and leaves copying it to the user.
+      for (const TextureImage& t : reference.textures) std::filesystem::copy_file(t.path, dir.path() / t.path.filename());
+      RecordingProgress progress;
+      const Scan s = read_gltf(out, {}, progress, dir.path() / "scratch");
+      const std::string what = std::string(GetParam()) + " " + flags + extension;
+      EXPECT_EQ(s.mesh.triangleCount(), reference.mesh.triangleCount()) << what;
+      ASSERT_EQ(s.textures.size(), reference.textures.size()) << what;
+      for (std::size_t t = 0; t < s.textures.size(); ++t) EXPECT_EQ(load_pixels(s.textures[t]).data, load_pixels(reference.textures[t]).data) << what;
+      // gltfpack's steps: 14 bits over the largest extent for positions, 12 over the UV range.
+      const bool quantized = flags != "-noq";
+      const double tol = quantized ? diagonal(reference) / 16383.0 : 1e-6 * diagonal(reference);
+      const double uv_tol = quantized ? std::max(1.0, uv_range(reference)) / 4095 : 1e-6;
+      EXPECT_TRUE(every_vertex_matches(reference, s, tol, uv_tol)) << what;
+      EXPECT_TRUE(every_vertex_matches(s, reference, tol, uv_tol)) << what;
+      EXPECT_LE(s.mesh.vertexCount(), reference.mesh.vertexCount()) << what;  // quantization may merge, never split
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedScans, ExportedByGltfpack,
+                         testing::Values("spot/spot.obj", "ycb_banana/textured_simple_reoriented.obj", "danish_statue_maria/Maria.obj"),
+                         [](const auto& param) { return std::string(param.param).substr(0, std::string(param.param).find('/')); });
+
+TEST(GltfReader, TheSmithsonianDracoGlbReadsAsItsObj) {
+  TEXMESH_REQUIRE_SHARED_DATA();
+  const auto folder = test::shared_data() / "meshes" / "smithsonian_usnm_1145291";
+  TempDir dir;
+  RecordingProgress progress;
+  const Scan s = read_gltf(folder / "USNM_1145291-150k-2048-medium-100k-2048_draco.glb", {}, progress, dir.path() / "scratch");
+  SilentProgress quiet;
+  const Scan reference = read_obj(folder / "usnm_1145291.obj", {}, quiet);
+  EXPECT_EQ(s.mesh.triangleCount(), 100000u);
+  EXPECT_EQ(s.mesh.triangleCount(), reference.mesh.triangleCount());
+  ASSERT_EQ(s.textures.size(), 1u);
+  EXPECT_EQ(s.textures[0].width, 2048);
+  // The GLB embeds the very JPEG the OBJ's material names.
+  EXPECT_EQ(test::file_bytes(s.textures[0].path), test::file_bytes(folder / "usnm_1145291_diffuse.jpg"));
+  EXPECT_TRUE(progress.said("not carried into the bundle: normal, occlusion"));
+  // Draco quantized the positions; both sides within a small fraction of the diagonal.
+  EXPECT_TRUE(every_vertex_matches(reference, s, 2e-4 * diagonal(reference), 2.0 / 4095));
+}
+
+}  // namespace
+}  // namespace texmesh
