@@ -130,6 +130,32 @@ TEST(Cli, MoreMaterialsThanABundleHoldsIsAnInputErrorNamingTheFile) {
   EXPECT_FALSE(fs::exists(dir.path() / "out"));
 }
 
+TEST(Cli, GlbScansConvertAndWhatIsNotAScanFailsWithOneLine) {
+  TEXMESH_REQUIRE_SHARED_DATA();
+  TempDir dir;
+  const fs::path glb = test::shared_data() / "meshes/smithsonian_usnm_1145291/USNM_1145291-150k-2048-medium-100k-2048_draco.glb";
+  const auto ok = run({kCli, "convert", glb.string(), "-o", (dir.path() / "usnm").string(), "--glb"});
+  ASSERT_EQ(ok.exitCode, 0) << ok.err;
+  EXPECT_NE(ok.err.find("100000 triangles"), std::string::npos) << ok.err;
+  EXPECT_TRUE(fs::is_regular_file(dir.path() / "usnm" / (glb.stem().string() + ".glb")));
+  for (const auto& e : fs::recursive_directory_iterator(dir.path() / "usnm")) EXPECT_EQ(e.path().string().find("embedded-images"), std::string::npos) << e.path();
+  // What is not a scan: a cut GLB, a bundle texmesh wrote, a format it does not read.
+  const auto bytes = test::file_bytes(glb);
+  std::ofstream(dir.path() / "cut.glb", std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), 100000);
+  std::ofstream(dir.path() / "scan.ply") << "ply\nformat ascii 1.0\nend_header\n";
+  const std::vector<std::pair<fs::path, std::string>> refused{{dir.path() / "cut.glb", "not a valid GLB: header says"},
+                                                              {dir.path() / "usnm" / (glb.stem().string() + ".glb"), "is already a texmesh bundle"},
+                                                              {dir.path() / "scan.ply", "'.ply' is not a scan format texmesh reads"}};
+  for (const auto& [input, why] : refused) {
+    const auto r = run({kCli, "-q", "convert", input.string(), "-o", (dir.path() / "out").string()});
+    EXPECT_EQ(r.exitCode, 2) << input << ": " << r.err;
+    const auto err = lines(r.err);
+    ASSERT_EQ(err.size(), 1u) << r.err;
+    EXPECT_NE(err[0].find(why), std::string::npos) << err[0];
+    EXPECT_FALSE(fs::exists(dir.path() / "out"));
+  }
+}
+
 TEST(Cli, FailedRunLeavesAnExistingOutputAsItWas) {
   TEXMESH_REQUIRE_SHARED_DATA();
   TempDir out;
