@@ -63,7 +63,7 @@ set_tests_properties(js_reader_agrees PROPERTIES FIXTURES_REQUIRED scan_bundles 
 
 # validate on every converter output: the scans' bundles, deep.
 add_test(NAME validate_scans
-  COMMAND sh -c "status=0; for f in ${TEXMESH_TEST_BUNDLES}/*-gltf/*.gltf ${TEXMESH_TEST_BUNDLES}/*-glb/*.glb ${TEXMESH_TEST_BUNDLES}/edge-cases/*/*.gltf; do [ -e \"$f\" ] || { echo 'SKIP: no bundles'; exit 77; }; $<TARGET_FILE:texmesh-gltf> validate --deep \"$f\" || status=1; done; exit $status")
+  COMMAND sh -c "status=0; for f in ${TEXMESH_TEST_BUNDLES}/*-gltf/*.gltf ${TEXMESH_TEST_BUNDLES}/*-glb/*.glb ${TEXMESH_TEST_BUNDLES}/edge-cases/*/*.gltf ${TEXMESH_TEST_BUNDLES}/from-glb/*/*.gltf; do [ -e \"$f\" ] || { echo 'SKIP: no bundles'; exit 77; }; $<TARGET_FILE:texmesh-gltf> validate --deep \"$f\" || status=1; done; exit $status")
 set_tests_properties(validate_scans PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS integration)
 # Ajv, a complete JSON Schema 2020-12 implementation, against validate's schema verdict on the
 # conformance suite's valid and broken bundles.

@@ -5,6 +5,8 @@
 #   stream_response_fuzz                responses to the first requests of a stream of that bundle
 #   obj_mtl_fuzz                        the generated scan's OBJ and MTL and, when SHARED is given, the
 #                                       peer corpus of malformed OBJ files in SHARED/obj-edge-cases
+#   gltf_scan_fuzz                      the generated scan as gltfpack exports it (quantized, meshopt
+#                                       compressed, plain; GLB with the texture inside) and tests/fuzz/seeds
 # Crashes land in WORK/artifacts; any crash, leak, timeout or sanitizer report fails the run.
 # Usage: tests/fuzz/run_fuzz.sh TARGET FUZZER CLI MAKE_TEST_SCAN WORK SECONDS [SHARED]
 set -euo pipefail
@@ -42,6 +44,11 @@ PY
     else
       echo "obj_mtl_fuzz: no shared obj-edge-cases corpus; seeding with the generated scan only"
     fi ;;
+  gltf_scan_fuzz)
+    for flags in "" "-c" "-noq"; do
+      gltfpack -i "$work/scan/vase.obj" -o "$work/corpus/vase${flags}.glb" $flags >/dev/null
+    done
+    cp "$here"/seeds/* "$work/corpus/" ;;
   *) echo "run_fuzz.sh: unknown target '$target'" >&2; exit 2 ;;
 esac
 echo "fuzzing $target for $seconds s ($(ls "$work/corpus" | wc -l) seeds)"

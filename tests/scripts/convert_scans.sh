@@ -2,7 +2,7 @@
 # Converts every real scan and every edge-case file that converts into bundles for the validator and
 # browser tests: <out>/<scan>-gltf/, <out>/<scan>-glb/, every level of every scan as a plain GLB in
 # <out>/levels/, and what a client streaming each bundle over a real mobile trace received, in
-# <out>/received/. Exit 77 (skip) without ../shared.
+# <out>/received/, and the GLB scans in <out>/from-glb/. Exit 77 (skip) without ../shared.
 set -euo pipefail
 cli=$1 data=$2 out=$3
 if [ ! -d "$data/meshes" ]; then
@@ -25,6 +25,14 @@ for obj in "$data"/meshes/*/*.obj; do
   "$cli" -q stream "$out/$name-gltf/$name.gltf" --time-limit 20s --trace "$data/traces/hsdpa_norway/norway_bus_11" --trace-offset 60 \
     -o "$out/received/$name.glb" --report "$out/received/$name.json"
   echo "converted $obj ($levels levels), streamed it"
+done
+# Scans as they ship in glTF (the Smithsonian's Draco GLB with embedded JPEGs): judged by validate and
+# the Khronos validator like the rest.
+mkdir -p "$out/from-glb"
+for glb in "$data"/meshes/*/*.glb; do
+  name=$(basename "$glb" .glb)
+  "$cli" -q convert "$glb" -o "$out/from-glb/$name"
+  echo "converted $glb"
 done
 # The peer corpus: every file that converts must give a valid bundle too.
 mkdir -p "$out/edge-cases"
