@@ -25,6 +25,7 @@ add_library(texmesh_converter
   src/obj_parser.cpp
   src/obj_reader.cpp
   src/rate_distortion_tables.cpp
+  src/scan_paths.cpp
   src/scan_reader.cpp
   src/staged_directory.cpp
   src/text_decoding.cpp

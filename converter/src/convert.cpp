@@ -9,6 +9,7 @@
 #include "level_writer.h"
 #include "texmesh/bundle_validation.h"
 #include "texmesh/extension.h"
+#include "scan_paths.h"
 #include "staged_directory.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/reader_limits.h"
@@ -35,8 +36,7 @@ std::vector<std::uint8_t> read_bytes(const fs::path& p) {
 std::vector<std::string> image_stems(const Scan& scan) {
   std::vector<std::string> stems;
   for (const TextureImage& t : scan.textures) {
-    std::string stem;
-    for (char c : t.path.stem().string()) stem += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+    std::string stem = file_safe_name(t.path.stem().string(), "");
     if (stem.empty() || stem == scan.name) stem = scan.name + "_texture";
     std::string unique = stem;
     for (int n = 2; std::find(stems.begin(), stems.end(), unique) != stems.end(); ++n) unique = stem + "_" + std::to_string(n);

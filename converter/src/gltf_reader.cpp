@@ -15,6 +15,7 @@
 #include "gltf_scene.h"
 #include "mesh_builder.h"
 #include "obj_parser.h"
+#include "scan_paths.h"
 #include "texmesh/accessor_data.h"
 #include "texmesh/bundle_uri.h"
 #include "texmesh/extension.h"
@@ -33,19 +34,6 @@ bool readable_required_extension(const std::string& name) {
   static const std::set<std::string> read{"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_mesh_quantization",
                                           "KHR_texture_transform", "KHR_materials_unlit", "KHR_materials_emissive_strength"};
   return read.count(name) > 0;
-}
-
-std::string file_safe(const std::string& text, const std::string& otherwise) {
-  std::string out;
-  for (char c : text) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
-  return out.empty() ? otherwise : out;
-}
-
-bool is_inside(const fs::path& path, const fs::path& root) {
-  auto p = path.begin();
-  for (auto r = root.begin(); r != root.end(); ++r, ++p)
-    if (p == path.end() || *p != *r) return false;
-  return true;
 }
 
 // KHR_texture_transform on a texture reference: uv' = T R S uv, and possibly another UV set.
@@ -146,7 +134,7 @@ class GltfReader {
     }
     progress_.end();
     Scan scan;
-    scan.name = file_safe(path_.stem().string(), "scan");
+    scan.name = file_safe_name(path_.stem().string(), "scan");
     try {
       check_extensions();
       progress_.begin("decoding", 0);
@@ -431,10 +419,7 @@ class GltfReader {
   fs::path image_file(std::size_t index) {
     const tinygltf::Image& image = model_.images[index];
     if (!image.uri.empty() && image.uri.rfind("data:", 0) != 0) {
-      fs::path p = fs::weakly_canonical(path_.parent_path() / uri_path(image.uri));
-      if (!options_.allowOutsidePaths && !is_inside(p, root_))
-        throw InputError(path_.string(), 0, "image '" + image.uri + "' is outside the input's folder " + root_.string() + " (pass --allow-outside-paths to allow it)");
-      return p;
+      return resolve_scan_reference(uri_path(image.uri), path_.parent_path(), root_, options_.allowOutsidePaths, path_.string(), 0, "image");
     }
     std::vector<std::uint8_t> bytes;
     if (const auto data_uri = image_data_uris_.find(index); data_uri != image_data_uris_.end()) {
@@ -452,7 +437,7 @@ class GltfReader {
     const auto header = read_image_header(bytes);
     const std::string extension = header ? (header->mimeType == "image/png" ? ".png" : ".jpg") : ".img";
     fs::create_directories(scratch_);
-    std::string stem = file_safe(image.name.empty() ? scan_stem() + "_image" + std::to_string(index) : image.name, "image");
+    std::string stem = file_safe_name(image.name.empty() ? scan_stem() + "_image" + std::to_string(index) : image.name, "image");
     if (!scratch_names_.insert(stem).second) stem += "_" + std::to_string(index);  // two images of one name
     scratch_names_.insert(stem);
     const fs::path file = scratch_ / (stem + extension);
@@ -462,7 +447,7 @@ class GltfReader {
     return file;
   }
 
-  std::string scan_stem() const { return file_safe(path_.stem().string(), "scan"); }
+  std::string scan_stem() const { return file_safe_name(path_.stem().string(), "scan"); }
 
   fs::path path_;
   fs::path root_;

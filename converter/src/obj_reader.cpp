@@ -7,27 +7,13 @@
 #include "mesh_builder.h"
 #include "mtl_parser.h"
 #include "obj_parser.h"
+#include "scan_paths.h"
 #include "text_decoding.h"
 #include "texmesh/user_error.h"
 
 namespace texmesh {
 namespace fs = std::filesystem;
 namespace {
-
-// The stem of the input as a file-name-safe bundle name.
-std::string bundle_name(const fs::path& obj) {
-  std::string name;
-  for (char c : obj.stem().string()) name += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
-  return name.empty() ? "scan" : name;
-}
-
-// Both paths canonical: `path` is `root` or below it.
-bool is_inside(const fs::path& path, const fs::path& root) {
-  auto p = path.begin();
-  for (auto r = root.begin(); r != root.end(); ++r, ++p)
-    if (p == path.end() || *p != *r) return false;
-  return true;
-}
 
 class ObjReader {
  public:
@@ -50,7 +36,7 @@ class ObjReader {
 
     load_libraries(data);
     Scan scan;
-    scan.name = bundle_name(obj_);
+    scan.name = file_safe_name(obj_.stem().string(), "scan");
     const std::vector<std::uint32_t> material_of = resolve_materials(data, scan);
 
     MeshBuildOptions build;
@@ -86,13 +72,7 @@ class ObjReader {
   // Resolves `name` as written in `referrer` against `base`; enforces the input-folder rule.
   fs::path resolve(const std::string& name, const fs::path& base, const std::string& referrer, std::uint64_t line,
                    const char* what) const {
-    fs::path p(name);
-    if (p.is_relative()) p = base / p;
-    p = fs::weakly_canonical(p);
-    if (!options_.allowOutsidePaths && !is_inside(p, root_))
-      throw InputError(referrer, line, std::string(what) + " '" + name + "' is outside the input's folder " + root_.string() +
-                                           " (pass --allow-outside-paths to allow it)");
-    return p;
+    return resolve_scan_reference(name, base, root_, options_.allowOutsidePaths, referrer, line, what);
   }
 
   // `mtllib` may list several files, or one file whose name has spaces: the whole rest of the line wins
