@@ -24,6 +24,8 @@ add_library(texmesh_converter
   src/mtl_parser.cpp
   src/obj_parser.cpp
   src/obj_reader.cpp
+  src/ply_parser.cpp
+  src/ply_reader.cpp
   src/rate_distortion_tables.cpp
   src/scan_paths.cpp
   src/scan_reader.cpp
@@ -42,7 +44,7 @@ if(TEXMESH_BUILD_TESTS)
   texmesh_unit_test(converter_tests
     SOURCES test/obj_parser_test.cpp test/triangulate_test.cpp test/mesh_builder_test.cpp test/obj_reader_test.cpp
             test/staged_directory_test.cpp test/text_decoding_test.cpp test/mtl_parser_test.cpp
-            test/scale_space_test.cpp test/decimation_test.cpp test/tiling_test.cpp test/rate_distortion_test.cpp test/gltf_reader_test.cpp
+            test/scale_space_test.cpp test/decimation_test.cpp test/tiling_test.cpp test/rate_distortion_test.cpp test/gltf_reader_test.cpp test/ply_reader_test.cpp
     LIBS texmesh::converter)
   target_include_directories(converter_tests PRIVATE src)
 endif()

@@ -11,7 +11,7 @@ apt_packages=(
   libtinygltf-dev nlohmann-json3-dev libdraco-dev libopenimageio-dev libturbojpeg0-dev libjpeg62-turbo-dev
   libopenmesh-dev libcli11-dev libmeshoptimizer-dev libcurl4-openssl-dev libeigen3-dev
   # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev libtinyobjloader-dev gltfpack
+  libgtest-dev libgmock-dev libbenchmark-dev libtinyobjloader-dev gltfpack assimp-utils
   clang libclang-rt-14-dev
   # real components the tests drive: a browser, static HTTP servers, traffic shaping
   chromium nginx python3 iproute2

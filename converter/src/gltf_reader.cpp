@@ -16,6 +16,7 @@
 #include "mesh_builder.h"
 #include "obj_parser.h"
 #include "scan_paths.h"
+#include "value_index.h"
 #include "texmesh/accessor_data.h"
 #include "texmesh/bundle_uri.h"
 #include "texmesh/extension.h"
@@ -73,35 +74,6 @@ UvTransform texture_transform(const tinygltf::TextureInfo& info) {
   t.any = true;
   return t;
 }
-
-// Equal values share one index, so that glTF's per-primitive vertex copies become the shared positions
-// (and UVs, normals) of OBJ's statements: smooth normals then run across UV seams, and the vertex count
-// is the scan's, not its copies'.
-template <std::size_t N>
-class ValueIndex {
- public:
-  // The index of `values` (N floats), appending them to `store` when new.
-  std::uint32_t find_or_add(const float* values, std::vector<float>& store) {
-    Key key{};
-    std::memcpy(key.data(), values, sizeof(float) * N);
-    for (auto& k : key)
-      if (k == 0x80000000u) k = 0;  // -0 and +0 are one value
-    const auto [it, added] = index_.try_emplace(key, std::uint32_t(store.size() / N));
-    if (added) store.insert(store.end(), values, values + N);
-    return it->second;
-  }
-
- private:
-  using Key = std::array<std::uint32_t, N>;
-  struct Hash {
-    std::size_t operator()(const Key& k) const {
-      std::uint64_t h = 1469598103934665603ull;
-      for (std::uint32_t v : k) h = (h ^ v) * 1099511628211ull;
-      return std::size_t(h);
-    }
-  };
-  std::unordered_map<Key, std::uint32_t, Hash> index_;
-};
 
 // One primitive's vertex data after decompression: accessors read, or a Draco stream decoded.
 struct PrimitiveData {

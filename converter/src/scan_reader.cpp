@@ -5,6 +5,7 @@
 
 #include "texmesh/gltf_reader.h"
 #include "texmesh/obj_reader.h"
+#include "texmesh/ply_reader.h"
 #include "texmesh/user_error.h"
 
 namespace texmesh {
@@ -16,7 +17,8 @@ Scan read_scan(const std::filesystem::path& path, const ScanReadOptions& options
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path.string(), 0, "file not found");
   if (extension == ".obj") return read_obj(path, options, progress);
   if (extension == ".gltf" || extension == ".glb") return read_gltf(path, options, progress, scratch);
-  throw InputError(path.string(), 0, "'" + extension + "' is not a scan format texmesh reads (.obj, .gltf, .glb)");
+  if (extension == ".ply") return read_ply(path, options, progress);
+  throw InputError(path.string(), 0, "'" + extension + "' is not a scan format texmesh reads (.obj, .gltf, .glb, .ply)");
 }
 
 }  // namespace texmesh

@@ -17,7 +17,7 @@ struct ScanReadOptions {
   ImageLimits imageLimits;
 };
 
-// .obj (read_obj), .gltf or .glb (read_gltf); anything else is an InputError naming the formats taken.
+// .obj (read_obj), .gltf or .glb (read_gltf), .ply (read_ply); anything else is an InputError naming the formats taken.
 // `scratch` receives images a file embeds (see read_gltf); the caller removes it.
 Scan read_scan(const std::filesystem::path& path, const ScanReadOptions& options, Progress& progress, const std::filesystem::path& scratch);
 
