@@ -26,8 +26,8 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_odr_violation=0:intercept_tl
 
 echo "== libFuzzer (clang, ASan+UBSan), 60 s each: validate, the bundle reader of inspect/extract, the stream client's handling of responses, the OBJ/MTL parser"
 CC=clang CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTEXMESH_FUZZ=ON -DTEXMESH_BUILD_TESTS=OFF -DTEXMESH_BUILD_BENCH=OFF -DTEXMESH_WASM=OFF >/dev/null
-cmake --build build/fuzz -j "$jobs" --target validate_fuzz bundle_reader_fuzz stream_response_fuzz obj_mtl_fuzz gltf_scan_fuzz
-for fuzzer in build/fuzz/gltf_ext/validate_fuzz build/fuzz/streamer/bundle_reader_fuzz build/fuzz/streamer/stream_response_fuzz build/fuzz/converter/obj_mtl_fuzz build/fuzz/converter/gltf_scan_fuzz; do
+cmake --build build/fuzz -j "$jobs" --target validate_fuzz bundle_reader_fuzz stream_response_fuzz obj_mtl_fuzz ply_fuzz gltf_scan_fuzz
+for fuzzer in build/fuzz/gltf_ext/validate_fuzz build/fuzz/streamer/bundle_reader_fuzz build/fuzz/streamer/stream_response_fuzz build/fuzz/converter/obj_mtl_fuzz build/fuzz/converter/ply_fuzz build/fuzz/converter/gltf_scan_fuzz; do
   name=$(basename "$fuzzer")
   tests/fuzz/run_fuzz.sh "$name" "$fuzzer" build/release/cli/texmesh-gltf build/release/tools/make_test_scan/make_test_scan "build/fuzz/run-$name" 60 "$root/../shared/data"
 done

@@ -7,6 +7,7 @@
 #                                       peer corpus of malformed OBJ files in SHARED/obj-edge-cases
 #   gltf_scan_fuzz                      the generated scan as gltfpack exports it (quantized, meshopt
 #                                       compressed, plain; GLB with the texture inside) and tests/fuzz/seeds
+#   ply_fuzz                            the generated scan as assimp exports it (ASCII and binary PLY)
 # Crashes land in WORK/artifacts; any crash, leak, timeout or sanitizer report fails the run.
 # Usage: tests/fuzz/run_fuzz.sh TARGET FUZZER CLI MAKE_TEST_SCAN WORK SECONDS [SHARED]
 set -euo pipefail
@@ -49,6 +50,10 @@ PY
       gltfpack -i "$work/scan/vase.obj" -o "$work/corpus/vase${flags}.glb" $flags >/dev/null
     done
     cp "$here"/seeds/* "$work/corpus/" ;;
+  ply_fuzz)
+    dict="$here/ply.dict"
+    assimp export "$work/scan/vase.obj" "$work/corpus/vase-ascii.ply" -fply >/dev/null
+    assimp export "$work/scan/vase.obj" "$work/corpus/vase-binary.ply" -fplyb >/dev/null ;;
   *) echo "run_fuzz.sh: unknown target '$target'" >&2; exit 2 ;;
 esac
 echo "fuzzing $target for $seconds s ($(ls "$work/corpus" | wc -l) seeds)"
