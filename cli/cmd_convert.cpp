@@ -61,10 +61,10 @@ std::vector<int> parse_ladder(const std::string& text) {
 
 Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
   auto options = std::make_shared<ConvertOptions>();
-  CLI::App* sub = app.add_subcommand("convert", "Convert a textured scan (OBJ + MTL + textures, glTF or GLB) into a glTF bundle folder");
+  CLI::App* sub = app.add_subcommand("convert", "Convert a textured scan (OBJ + MTL + textures, glTF, GLB or PLY) into a glTF bundle folder");
   sub->footer("Example:\n  texmesh-gltf convert scans/statue.obj -o bundles/statue/\n\n"
               "The bundle is assembled beside the output folder and moved into place only when complete.");
-  sub->add_option("input", options->input, "The .obj, .gltf or .glb file; the files it names resolve relative to it (e.g. scans/statue.obj, scans/statue.glb)")
+  sub->add_option("input", options->input, "The .obj, .gltf, .glb or .ply file; the files it names resolve relative to it (e.g. scans/statue.obj, scans/statue.glb)")
       ->required();
   sub->add_option("-o,--output", options->outputDir, "The bundle folder to write (e.g. -o bundles/statue/)")->required();
   sub->add_flag("--glb", options->glb, "Write the core model as one .glb with embedded textures (e.g. --glb)");
@@ -76,7 +76,7 @@ Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_flag("--allow-missing-texture", options->read.allowMissingTexture,
                 "Use flat materials when an MTL library or texture is missing or unreadable (e.g. --allow-missing-texture)");
   sub->add_flag("--allow-outside-paths", options->read.allowOutsidePaths,
-                "Let mtllib/map_Kd paths and glTF image uris point outside the scan's folder (e.g. --allow-outside-paths)");
+                "Let mtllib/map_Kd paths, glTF image uris and PLY TextureFile names point outside the scan's folder (e.g. --allow-outside-paths)");
   auto single_sided = std::make_shared<bool>(false);
   sub->add_flag("--single-sided", *single_sided,
                 "Cull back faces; the default shows both sides, since scans are rarely closed (e.g. --single-sided)");

@@ -38,7 +38,7 @@ texmesh_target_defaults(texmesh_converter)
 target_include_directories(texmesh_converter PUBLIC include PRIVATE src)
 target_link_libraries(texmesh_converter
   PUBLIC texmesh::gltf_ext
-  PRIVATE PkgConfig::OIIO libjpeg-turbo::turbojpeg meshoptimizer::meshoptimizer draco::draco OpenMeshCore Threads::Threads)
+  PRIVATE PkgConfig::OIIO libjpeg-turbo::turbojpeg meshoptimizer::meshoptimizer draco::draco Threads::Threads)
 
 if(TEXMESH_BUILD_TESTS)
   texmesh_unit_test(converter_tests

@@ -142,10 +142,10 @@ TEST(Cli, GlbScansConvertAndWhatIsNotAScanFailsWithOneLine) {
   // What is not a scan: a cut GLB, a bundle texmesh wrote, a format it does not read.
   const auto bytes = test::file_bytes(glb);
   std::ofstream(dir.path() / "cut.glb", std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), 100000);
-  std::ofstream(dir.path() / "scan.ply") << "ply\nformat ascii 1.0\nend_header\n";
+  std::ofstream(dir.path() / "scan.stl") << "solid x\nendsolid x\n";
   const std::vector<std::pair<fs::path, std::string>> refused{{dir.path() / "cut.glb", "not a valid GLB: header says"},
                                                               {dir.path() / "usnm" / (glb.stem().string() + ".glb"), "is already a texmesh bundle"},
-                                                              {dir.path() / "scan.ply", "'.ply' is not a scan format texmesh reads"}};
+                                                              {dir.path() / "scan.stl", "'.stl' is not a scan format texmesh reads"}};
   for (const auto& [input, why] : refused) {
     const auto r = run({kCli, "-q", "convert", input.string(), "-o", (dir.path() / "out").string()});
     EXPECT_EQ(r.exitCode, 2) << input << ": " << r.err;

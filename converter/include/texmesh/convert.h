@@ -1,4 +1,4 @@
-// The converter pipeline: a scan (OBJ, glTF or GLB) in, a glTF bundle folder out, assembled aside and moved into place
+// The converter pipeline: a scan (OBJ, glTF, GLB or PLY) in, a glTF bundle folder out, assembled aside and moved into place
 // only once complete and checked.
 #pragma once
 
@@ -15,7 +15,7 @@
 namespace texmesh {
 
 struct ConvertOptions {
-  std::filesystem::path input;      // the .obj, .gltf or .glb file
+  std::filesystem::path input;      // the .obj, .gltf, .glb or .ply file
   std::filesystem::path outputDir;  // the bundle folder
   bool glb = false;                 // one .glb for the core instead of .gltf + .bin + images
   bool force = false;               // replace a non-empty output folder
