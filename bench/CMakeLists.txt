@@ -3,23 +3,19 @@ find_package(tinyobjloader REQUIRED)
 
 add_executable(bench_ingest ingest_bench.cpp)
 texmesh_target_defaults(bench_ingest)
-texmesh_tinygltf_first(bench_ingest)
 target_link_libraries(bench_ingest PRIVATE texmesh::converter tinyobjloader::tinyobjloader)
 
 add_executable(bench_lod lod_bench.cpp)
 texmesh_target_defaults(bench_lod)
-texmesh_tinygltf_first(bench_lod)
 target_link_libraries(bench_lod PRIVATE texmesh::converter)
 
 add_executable(bench_tiles tiles_bench.cpp)
 texmesh_target_defaults(bench_tiles)
-texmesh_tinygltf_first(bench_tiles)
 target_link_libraries(bench_tiles PRIVATE texmesh::converter)
 target_include_directories(bench_tiles PRIVATE ${PROJECT_SOURCE_DIR}/converter/src)
 
 add_executable(bench_streamer streamer_bench.cpp)
 texmesh_target_defaults(bench_streamer)
-texmesh_tinygltf_first(bench_streamer)
 target_link_libraries(bench_streamer PRIVATE texmesh::streamer texmesh::converter)
 target_include_directories(bench_streamer PRIVATE ${PROJECT_SOURCE_DIR}/streamer/src)
 
@@ -33,13 +29,11 @@ add_executable(bench_startup_trivial startup_trivial.cpp)
 target_link_options(bench_startup_trivial PRIVATE "LINKER:--as-needed" -static-libstdc++ -static-libgcc)
 add_executable(bench_startup_linked startup_linked.cpp)
 texmesh_target_defaults(bench_startup_linked)
-texmesh_tinygltf_first(bench_startup_linked)
 target_link_libraries(bench_startup_linked PRIVATE texmesh::converter)
 
 # Quality per byte in texture space over real traces (bench/texture_quality.cpp, docs/streaming.md).
 add_executable(bench_texture_quality texture_quality.cpp)
 texmesh_target_defaults(bench_texture_quality)
-texmesh_tinygltf_first(bench_texture_quality)
 target_link_libraries(bench_texture_quality PRIVATE texmesh::streamer texmesh::converter)
 target_include_directories(bench_texture_quality PRIVATE ${PROJECT_SOURCE_DIR}/converter/src)
 
@@ -47,6 +41,5 @@ target_include_directories(bench_texture_quality PRIVATE ${PROJECT_SOURCE_DIR}/c
 find_package(JPEG REQUIRED)
 add_executable(bench_progressive_tiles progressive_tiles.cpp)
 texmesh_target_defaults(bench_progressive_tiles)
-texmesh_tinygltf_first(bench_progressive_tiles)
 target_link_libraries(bench_progressive_tiles PRIVATE texmesh::streamer texmesh::converter JPEG::JPEG)
 target_include_directories(bench_progressive_tiles PRIVATE ${PROJECT_SOURCE_DIR}/converter/src)

@@ -12,7 +12,6 @@ target_include_directories(texmesh-gltf PRIVATE $<TARGET_PROPERTY:texmesh_conver
 target_compile_definitions(texmesh-gltf PRIVATE TEXMESH_CONVERT_MODULE="$<TARGET_FILE_NAME:texmesh_convert_module>" TEXMESH_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
 target_link_libraries(texmesh-gltf PRIVATE texmesh::streamer texmesh::gltf_ext CLI11::CLI11 ${CMAKE_DL_LIBS})
 target_link_options(texmesh-gltf PRIVATE "LINKER:--as-needed")
-texmesh_tinygltf_first(texmesh-gltf)
 add_dependencies(texmesh-gltf texmesh_convert_module)
 
 if(TEXMESH_BUILD_TESTS)

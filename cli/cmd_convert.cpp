@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
 
 #include "commands.h"
@@ -11,7 +12,7 @@
 namespace texmesh::cli {
 namespace {
 
-// "0.5,0.25" -> {0.5, 0.25}; "none" -> {}. Each in (0, 1), strictly descending.
+// "0.5,0.25" -> {0.5, 0.25}; "none" -> {}. The ranges are checked by the library (lod.targets).
 std::vector<double> parse_level_targets(const std::string& text) {
   if (text == "none") return {};
   std::vector<double> out;
@@ -21,9 +22,7 @@ std::vector<double> parse_level_targets(const std::string& text) {
     const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     char* end = nullptr;
     const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !(v > 0 && v < 1))
-      throw UserError("--levels: '" + item + "' is not a fraction between 0 and 1 (e.g. --levels 0.5,0.25,0.1,0.05)");
-    if (!out.empty() && v >= out.back()) throw UserError("--levels: fractions must be descending, got " + text);
+    if (item.empty() || *end != '\0') throw UserError("--levels: '" + item + "' is not a number (e.g. --levels 0.5,0.25,0.1,0.05)");
     out.push_back(v);
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -55,6 +54,19 @@ std::vector<int> parse_ladder(const std::string& text) {
     return ladder;
   }
   return parts;
+}
+
+// The library names an option by its field; the user typed a flag.
+std::string flag_of(const std::string& field) {
+  static const std::map<std::string, std::string> flags{
+      {"lod.axis", "--axis"}, {"lod.sigmas", "--sigmas"}, {"lod.scales", "--scales"}, {"lod.targets", "--levels"},
+      {"lod.maxError", "--max-error"}, {"fallbackLevel", "--fallback-level"}, {"tiles.grid.tileSize", "--tile-size"},
+      {"tiles.grid", "--tiles"}, {"tiles.ladder", "--ladder"}, {"tiles.qualityRange", "--quality-range"}, {"tiles.quality", "--quality"},
+      {"tiles.qualityStep", "--quality-step"}, {"tiles.deltaQ", "--delta-q"}, {"tiles.fallbackSize", "--fallback-size"},
+      {"tiles.fallbackQuality", "--fallback-quality"}, {"tiles.lambdaCount", "--lambda-count"}, {"tiles.separateFiles", "--tile-files"},
+      {"input", "input"}, {"outputDir", "--output"}};
+  const auto it = flags.find(field);
+  return it == flags.end() ? field : it->second;
 }
 
 }  // namespace
@@ -167,7 +179,12 @@ Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
             options->lod.axis = *axis == "x" ? 0 : (*axis == "y" ? 1 : 2);
             options->lod.targets = parse_level_targets(*levels);
             TerminalProgress progress(global.quiet);
-            const ConvertResult r = load_converter()(*options, progress);
+            ConvertResult r;
+            try {
+              r = load_converter()(*options, progress);
+            } catch (const OptionError& e) {
+              throw UserError(flag_of(e.field()) + ": " + e.problem());
+            }
             if (!global.quiet) {
               std::uint64_t total = 0;
               for (const auto& f : r.files) total += f.bytes;

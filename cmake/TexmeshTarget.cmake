@@ -24,16 +24,9 @@ function(texmesh_unit_test name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   texmesh_target_defaults(${name})
-  texmesh_tinygltf_first(${name})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
     TEXMESH_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
     TEXMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
-endfunction()
-
-# Debian's libdraco.so carries its own, differently built copy of tinygltf and exports its symbols. An
-# executable must load libtinygltf.so first so that every tinygltf call binds there (tests check it).
-function(texmesh_tinygltf_first target)
-  target_link_options(${target} PRIVATE "LINKER:--push-state,--no-as-needed" -ltinygltf "LINKER:--pop-state")
 endfunction()

@@ -1,6 +1,7 @@
 # From a textured scan to a glTF bundle: ingestion, analysis, levels, tiles, writing.
 add_library(texmesh_converter
   src/convert.cpp
+  src/convert_options.cpp
   src/core_model.cpp
   src/decimation.cpp
   src/draco_core.cpp
@@ -35,7 +36,9 @@ add_library(texmesh_converter
 )
 add_library(texmesh::converter ALIAS texmesh_converter)
 texmesh_target_defaults(texmesh_converter)
-target_include_directories(texmesh_converter PUBLIC include PRIVATE src)
+target_include_directories(texmesh_converter PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE src)
+set_target_properties(texmesh_converter PROPERTIES EXPORT_NAME converter)
 target_link_libraries(texmesh_converter
   PUBLIC texmesh::gltf_ext
   PRIVATE PkgConfig::OIIO libjpeg-turbo::turbojpeg meshoptimizer::meshoptimizer draco::draco Threads::Threads)
@@ -44,7 +47,7 @@ if(TEXMESH_BUILD_TESTS)
   texmesh_unit_test(converter_tests
     SOURCES test/obj_parser_test.cpp test/triangulate_test.cpp test/mesh_builder_test.cpp test/obj_reader_test.cpp
             test/staged_directory_test.cpp test/text_decoding_test.cpp test/mtl_parser_test.cpp
-            test/scale_space_test.cpp test/decimation_test.cpp test/tiling_test.cpp test/rate_distortion_test.cpp test/gltf_reader_test.cpp test/ply_reader_test.cpp
+            test/scale_space_test.cpp test/decimation_test.cpp test/tiling_test.cpp test/rate_distortion_test.cpp test/gltf_reader_test.cpp test/ply_reader_test.cpp test/convert_options_test.cpp
     LIBS texmesh::converter)
   target_include_directories(converter_tests PRIVATE src)
 endif()
@@ -62,7 +65,6 @@ if(TEXMESH_FUZZ)
   target_link_options(ply_fuzz PRIVATE -fsanitize=fuzzer)
   add_executable(gltf_scan_fuzz fuzz/gltf_scan_fuzz.cpp)
   texmesh_target_defaults(gltf_scan_fuzz)
-  texmesh_tinygltf_first(gltf_scan_fuzz)
   target_link_libraries(gltf_scan_fuzz PRIVATE texmesh::converter)
   target_link_options(gltf_scan_fuzz PRIVATE -fsanitize=fuzzer)
 endif()

@@ -31,9 +31,15 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/schema_files.cpp
   COMMENT "Embedding spec/schema")
 add_library(texmesh::gltf_ext ALIAS texmesh_gltf_ext)
 texmesh_target_defaults(texmesh_gltf_ext)
-target_include_directories(texmesh_gltf_ext PUBLIC include PRIVATE src)
+target_include_directories(texmesh_gltf_ext PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE src)
+set_target_properties(texmesh_gltf_ext PROPERTIES EXPORT_NAME gltf_ext)
 target_compile_definitions(texmesh_gltf_ext PRIVATE TEXMESH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(texmesh_gltf_ext PUBLIC TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PRIVATE libjpeg-turbo::turbojpeg meshoptimizer::meshoptimizer)
+# Debian's libdraco.so carries its own, differently built copy of tinygltf and exports its symbols: whatever
+# links texmesh (our executables, and a consumer of the installed package) loads libtinygltf.so first, so
+# that every tinygltf call binds there (tests check it). An interface option, so it travels with the target.
+target_link_options(texmesh_gltf_ext INTERFACE "LINKER:--push-state,--no-as-needed" -ltinygltf "LINKER:--pop-state")
 
 if(TEXMESH_BUILD_TESTS)
   texmesh_unit_test(gltf_ext_tests SOURCES test/image_header_test.cpp test/gltf_container_test.cpp test/durable_write_test.cpp test/tile_addressing_test.cpp test/schema_check_test.cpp
@@ -44,7 +50,6 @@ endif()
 if(TEXMESH_FUZZ)
   add_executable(validate_fuzz fuzz/validate_fuzz.cpp)
   texmesh_target_defaults(validate_fuzz)
-  texmesh_tinygltf_first(validate_fuzz)
   target_link_libraries(validate_fuzz PRIVATE texmesh::gltf_ext)
   target_link_options(validate_fuzz PRIVATE -fsanitize=fuzzer)
 endif()

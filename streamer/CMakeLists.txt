@@ -24,7 +24,9 @@ add_library(texmesh_streamer
 )
 add_library(texmesh::streamer ALIAS texmesh_streamer)
 texmesh_target_defaults(texmesh_streamer)
-target_include_directories(texmesh_streamer PUBLIC include PRIVATE src)
+target_include_directories(texmesh_streamer PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE src)
+set_target_properties(texmesh_streamer PROPERTIES EXPORT_NAME streamer)
 target_link_libraries(texmesh_streamer PUBLIC texmesh::gltf_ext PRIVATE CURL::libcurl)
 
 if(TEXMESH_BUILD_TESTS)
@@ -38,7 +40,6 @@ if(TEXMESH_FUZZ)
   foreach(fuzzer bundle_reader_fuzz stream_response_fuzz)
     add_executable(${fuzzer} fuzz/${fuzzer}.cpp)
     texmesh_target_defaults(${fuzzer})
-    texmesh_tinygltf_first(${fuzzer})
     target_link_libraries(${fuzzer} PRIVATE texmesh::streamer)
     target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
   endforeach()

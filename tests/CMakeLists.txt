@@ -16,6 +16,14 @@ texmesh_integration_test(bad_images_tests SOURCES integration/bad_images_test.cp
 texmesh_integration_test(stream_session_tests SOURCES integration/stream_session_test.cpp LIBS texmesh::converter texmesh::streamer)
 texmesh_integration_test(lod_bundle_tests SOURCES integration/lod_bundle_test.cpp LIBS texmesh::converter draco::draco)
 
+# The installed package (headers, static libraries, texmeshConfig.cmake) used by a project of its own.
+# (Not in the sanitizer build: a consumer built without the sanitizers cannot link its libraries.)
+if(NOT TEXMESH_SANITIZE)
+  add_test(NAME install_consumer
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/install_consumer.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-install)
+  set_tests_properties(install_consumer PROPERTIES LABELS integration TIMEOUT 300)
+endif()
+
 # Bundles of every real scan (.gltf and .glb), made once by the CLI and judged by the tools below.
 set(TEXMESH_TEST_BUNDLES ${CMAKE_BINARY_DIR}/test-bundles)
 add_test(NAME convert_scans

@@ -1,6 +1,7 @@
 #include "texmesh/convert.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -17,6 +18,7 @@
 #include "texmesh/tile_tables.h"
 #include "texmesh/version.h"
 #include "texture_tiles.h"
+#include "tile_grid.h"
 #include "gltf_builder.h"
 
 #ifndef TEXMESH_VERSION
@@ -92,13 +94,59 @@ void verify_bundle(const fs::path& core, const LodSet& lods, std::size_t fallbac
   }
 }
 
+// A scan handed over in memory holds what a reader would have guaranteed: indices in range, one normal
+// (and UV, colour) per vertex, materials and textures that exist, textures whose files are there.
+void check_scan(const Scan& scan, const std::string& name) {
+  auto fail = [&](const std::string& why) { throw InputError(name, 0, why); };
+  const TriangleMesh& m = scan.mesh;
+  const std::size_t n = m.vertexCount();
+  if (m.positions.size() != 3 * n || m.normals.size() != 3 * n) fail("the mesh needs 3 position and 3 normal floats per vertex");
+  if (!m.texcoords.empty() && m.texcoords.size() != 2 * n) fail("the mesh has texture coordinates, but not 2 per vertex");
+  if (!m.colors.empty() && m.colors.size() != 3 * n) fail("the mesh has colours, but not 3 per vertex");
+  for (float v : m.positions)
+    if (!std::isfinite(v)) fail("a position is not finite");
+  if (m.triangleCount() == 0) fail("the mesh has no triangles");
+  for (std::size_t p = 0; p < m.primitives.size(); ++p) {
+    if (m.primitives[p].material >= scan.materials.size()) fail("primitive " + std::to_string(p) + " names a material that does not exist");
+    if (m.primitives[p].indices.size() % 3) fail("primitive " + std::to_string(p) + " is not a triangle list");
+    for (std::uint32_t i : m.primitives[p].indices)
+      if (i >= n) fail("primitive " + std::to_string(p) + " uses vertex " + std::to_string(i) + " of " + std::to_string(n));
+  }
+  for (const Material& mat : scan.materials)
+    if (mat.baseColorTexture >= int(scan.textures.size()) || mat.baseColorTexture < -1) fail("material '" + mat.name + "' names a texture that does not exist");
+  for (const TextureImage& t : scan.textures) {
+    std::error_code ec;
+    if (!fs::is_regular_file(t.path, ec) || t.width <= 0 || t.height <= 0) fail("texture '" + t.path.string() + "' is not a probed image file (see probe_image)");
+  }
+  if (!scan.textures.empty() && m.texcoords.empty()) fail("the scan has textures but the mesh has no texture coordinates");
+  if (scan.name.empty() || scan.name != file_safe_name(scan.name, "")) fail("the scan's name '" + scan.name + "' is not a file-name-safe stem");
+}
+
+ConvertResult write_bundle(StagedDirectory& staged, const Scan& scan, const ConvertOptions& options, Progress& progress, const fs::path& embedded_images);
+
 }  // namespace
 
 ConvertResult convert(const ConvertOptions& options, Progress& progress) {
+  check_convert_options(options);
   StagedDirectory staged(options.outputDir, options.force);  // refuses a non-empty target before any work
   // Images a glTF embeds become files here for the tiler, and leave before the bundle is checked.
   const fs::path embedded_images = staged.path() / ".embedded-images";
   const Scan scan = read_scan(options.input, options.read, progress, embedded_images);
+  return write_bundle(staged, scan, options, progress, embedded_images);
+}
+
+ConvertResult convert_scan(const Scan& scan, const ConvertOptions& options, Progress& progress) {
+  ConvertOptions checked = options;
+  if (checked.input.empty()) checked.input = scan.name;  // names the scan in messages
+  check_convert_options(checked);
+  check_scan(scan, checked.input.string());
+  StagedDirectory staged(options.outputDir, options.force);
+  return write_bundle(staged, scan, checked, progress, {});
+}
+
+namespace {
+
+ConvertResult write_bundle(StagedDirectory& staged, const Scan& scan, const ConvertOptions& options, Progress& progress, const fs::path& embedded_images) {
   // Checked before the work, not found by the read-back after it.
   if (scan.mesh.primitives.size() > kMaxLevelPrimitives)
     throw InputError(options.input.string(), 0,
@@ -110,6 +158,7 @@ ConvertResult convert(const ConvertOptions& options, Progress& progress) {
     throw InputError(options.input.string(), 0,
                      "uses " + std::to_string(scan.textures.size()) + " textures of " + std::to_string(texels) + " texels in all; a bundle holds at most " +
                          std::to_string(kMaxTiledTextures) + " textures and " + std::to_string(kMaxBundleTexels) + " texels");
+  for (const TextureImage& t : scan.textures) (void)plan_tile_grid(t.width, t.height, options.tiles.grid);  // a grid too fine for a texture
 
   LodSet lods = build_lods(scan.mesh, options.lod, progress);
   if (options.meshopt) match_meshopt_rotation(lods);
@@ -154,7 +203,7 @@ ConvertResult convert(const ConvertOptions& options, Progress& progress) {
     }
     images.push_back(std::move(image));
   }
-  fs::remove_all(embedded_images);
+  if (!embedded_images.empty()) fs::remove_all(embedded_images);
 
   progress.begin("writing glTF", 0);
   CoreModelOptions core;
@@ -213,5 +262,7 @@ ConvertResult convert(const ConvertOptions& options, Progress& progress) {
   result.coreTriangles = core_mesh.triangleCount();
   return result;
 }
+
+}  // namespace
 
 }  // namespace texmesh

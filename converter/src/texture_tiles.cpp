@@ -75,16 +75,6 @@ std::vector<int> quality_ladder(const TileOptions& o) {
   std::vector<int> ladder = o.ladder;
   if (ladder.empty())
     for (int q = 10; q <= 100; q += 5) ladder.push_back(q);
-  for (std::size_t i = 0; i < ladder.size(); ++i) {
-    if (ladder[i] < 1 || ladder[i] > 100) throw UserError("--ladder: quality " + std::to_string(ladder[i]) + " is outside 1..100");
-    if (i && ladder[i] <= ladder[i - 1]) throw UserError("--ladder: qualities must be strictly ascending");
-  }
-  if (ladder.size() > 100) throw UserError("--ladder: at most 100 qualities");
-  if (o.qualityLow > o.qualityHigh) throw UserError("--quality-range: the low bound is above the high one");
-  for (int q : {o.qualityLow, o.qualityHigh})
-    if (std::find(ladder.begin(), ladder.end(), q) == ladder.end())
-      throw UserError("--quality-range: bound " + std::to_string(q) + " is not on the ladder");
-  if (o.quality < o.qualityLow || o.quality > o.qualityHigh) throw UserError("--quality " + std::to_string(o.quality) + " is outside --quality-range");
   return ladder;
 }
 

@@ -29,7 +29,7 @@ struct TextureTiling {
 // pixels the tiles are encoded from.
 Pixels opaque_pixels(const Pixels& in);
 
-// The ladder the options ask for, checked (ascending, 1..100, containing both bounds and every Q_i).
+// The ladder the options ask for (10, 15, ..., 100 when they name none); check_convert_options checked it.
 std::vector<int> quality_ladder(const TileOptions& options);
 
 // `primitives`: indices into lods.mesh.primitives of the primitives whose material uses `image`;

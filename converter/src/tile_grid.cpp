@@ -30,10 +30,8 @@ TileGrid plan_tile_grid(int width, int height, const TileGridRequest& r) {
   g.width = width;
   g.height = height;
   if (r.tileSize > 0) {
-    if (r.tileSize % 16) throw UserError("--tile-size " + std::to_string(r.tileSize) + ": tile sides must be multiples of 16");
     g.tileWidth = g.tileHeight = r.tileSize;
   } else if (r.columns > 0 && r.rows > 0) {
-    if (r.columns > 16 || r.rows > 16) throw UserError("--tiles " + std::to_string(r.columns) + "x" + std::to_string(r.rows) + ": at most 16x16 tiles");
     g.tileWidth = round_up16((width + r.columns - 1) / r.columns);
     g.tileHeight = round_up16((height + r.rows - 1) / r.rows);
   } else {

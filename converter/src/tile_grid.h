@@ -28,7 +28,8 @@ struct TileGrid {
 };
 
 // Automatic: tiles of at least 128 texels a side and at most 16 x 16 of them (the paper's finding).
-// Throws UserError for a tile size that is not a multiple of 16 or a grid of more than 16 x 16.
+// The request is checked by check_convert_options; throws UserError when the tile size it names cuts this
+// texture into more than 16 x 16 tiles.
 TileGrid plan_tile_grid(int width, int height, const TileGridRequest& request);
 
 // Per texel (row-major, width x height): 1 when some triangle covers the texel's centre or one of its

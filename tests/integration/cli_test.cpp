@@ -156,6 +156,27 @@ TEST(Cli, GlbScansConvertAndWhatIsNotAScanFailsWithOneLine) {
   }
 }
 
+TEST(Cli, OptionsAreCheckedBeforeTheScanIsReadAndNamedByTheirFlag) {
+  TempDir dir;
+  const std::string missing = (dir.path() / "missing.obj").string();
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+      {{"--quality", "30"}, "--quality: 30 is outside the quality range 40..100"},
+      {{"--quality-range", "42:100"}, "--quality-range: bound 42 is not on the ladder"},
+      {{"--levels", "0.25,0.5"}, "--levels: fractions must descend"},
+      {{"--tile-size", "100"}, "--tile-size: 100 is not a multiple of 16"},
+  };
+  for (const auto& [flags, message] : cases) {
+    std::vector<std::string> argv{kCli, "-q", "convert", missing, "-o", (dir.path() / "out").string()};
+    argv.insert(argv.end(), flags.begin(), flags.end());
+    const auto r = run(argv);
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    const auto err = lines(r.err);
+    ASSERT_EQ(err.size(), 1u) << r.err;
+    EXPECT_EQ(err[0], "texmesh-gltf: error: " + message);
+    EXPECT_FALSE(fs::exists(dir.path() / "out"));
+  }
+}
+
 TEST(Cli, FailedRunLeavesAnExistingOutputAsItWas) {
   TEXMESH_REQUIRE_SHARED_DATA();
   TempDir out;

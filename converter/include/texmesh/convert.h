@@ -44,6 +44,18 @@ struct ConvertResult {
   std::size_t coreTriangles = 0;  // the fallback level's
 };
 
+// Throws OptionError naming the first field out of its range ("tiles.quality", "lod.targets"), with the
+// range in words; convert() calls it before reading anything, so a bad option costs no work.
+void check_convert_options(const ConvertOptions& options);
+
+// Reads the scan, builds the levels and the tiles, writes the bundle beside `outputDir`, checks it against
+// every rule of the spec and moves it into place. Throws OptionError, InputError (the scan), UserError
+// (the output folder), Cancelled (progress said stop); a runtime_error is a bug (the check failed).
 ConvertResult convert(const ConvertOptions& options, Progress& progress);
+
+// The same for a scan already in memory (built by the caller, or read with read_scan): `options.input` is
+// ignored but names the scan in messages. The scan is checked as a reader would have (indices in range,
+// one normal per vertex, UVs where textures are, textures probed from files; InputError otherwise).
+ConvertResult convert_scan(const Scan& scan, const ConvertOptions& options, Progress& progress);
 
 }  // namespace texmesh

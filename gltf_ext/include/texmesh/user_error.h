@@ -32,6 +32,19 @@ class InputError : public UserError {
   std::string problem_;
 };
 
+// A library option out of its range, named by its field ("tiles.quality"): what() reads
+// "tiles.quality: <problem>"; a front end maps the field to its own spelling (the CLI's flag).
+class OptionError : public UserError {
+ public:
+  OptionError(std::string field, std::string problem) : UserError(field + ": " + problem), field_(std::move(field)), problem_(std::move(problem)) {}
+  const std::string& field() const { return field_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string field_;
+  std::string problem_;
+};
+
 // The user asked to stop (SIGINT/SIGTERM); long work checks for it between steps.
 class Cancelled : public std::runtime_error {
  public:
