@@ -8,8 +8,8 @@
 namespace texmesh {
 
 struct TileGridRequest {
-  int columns = 0, rows = 0;  // --tiles CxR; 0 = automatic
-  int tileSize = 0;           // --tile-size S; 0 = automatic
+  int columns = 0, rows = 0;  // a grid of columns x rows tiles, 1..16 each; 0 = automatic
+  int tileSize = 0;           // texels a side, a multiple of 16; 0 = automatic (wins over columns/rows)
 };
 
 struct TileOptions {

@@ -1,4 +1,4 @@
-// The tool's name and version, written as every glTF asset's generator and printed by --version.
+// The tool's name and version, written as every glTF asset's generator and printed by the command line.
 #pragma once
 
 #include <string>

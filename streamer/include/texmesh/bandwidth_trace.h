@@ -13,7 +13,7 @@ class BandwidthTrace {
  public:
   // Throws UserError for an unreadable, empty or malformed file, or one that carries no data at all.
   static BandwidthTrace load(const std::filesystem::path& path);
-  // A constant link (for tests and for --bandwidth without --trace).
+  // A constant link (for tests, and for a fixed bandwidth without a recorded trace).
   static BandwidthTrace constant(double bytes_per_second);
   BandwidthTrace scaled(double factor) const;
 

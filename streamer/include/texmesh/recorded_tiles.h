@@ -1,7 +1,8 @@
 // A tile list a client recorded: the tiles that arrived, in their order and at their qualities, and the
-// level it reached, read from a report of `texmesh-gltf stream` or of the browser runtime (its onComplete
-// report has the same fields). `stream --tiles-from` fetches exactly that list instead of scheduling, so
-// what a viewer had can be had again as a GLB (the browser test compares its final frame with one).
+// level it reached, read from a stream report (the CLI's, or the browser runtime's onComplete report,
+// which has the same fields). StreamOptions::recordedTiles fetches exactly that list instead of
+// scheduling, so what a viewer had can be had again as a GLB (the browser test compares its final frame
+// with one).
 #pragma once
 
 #include <cstdint>
