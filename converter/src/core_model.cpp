@@ -64,8 +64,9 @@ tinygltf::Model build_core_model(const Scan& scan, const TriangleMesh& mesh, con
     mat.name = m.name;
     mat.pbrMetallicRoughness.baseColorFactor.assign(m.baseColorFactor.begin(), m.baseColorFactor.end());
     mat.pbrMetallicRoughness.baseColorTexture.index = m.baseColorTexture;
-    mat.pbrMetallicRoughness.metallicFactor = 0.0;  // scanned surfaces are dielectric, lit diffusely
-    mat.pbrMetallicRoughness.roughnessFactor = 1.0;
+    mat.pbrMetallicRoughness.metallicFactor = m.metallicFactor;
+    mat.pbrMetallicRoughness.roughnessFactor = m.roughnessFactor;
+    if (m.emissiveFactor != std::array<float, 3>{0.0f, 0.0f, 0.0f}) mat.emissiveFactor.assign(m.emissiveFactor.begin(), m.emissiveFactor.end());
     mat.doubleSided = options.doubleSided;
     if (m.baseColorFactor[3] < 1.0f) mat.alphaMode = "BLEND";
     model.materials.push_back(std::move(mat));

@@ -258,7 +258,7 @@ class GltfReader {
     if (!dropped_maps_.empty()) {
       std::string list;
       for (const std::string& m : dropped_maps_) list += (list.empty() ? "" : ", ") + m;
-      progress_.notice(name + "material maps other than base colour are not carried into the bundle: " + list);
+      progress_.notice(name + "material maps other than base colour are not carried into the bundle (their factors are): " + list);
     }
   }
 
@@ -343,13 +343,21 @@ class GltfReader {
   Material material(int index, Scan& scan) {
     Material out;
     if (index < 0) {
-      out.name = "default";  // glTF's default material: white, untextured
+      out.name = "default";  // glTF's default material: white, untextured, metallic 1 and roughness 1
+      out.metallicFactor = 1.0f;
       return out;
     }
     const tinygltf::Material& m = model_.materials[std::size_t(index)];
     out.name = m.name.empty() ? "material_" + std::to_string(index) : m.name;
     const auto& f = m.pbrMetallicRoughness.baseColorFactor;
     if (f.size() == 4) out.baseColorFactor = {float(f[0]), float(f[1]), float(f[2]), float(f[3])};
+    const auto& e = m.emissiveFactor;
+    if (e.size() == 3) out.emissiveFactor = {float(e[0]), float(e[1]), float(e[2])};
+    out.metallicFactor = float(m.pbrMetallicRoughness.metallicFactor);
+    out.roughnessFactor = float(m.pbrMetallicRoughness.roughnessFactor);
+    for (float v : {out.baseColorFactor[0], out.baseColorFactor[1], out.baseColorFactor[2], out.baseColorFactor[3], out.metallicFactor, out.roughnessFactor,
+                    out.emissiveFactor[0], out.emissiveFactor[1], out.emissiveFactor[2]})
+      if (!(v >= 0.0f && v <= 1.0f)) throw UserError("material '" + out.name + "' has a factor outside 0..1");
     if (m.normalTexture.index >= 0) dropped_maps_.insert("normal");
     if (m.occlusionTexture.index >= 0) dropped_maps_.insert("occlusion");
     if (m.emissiveTexture.index >= 0) dropped_maps_.insert("emissive");

@@ -403,7 +403,10 @@ TEST(GltfReader, TheSmithsonianDracoGlbReadsAsItsObj) {
   EXPECT_EQ(s.textures[0].width, 2048);
   // The GLB embeds the very JPEG the OBJ's material names.
   EXPECT_EQ(test::file_bytes(s.textures[0].path), test::file_bytes(folder / "usnm_1145291_diffuse.jpg"));
-  EXPECT_TRUE(progress.said("not carried into the bundle: normal, occlusion"));
+  EXPECT_TRUE(progress.said("not carried into the bundle (their factors are): normal, occlusion"));
+  ASSERT_EQ(s.materials.size(), 1u);
+  EXPECT_FLOAT_EQ(s.materials[0].metallicFactor, 0.1f);  // as the Smithsonian's material has them
+  EXPECT_FLOAT_EQ(s.materials[0].roughnessFactor, 0.8f);
   // Draco quantized the positions; both sides within a small fraction of the diagonal.
   EXPECT_TRUE(every_vertex_matches(reference, s, 2e-4 * diagonal(reference), 2.0 / 4095));
 }

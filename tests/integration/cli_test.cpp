@@ -156,6 +156,37 @@ TEST(Cli, GlbScansConvertAndWhatIsNotAScanFailsWithOneLine) {
   }
 }
 
+// A scan exported to GLB by another tool converts to the bundle its OBJ converts to: the same levels (the
+// triangle counts the targets give, vertex counts and errors as close as quantization leaves them) and
+// the same texture tiling.
+TEST(Cli, GltfpackExportsConvertToTheBundleOfTheirObj) {
+  TEXMESH_REQUIRE_SHARED_DATA();
+  if (std::system("gltfpack -v >/dev/null 2>&1") != 0) GTEST_SKIP() << "gltfpack is not installed (scripts/install-deps.sh installs it)";
+  TempDir dir;
+  const fs::path obj = test::shared_data() / "meshes/spot/spot.obj";
+  auto bundle_summary = [&](const fs::path& input, const std::string& name) {
+    const auto converted = run({kCli, "-q", "convert", input.string(), "-o", (dir.path() / name).string()});
+    EXPECT_EQ(converted.exitCode, 0) << converted.err;
+    const auto inspected = run({kCli, "inspect", (dir.path() / name / (input.stem().string() + ".gltf")).string(), "--json"});
+    return nlohmann::json::parse(inspected.out)["streaming"];
+  };
+  const nlohmann::json reference = bundle_summary(obj, "obj");
+  for (const std::string flags : {"-noq", "", "-c"}) {
+    const fs::path glb = dir.path() / ("spot" + flags + ".glb");
+    ASSERT_EQ(std::system(("gltfpack -i '" + obj.string() + "' -o '" + glb.string() + "' " + flags + " >/dev/null 2>&1").c_str()), 0);
+    const nlohmann::json s = bundle_summary(glb, "glb" + flags);
+    ASSERT_EQ(s["levels"].size(), reference["levels"].size()) << flags;
+    for (std::size_t k = 0; k < s["levels"].size(); ++k) {
+      const auto &a = s["levels"][k], &b = reference["levels"][k];
+      EXPECT_EQ(a["triangles"], b["triangles"]) << flags << " level " << k;
+      EXPECT_NEAR(a["vertices"].get<double>(), b["vertices"].get<double>(), 0.02 * b["vertices"].get<double>()) << flags << " level " << k;
+      EXPECT_NEAR(a["errorMax"].get<double>(), b["errorMax"].get<double>(), 0.5 * b["errorMax"].get<double>() + 1e-6) << flags << " level " << k;
+    }
+    ASSERT_EQ(s["textures"].size(), 1u) << flags;
+    for (const char* key : {"width", "height", "columns", "rows"}) EXPECT_EQ(s["textures"][0][key], reference["textures"][0][key]) << flags << " " << key;
+  }
+}
+
 TEST(Cli, OptionsAreCheckedBeforeTheScanIsReadAndNamedByTheirFlag) {
   TempDir dir;
   const std::string missing = (dir.path() / "missing.obj").string();

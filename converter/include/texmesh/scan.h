@@ -24,6 +24,11 @@ struct Material {
   std::string name;
   std::array<float, 4> baseColorFactor{1.0f, 1.0f, 1.0f, 1.0f};
   int baseColorTexture = -1;  // index into Scan::textures, -1 = none
+  // glTF's other factors, carried to the core as the scan had them (OBJ and PLY scans are dielectric and
+  // lit diffusely: metallic 0, roughness 1).
+  float metallicFactor = 0.0f;
+  float roughnessFactor = 1.0f;
+  std::array<float, 3> emissiveFactor{0.0f, 0.0f, 0.0f};
 };
 
 struct Primitive {
