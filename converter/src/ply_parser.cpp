@@ -1,5 +1,6 @@
 #include "ply_parser.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -102,10 +103,11 @@ class ValueReader {
     const std::size_t start = at_;
     while (at_ < bytes_.size() && !(bytes_[at_] == ' ' || bytes_[at_] == '\t' || bytes_[at_] == '\r' || bytes_[at_] == '\n')) ++at_;
     if (start == at_) fail(std::string("the file ends inside the data (expected ") + what + ")");
-    const std::string token(reinterpret_cast<const char*>(bytes_.data() + start), at_ - start);
-    char* end = nullptr;
-    const double v = std::strtod(token.c_str(), &end);
-    if (*end != '\0' || !std::isfinite(v)) fail(std::string(what) + " '" + token + "' is not a finite number");
+    const char* first = reinterpret_cast<const char*>(bytes_.data() + start);
+    const char* last = first + (at_ - start);
+    double v = 0;
+    const auto [end, ec] = std::from_chars(first + (*first == '+' ? 1 : 0), last, v);
+    if (ec != std::errc() || end != last || !std::isfinite(v)) fail(std::string(what) + " '" + std::string(first, last) + "' is not a finite number");
     check_range(v, t, what);
     return v;
   }
