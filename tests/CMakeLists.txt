@@ -63,8 +63,8 @@ add_test(NAME conformance
 set_tests_properties(conformance PROPERTIES LABELS integration TIMEOUT 600)
 add_test(NAME conformance_khronos
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/conformance/run_conformance.py $<TARGET_FILE:texmesh-gltf> $<TARGET_FILE:make_test_scan>
-          ${CMAKE_BINARY_DIR}/test-conformance-khronos --khronos)
-set_tests_properties(conformance_khronos PROPERTIES LABELS "integration;js" TIMEOUT 600)
+          ${CMAKE_BINARY_DIR}/test-conformance --khronos)
+set_tests_properties(conformance_khronos PROPERTIES FIXTURES_REQUIRED conformance_bundles LABELS "integration;js" TIMEOUT 600)
 add_test(NAME js_reader_agrees
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/reader_agrees.sh $<TARGET_FILE:texmesh-gltf> ${TEXMESH_TEST_BUNDLES})
 set_tests_properties(js_reader_agrees PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js")

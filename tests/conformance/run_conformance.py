@@ -4,7 +4,8 @@
 Makes the valid bundles by converting a generated scan with each option set and checks that `validate --deep`
 accepts every one; then for every case copies its bundle, applies the edits, and checks that `validate`
 exits as expected and reports the case's rule, JSON pointer and message. With --khronos it checks the
-valid bundles with the Khronos glTF-Validator instead of running the cases (0 errors, 0 warnings).
+valid bundles an earlier run left in OUT with the Khronos glTF-Validator instead (0 errors, 0 warnings),
+so both consumers judge the same bundles, made once.
 
 Usage: run_conformance.py CLI MAKE_TEST_SCAN OUT [--khronos]
 """
@@ -117,6 +118,17 @@ def apply(bundle, edits):
             json.dump(doc, f)
 
 
+if khronos:
+    valid = os.path.join(out, "valid")
+    names = sorted(os.listdir(valid)) if os.path.isdir(valid) else []
+    expect(sorted(suite["bundles"]) == names, f"the valid bundles of a conformance run are in {valid} ({len(names)} of {len(suite['bundles'])})")
+    files = [core_file(os.path.join(valid, n)) for n in names]
+    code, stdout, stderr = run(["node", os.path.join(here, "..", "js", "validate.mjs"), *files])
+    print("\n".join(line for line in stdout.splitlines() if not line.startswith("  [info]")))
+    expect(code == 0 and files, f"Khronos glTF-Validator: 0 errors, 0 warnings on the {len(files)} valid bundles")
+    print(f"{failures} check(s) failed" if failures else "all valid bundles pass the Khronos glTF-Validator")
+    sys.exit(1 if failures else 0)
+
 shutil.rmtree(out, ignore_errors=True)
 os.makedirs(out)
 scans = {}
@@ -136,14 +148,6 @@ for name, options in suite["bundles"].items():
     report = json.loads(stdout) if stdout.strip() else {}
     expect(code == 0 and report.get("valid") and report.get("tilesDecoded", 0) > 0,
            f"bundle '{name}' is valid with --deep ({report.get('filesChecked')} files, {report.get('tilesDecoded')} tiles decoded; {report.get('violations', [])[:2]})")
-
-if khronos:
-    files = [core_file(b) for b in bundles.values() if os.path.isdir(b)]
-    code, stdout, stderr = run(["node", os.path.join(here, "..", "js", "validate.mjs"), *files])
-    print("\n".join(line for line in stdout.splitlines() if not line.startswith("  [info]")))
-    expect(code == 0, f"Khronos glTF-Validator: 0 errors, 0 warnings on the {len(files)} valid bundles")
-    print(f"{failures} check(s) failed" if failures else "all valid bundles pass the Khronos glTF-Validator")
-    sys.exit(1 if failures else 0)
 
 covered = set()
 for i, case in enumerate(suite["cases"]):
