@@ -37,8 +37,11 @@ TEST(ConvertOptions, EachFieldOutOfRangeIsNamed) {
   EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.quality = 30; }), "tiles.quality");  // below the default range 40..100
   EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.qualityLow = 42; }), "tiles.qualityRange");  // not on the ladder
   EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.ladder = {10, 50, 40, 100}; }), "tiles.ladder");
+  EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.ladder = {10, 50, 100, 101}; }), "tiles.ladder");
+  EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.ladder = {10, 50, 100}; }), "tiles.qualityRange");  // 40 not on it
   EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.grid.tileSize = 100; }), "tiles.grid.tileSize");
   EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.grid = {17, 4, 0}; }), "tiles.grid");
+  EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.grid = {16, 16, 0}; }), "");
   EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.fallbackSize = 8; }), "tiles.fallbackSize");
   EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.separateFiles = o.tiles.packs = false; }), "tiles.separateFiles");
   EXPECT_EQ(field_refused([](ConvertOptions& o) { o.lod.targets = {0.25, 0.5}; }), "lod.targets");

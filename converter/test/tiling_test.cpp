@@ -41,7 +41,9 @@ TEST(TileGrid, DefaultsFollowThePapersFinding) {
   }
 }
 
-TEST(TileGrid, RequestsAreCheckedAndHonoured) {
+// The request's own ranges (a multiple of 16, at most 16x16) are check_convert_options' (ConvertOptions
+// tests); what depends on the texture stays here.
+TEST(TileGrid, RequestsAreHonouredAndATileSizeTooFineForTheTextureIsRefused) {
   TileGridRequest r;
   r.columns = 4;
   r.rows = 2;
@@ -50,14 +52,9 @@ TEST(TileGrid, RequestsAreCheckedAndHonoured) {
   EXPECT_EQ(g.rows, 2);
   EXPECT_EQ(g.tileWidth, 512);
   r = {};
-  r.tileSize = 100;
-  EXPECT_THROW(plan_tile_grid(2048, 2048, r), UserError);  // not a multiple of 16
   r.tileSize = 64;
   EXPECT_THROW(plan_tile_grid(2048, 2048, r), UserError);  // 32x32 tiles
-  r = {};
-  r.columns = 17;
-  r.rows = 1;
-  EXPECT_THROW(plan_tile_grid(2048, 2048, r), UserError);
+  EXPECT_NO_THROW(plan_tile_grid(1024, 1024, r));          // 16x16
 }
 
 TEST(TileGrid, TilesAndTexelsTheUvsReach) {
@@ -152,17 +149,15 @@ TEST(TileTables, LittleEndianRoundTrip) {
   EXPECT_EQ(table_bytes(b)[0], 0x08);
 }
 
-TEST(QualityLadder, DefaultsAndChecks) {
+// Its checks (ascending, 1..100, both bounds on it) are check_convert_options' (ConvertOptions tests).
+TEST(QualityLadder, DefaultsToTenToAHundredInFives) {
   TileOptions o;
   const auto ladder = quality_ladder(o);
   EXPECT_EQ(ladder.size(), 19u);
   EXPECT_EQ(ladder.front(), 10);
   EXPECT_EQ(ladder.back(), 100);
-  o.ladder = {10, 30, 20};
-  EXPECT_THROW(quality_ladder(o), UserError);
-  o.ladder = {10, 50, 100};
-  o.qualityLow = 40;
-  EXPECT_THROW(quality_ladder(o), UserError);  // bound not on the ladder
+  o.ladder = {20, 50, 100};
+  EXPECT_EQ(quality_ladder(o), o.ladder);
 }
 
 }  // namespace
