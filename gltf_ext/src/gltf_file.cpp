@@ -48,7 +48,9 @@ struct TinygltfWorkarounds {
 bool is_fallback_only(const nlohmann::json& buffer) {
   if (!buffer.is_object() || buffer.contains("uri") || !buffer.contains("extensions") || !buffer["extensions"].is_object()) return false;
   const auto ext = buffer["extensions"].find("EXT_meshopt_compression");
-  return ext != buffer["extensions"].end() && ext->is_object() && ext->value("fallback", false) == true;
+  if (ext == buffer["extensions"].end() || !ext->is_object()) return false;
+  const auto fallback = ext->find("fallback");
+  return fallback != ext->end() && fallback->is_boolean() && fallback->get<bool>();
 }
 
 // In a GLB, the first buffer without a uri is the BIN chunk, whatever it is marked.

@@ -129,3 +129,21 @@ TEST(ReaderLimits, ABufferIsReadOnlyAsFarAsItsByteLength) {
 
 }  // namespace
 }  // namespace texmesh
+
+namespace texmesh {
+namespace {
+
+// gltfpack -c writes a buffer with no uri that only stands in for EXT_meshopt_compression data; tinygltf
+// refuses such a buffer in a .gltf, the reader loads it with no bytes for a decoder to fill.
+TEST(MeshoptFallbackBuffers, LoadEmptyAndAMalformedMarkIsAnInputError) {
+  const std::string head = R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":64,"extensions":{"EXT_meshopt_compression":{"fallback":)";
+  const tinygltf::Model m = load_gltf_bytes(bytes_of(head + "true}}}]}"), ".", nullptr, "fallback.gltf");
+  ASSERT_EQ(m.buffers.size(), 1u);
+  EXPECT_TRUE(m.buffers[0].data.empty());
+  EXPECT_TRUE(m.buffers[0].uri.empty());
+  // Not a boolean: not a stand-in, so tinygltf's own refusal of a uri-less buffer, as a UserError.
+  EXPECT_THROW(load_gltf_bytes(bytes_of(head + "\"yes\"}}}]}"), ".", nullptr, "fallback.gltf"), UserError);
+}
+
+}  // namespace
+}  // namespace texmesh
