@@ -156,8 +156,25 @@ class GltfReader {
       if (!readable_required_extension(e)) throw UserError("requires extension " + e + ", which texmesh cannot read");
   }
 
+  // Instancing multiplies a mesh: the vertices the scene places are counted from the accessors before any
+  // is read, so a small file naming one mesh a thousand times is refused, not expanded until memory ends.
+  void check_scene_size(const std::vector<MeshInstance>& instances) const {
+    constexpr std::uint64_t kMaxSceneVertices = std::uint64_t(1) << 27;
+    std::uint64_t vertices = 0;
+    for (const MeshInstance& instance : instances)
+      for (const tinygltf::Primitive& p : model_.meshes[instance.mesh].primitives) {
+        const auto position = p.attributes.find("POSITION");
+        if (position != p.attributes.end() && position->second >= 0 && std::size_t(position->second) < model_.accessors.size())
+          vertices += model_.accessors[std::size_t(position->second)].count;
+      }
+    if (vertices > kMaxSceneVertices)
+      throw UserError("the default scene places " + std::to_string(vertices) + " vertices (meshes counted once per node that shows them); at most " +
+                      std::to_string(kMaxSceneVertices) + " are converted");
+  }
+
   void build(Scan& scan) {
     const std::vector<MeshInstance> instances = scene_mesh_instances(model_);
+    check_scene_size(instances);
     ObjData soup;  // glTF triangles in the form of the OBJ statements they amount to: one mesh builder for both
     soup.materialNames.clear();
     std::map<int, std::uint32_t> soup_material;  // glTF material (-1 = default) -> soup material

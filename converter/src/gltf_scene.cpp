@@ -50,8 +50,12 @@ Matrix4 local_transform(const tinygltf::Node& node, std::size_t index) {
   return m;
 }
 
-void walk(const tinygltf::Model& model, std::size_t node, const Matrix4& parent, std::vector<bool>& seen, std::vector<MeshInstance>& out) {
+// Deeper than any real scene, and shallow enough that the recursion stays far from the stack's end.
+constexpr int kMaxNodeDepth = 512;
+
+void walk(const tinygltf::Model& model, std::size_t node, const Matrix4& parent, int depth, std::vector<bool>& seen, std::vector<MeshInstance>& out) {
   if (node >= model.nodes.size()) throw UserError("node " + std::to_string(node) + " does not exist");
+  if (depth > kMaxNodeDepth) throw UserError("node " + std::to_string(node) + " is nested deeper than " + std::to_string(kMaxNodeDepth) + " levels");
   if (seen[node]) throw UserError("node " + std::to_string(node) + " is reached twice (glTF nodes form a tree)");
   seen[node] = true;
   const tinygltf::Node& n = model.nodes[node];
@@ -62,7 +66,7 @@ void walk(const tinygltf::Model& model, std::size_t node, const Matrix4& parent,
   }
   for (int child : n.children) {
     if (child < 0) throw UserError("node " + std::to_string(node) + " has a negative child index");
-    walk(model, std::size_t(child), world, seen, out);
+    walk(model, std::size_t(child), world, depth + 1, seen, out);
   }
 }
 
@@ -86,7 +90,7 @@ std::vector<MeshInstance> scene_mesh_instances(const tinygltf::Model& model) {
   std::vector<MeshInstance> out;
   for (int root : roots) {
     if (root < 0) throw UserError("a scene names a negative node index");
-    walk(model, std::size_t(root), kIdentity, seen, out);
+    walk(model, std::size_t(root), kIdentity, 0, seen, out);
   }
   return out;
 }

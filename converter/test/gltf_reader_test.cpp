@@ -312,6 +312,28 @@ TEST(GltfReader, RefusesWhatItCannotReadWithOneLine) {
     EXPECT_NE(error_of(g.write(dir), dir).find("node 0 is reached twice"), std::string::npos);
   }
   {
+    HandMadeGltf g;  // a chain of 100000 nested nodes: refused, not a stack overflow
+    const int mesh = g.mesh(triangle_primitive(g));
+    for (int i = 0; i < 100000; ++i) g.node({{"children", {i + 1}}}, i == 0);
+    g.node({{"mesh", mesh}}, false);
+    EXPECT_NE(error_of(g.write(dir), dir).find("is nested deeper than 512 levels"), std::string::npos);
+  }
+  {
+    HandMadeGltf g;  // one mesh of 2^24 vertices (no buffer view: zeros) shown by 9 nodes
+    const float pad = 0;
+    g.view(&pad, 4);  // a buffer of some bytes (tinygltf refuses an empty file)
+    const int zeros = g.accessor({{"componentType", kFloat}, {"count", 1 << 24}, {"type", "VEC3"}});
+    const int mesh = g.mesh({{"attributes", {{"POSITION", zeros}}}});
+    for (int i = 0; i < 9; ++i) g.node({{"mesh", mesh}});
+    const std::string e = error_of(g.write(dir), dir);
+    EXPECT_NE(e.find("the default scene places 150994944 vertices"), std::string::npos) << e;
+    HandMadeGltf h;  // an accessor without a view larger than any sparse base
+    h.view(&pad, 4);
+    h.node({{"mesh", h.mesh({{"attributes", {{"POSITION", h.accessor({{"componentType", kFloat}, {"count", (1 << 24) + 1}, {"type", "VEC3"}})}}}})}});
+    const std::string f = error_of(h.write(dir), dir);
+    EXPECT_NE(f.find("elements without a buffer view"), std::string::npos) << f;
+  }
+  {
     HandMadeGltf g;
     json prim = triangle_primitive(g);
     prim["indices"] = g.indices({0, 1, 3});

@@ -127,6 +127,10 @@ std::vector<float> read_accessor_values(const tinygltf::Model& m, int index) {
   if (std::uint64_t(a.count) > (std::uint64_t(1) << 32) || std::uint64_t(a.count) * components * sizeof(float) > std::numeric_limits<std::size_t>::max() / 2)
     throw UserError("accessor " + std::to_string(index) + " declares more elements than a reader holds");
   const auto n = std::size_t(components);
+  // Without a buffer view nothing in the file bounds the count: such an accessor (zeros, or a sparse
+  // base) may hold at most 2^24 elements, far more than the morph targets and sparse edits it serves.
+  if (a.bufferView < 0 && a.count > (std::size_t(1) << 24))
+    throw UserError("accessor " + std::to_string(index) + " declares " + std::to_string(a.count) + " elements without a buffer view (at most 16777216)");
   std::vector<float> out(a.count * n, 0.0f);  // an accessor without a buffer view starts as zeros (spec, 3.6.2.3)
   if (a.bufferView >= 0) {
     std::size_t stride = 0;
