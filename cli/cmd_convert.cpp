@@ -63,8 +63,9 @@ std::string flag_of(const std::string& field) {
       {"lod.maxError", "--max-error"}, {"fallbackLevel", "--fallback-level"}, {"tiles.grid.tileSize", "--tile-size"},
       {"tiles.grid", "--tiles"}, {"tiles.ladder", "--ladder"}, {"tiles.qualityRange", "--quality-range"}, {"tiles.quality", "--quality"},
       {"tiles.qualityStep", "--quality-step"}, {"tiles.deltaQ", "--delta-q"}, {"tiles.fallbackSize", "--fallback-size"},
-      {"tiles.fallbackQuality", "--fallback-quality"}, {"tiles.lambdaCount", "--lambda-count"}, {"tiles.separateFiles", "--tile-files"},
-      {"input", "input"}, {"outputDir", "--output"}};
+      {"tiles.fallbackQuality", "--fallback-quality"}, {"tiles.mapSize", "--map-size"}, {"tiles.lambdaCount", "--lambda-count"}, {"tiles.separateFiles", "--tile-files"},
+      {"input", "input"}, {"outputDir", "--output"}, {"force", "--force"}, {"read.allowMissingTexture", "--allow-missing-texture"},
+      {"read.allowOutsidePaths", "--allow-outside-paths"}, {"tiles.dropAlpha", "--drop-alpha"}};
   const auto it = flags.find(field);
   return it == flags.end() ? field : it->second;
 }
@@ -143,6 +144,10 @@ Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--fallback-quality", t.fallbackQuality, "JPEG quality of the core glTF's texture (e.g. --fallback-quality 70)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
+  sub->add_option("--map-size", t.mapSize,
+                  "Longer side of the core's other material maps (normal, occlusion, metallic-roughness, emissive) in pixels; 0 leaves them out "
+                  "(e.g. --map-size 256)")
+      ->capture_default_str();
   sub->add_option("--lambda-count", t.lambdaCount, "Rows of the rate-distortion grid the client chooses from, at most (e.g. --lambda-count 64)")
       ->check(CLI::Range(2, 10001))
       ->capture_default_str();
@@ -184,6 +189,9 @@ Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
               r = load_converter()(*options, progress);
             } catch (const OptionError& e) {
               throw UserError(flag_of(e.field()) + ": " + e.problem());
+            } catch (const UserError& e) {
+              if (e.remedy().field.empty()) throw;
+              throw UserError(e.message() + " (pass " + flag_of(e.remedy().field) + " " + e.remedy().effect + ")");
             }
             if (!global.quiet) {
               std::uint64_t total = 0;

@@ -3,6 +3,7 @@ add_library(texmesh_converter
   src/convert.cpp
   src/convert_options.cpp
   src/core_model.cpp
+  src/material_maps.cpp
   src/decimation.cpp
   src/draco_core.cpp
   src/feature_stats.cpp

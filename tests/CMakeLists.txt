@@ -15,6 +15,7 @@ texmesh_integration_test(tiles_tests SOURCES integration/tiles_test.cpp LIBS tex
 texmesh_integration_test(bad_images_tests SOURCES integration/bad_images_test.cpp LIBS texmesh::converter libjpeg-turbo::turbojpeg PkgConfig::OIIO)
 texmesh_integration_test(stream_session_tests SOURCES integration/stream_session_test.cpp LIBS texmesh::converter texmesh::streamer)
 texmesh_integration_test(lod_bundle_tests SOURCES integration/lod_bundle_test.cpp LIBS texmesh::converter draco::draco)
+texmesh_integration_test(material_maps_tests SOURCES integration/material_maps_test.cpp LIBS texmesh::converter texmesh::streamer)
 
 # The installed package (headers, static libraries, texmeshConfig.cmake) used by a project of its own.
 # (Not in the sanitizer build: a consumer built without the sanitizers cannot link its libraries.)

@@ -8,6 +8,7 @@
 
 #include "core_model.h"
 #include "level_writer.h"
+#include "material_maps.h"
 #include "texmesh/bundle_validation.h"
 #include "texmesh/extension.h"
 #include "scan_paths.h"
@@ -112,13 +113,19 @@ void check_scan(const Scan& scan, const std::string& name) {
     for (std::uint32_t i : m.primitives[p].indices)
       if (i >= n) fail("primitive " + std::to_string(p) + " uses vertex " + std::to_string(i) + " of " + std::to_string(n));
   }
-  for (const Material& mat : scan.materials)
+  for (const Material& mat : scan.materials) {
     if (mat.baseColorTexture >= int(scan.textures.size()) || mat.baseColorTexture < -1) fail("material '" + mat.name + "' names a texture that does not exist");
-  for (const TextureImage& t : scan.textures) {
-    std::error_code ec;
-    if (!fs::is_regular_file(t.path, ec) || t.width <= 0 || t.height <= 0) fail("texture '" + t.path.string() + "' is not a probed image file (see probe_image)");
+    for (int map : {mat.normalTexture, mat.occlusionTexture, mat.metallicRoughnessTexture, mat.emissiveTexture})
+      if (map >= int(scan.mapImages.size()) || map < -1) fail("material '" + mat.name + "' names a map image that does not exist");
+    if (!std::isfinite(mat.normalScale) || !(mat.occlusionStrength >= 0.0f && mat.occlusionStrength <= 1.0f))
+      fail("material '" + mat.name + "' has a normal scale that is not finite or an occlusion strength outside 0..1");
   }
-  if (!scan.textures.empty() && m.texcoords.empty()) fail("the scan has textures but the mesh has no texture coordinates");
+  for (const auto* images : {&scan.textures, &scan.mapImages})
+    for (const TextureImage& t : *images) {
+      std::error_code ec;
+      if (!fs::is_regular_file(t.path, ec) || t.width <= 0 || t.height <= 0) fail("texture '" + t.path.string() + "' is not a probed image file (see probe_image)");
+    }
+  if (!(scan.textures.empty() && scan.mapImages.empty()) && m.texcoords.empty()) fail("the scan has textures but the mesh has no texture coordinates");
   if (scan.name.empty() || scan.name != file_safe_name(scan.name, "")) fail("the scan's name '" + scan.name + "' is not a file-name-safe stem");
 }
 
@@ -164,7 +171,7 @@ ConvertResult write_bundle(StagedDirectory& staged, const Scan& scan, const Conv
   if (options.meshopt) match_meshopt_rotation(lods);
   std::size_t fallback = static_cast<std::size_t>(std::max(0, options.fallbackLevel));
   if (fallback >= lods.levels.size()) {
-    progress.notice("--fallback-level " + std::to_string(options.fallbackLevel) + " asked for, but the scan has " +
+    progress.notice("fallbackLevel " + std::to_string(options.fallbackLevel) + " asked for, but the scan has " +
                     std::to_string(lods.levels.size()) + " level(s); the core shows the finest");
     fallback = lods.levels.size() - 1;
   }
@@ -202,6 +209,12 @@ ConvertResult write_bundle(StagedDirectory& staged, const Scan& scan, const Conv
       fs::remove(file);
     }
     images.push_back(std::move(image));
+  }
+  if (options.tiles.mapSize > 0) {
+    std::vector<ExportedImage> maps = export_material_maps(scan, options.tiles.mapSize, staged.path(), options.glb, progress);
+    images.insert(images.end(), std::make_move_iterator(maps.begin()), std::make_move_iterator(maps.end()));
+  } else if (!scan.mapImages.empty()) {
+    progress.notice(std::to_string(scan.mapImages.size()) + " material map image(s) left out (tiles.mapSize is 0)");
   }
   if (!embedded_images.empty()) fs::remove_all(embedded_images);
 

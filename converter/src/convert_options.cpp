@@ -57,6 +57,7 @@ void check_tiles(const TileOptions& o) {
   require(o.gammaCount >= 2 && o.gammaCount <= 10001, "tiles.gammaCount", std::to_string(o.gammaCount) + " is outside 2..10001");
   require(o.lambdaCount >= 2 && o.lambdaCount <= 10001, "tiles.lambdaCount", std::to_string(o.lambdaCount) + " is outside 2..10001");
   require(o.fallbackSize >= 16 && o.fallbackSize <= 16384, "tiles.fallbackSize", std::to_string(o.fallbackSize) + " is outside 16..16384");
+  require(o.mapSize == 0 || (o.mapSize >= 16 && o.mapSize <= 16384), "tiles.mapSize", std::to_string(o.mapSize) + " is neither 0 (no maps) nor inside 16..16384");
   require(o.fallbackQuality >= 1 && o.fallbackQuality <= 100, "tiles.fallbackQuality", std::to_string(o.fallbackQuality) + " is outside 1..100");
   require(o.separateFiles || o.packs, "tiles.separateFiles", "neither tile files nor packs: the tiles would be stored nowhere");
   require(o.threads >= 0, "tiles.threads", "negative");

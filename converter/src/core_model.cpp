@@ -59,6 +59,9 @@ tinygltf::Model build_core_model(const Scan& scan, const TriangleMesh& mesh, con
     model.textures.push_back(texture);
   }
 
+  // Map images follow the base colour textures; without them (maps not asked for) the maps are left out.
+  const bool with_maps = images.size() == scan.textures.size() + scan.mapImages.size();
+  auto map_texture = [&](int map) { return map >= 0 && with_maps ? int(scan.textures.size()) + map : -1; };
   for (const Material& m : scan.materials) {
     tinygltf::Material mat;
     mat.name = m.name;
@@ -67,6 +70,12 @@ tinygltf::Model build_core_model(const Scan& scan, const TriangleMesh& mesh, con
     mat.pbrMetallicRoughness.metallicFactor = m.metallicFactor;
     mat.pbrMetallicRoughness.roughnessFactor = m.roughnessFactor;
     if (m.emissiveFactor != std::array<float, 3>{0.0f, 0.0f, 0.0f}) mat.emissiveFactor.assign(m.emissiveFactor.begin(), m.emissiveFactor.end());
+    mat.pbrMetallicRoughness.metallicRoughnessTexture.index = map_texture(m.metallicRoughnessTexture);
+    mat.emissiveTexture.index = map_texture(m.emissiveTexture);
+    mat.normalTexture.index = map_texture(m.normalTexture);
+    if (mat.normalTexture.index >= 0) mat.normalTexture.scale = m.normalScale;
+    mat.occlusionTexture.index = map_texture(m.occlusionTexture);
+    if (mat.occlusionTexture.index >= 0) mat.occlusionTexture.strength = m.occlusionStrength;
     mat.doubleSided = options.doubleSided;
     if (m.baseColorFactor[3] < 1.0f) mat.alphaMode = "BLEND";
     model.materials.push_back(std::move(mat));

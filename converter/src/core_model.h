@@ -1,4 +1,4 @@
-// The core glTF of a bundle: what any standard loader reads (mesh, materials, base colour textures).
+// The core glTF of a bundle: what any standard loader reads (mesh, materials, their textures and maps).
 #pragma once
 
 #include <tiny_gltf.h>
@@ -25,7 +25,8 @@ struct CoreModelOptions {
 };
 
 // The core shows `mesh` (the fallback level) with the scan's materials; `images[i]` is the exported form
-// of scan.textures[i], and images with `embedded` bytes go into the core buffer.
+// of scan.textures[i], followed by those of scan.mapImages (or none, and the materials show no other
+// maps); images with `embedded` bytes go into the core buffer.
 tinygltf::Model build_core_model(const Scan& scan, const TriangleMesh& mesh, const std::vector<ExportedImage>& images,
                                  const CoreModelOptions& options);
 

@@ -42,6 +42,10 @@ struct UvTransform {
   double offset[2] = {0, 0}, rotation = 0, scale[2] = {1, 1};
   int texCoord = 0;
   bool any = false;
+  bool same_as(const UvTransform& o) const {
+    return texCoord == o.texCoord && offset[0] == o.offset[0] && offset[1] == o.offset[1] && rotation == o.rotation && scale[0] == o.scale[0] &&
+           scale[1] == o.scale[1];
+  }
   void apply(float& u, float& v) const {
     const double c = std::cos(rotation), s = std::sin(rotation);
     const double su = scale[0] * u, sv = scale[1] * v;
@@ -102,7 +106,7 @@ class GltfReader {
       keep_image_data_uris(bytes);
       model_ = load_gltf_bytes(std::move(bytes), path_.parent_path().string(), nullptr, path_.string());
     } catch (const UserError& e) {
-      throw InputError(path_.string(), 0, strip_name(e.what()));
+      throw InputError(path_.string(), 0, strip_name(e.message()), e.remedy());
     }
     progress_.end();
     Scan scan;
@@ -116,7 +120,7 @@ class GltfReader {
     } catch (const InputError&) {
       throw;
     } catch (const UserError& e) {
-      throw InputError(path_.string(), 0, e.what());
+      throw InputError(path_.string(), 0, e.message(), e.remedy());
     }
     return scan;
   }
@@ -204,7 +208,7 @@ class GltfReader {
         try {
           data = primitive_data(p, uv.texCoord);
         } catch (const UserError& e) {
-          throw UserError(where + ": " + e.what());
+          throw UserError(where + ": " + e.message(), e.remedy());
         }
         if (data.normals.empty()) ++without_normals;
         const auto [it, added] = soup_material.try_emplace(material, std::uint32_t(soup.materialNames.size()));
@@ -260,6 +264,11 @@ class GltfReader {
       scan.materials[soup_index] = material(gltf_material, scan);
     }
     MeshBuildOptions build;
+    if (scan.textures.empty() && !scan.mapImages.empty()) {  // UVs without a base colour texture are not kept
+      progress_.notice(path_.string() + ": material maps are left out: no material has a base colour texture, so the bundle keeps no texture coordinates");
+      scan.mapImages.clear();
+      for (Material& m : scan.materials) m.normalTexture = m.occlusionTexture = m.metallicRoughnessTexture = m.emissiveTexture = -1;
+    }
     build.keepTexcoords = !scan.textures.empty();
     MeshBuildStats stats;
     scan.mesh = build_triangle_mesh(soup, material_of, build, progress_, stats);
@@ -272,11 +281,7 @@ class GltfReader {
     if (without_normals) progress_.notice(name + std::to_string(without_normals) + " primitive(s) have no normals; computed smooth ones (a glTF viewer would shade them flat)");
     if (with_colors && with_colors != primitives) progress_.notice(name + "some primitives have vertex colours and others not; those without are white");
     if (alpha_dropped) progress_.notice(name + "vertex colour alpha is not carried into the bundle (RGB kept)");
-    if (!dropped_maps_.empty()) {
-      std::string list;
-      for (const std::string& m : dropped_maps_) list += (list.empty() ? "" : ", ") + m;
-      progress_.notice(name + "material maps other than base colour are not carried into the bundle (their factors are): " + list);
-    }
+    for (const auto& [kind, why] : left_out_maps_) progress_.notice(name + kind + " maps are left out (their factors are kept): " + why);
   }
 
   UvTransform uv_transform_of(int material) const {
@@ -375,13 +380,63 @@ class GltfReader {
     for (float v : {out.baseColorFactor[0], out.baseColorFactor[1], out.baseColorFactor[2], out.baseColorFactor[3], out.metallicFactor, out.roughnessFactor,
                     out.emissiveFactor[0], out.emissiveFactor[1], out.emissiveFactor[2]})
       if (!(v >= 0.0f && v <= 1.0f)) throw UserError("material '" + out.name + "' has a factor outside 0..1");
-    if (m.normalTexture.index >= 0) dropped_maps_.insert("normal");
-    if (m.occlusionTexture.index >= 0) dropped_maps_.insert("occlusion");
-    if (m.emissiveTexture.index >= 0) dropped_maps_.insert("emissive");
-    if (m.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0) dropped_maps_.insert("metallic-roughness");
     const int texture = m.pbrMetallicRoughness.baseColorTexture.index;
     if (texture >= 0) out.baseColorTexture = texture_index(texture, out.name, scan);
+    // The other maps ride on the base colour's texture coordinates, the only ones the bundle keeps.
+    const UvTransform uv = uv_transform_of(index);
+    auto map = [&](const tinygltf::TextureInfo& info, int& slot, const char* kind) {
+      if (info.index < 0) return;
+      slot = map_image(info, uv, kind, out.name, scan);
+    };
+    map(m.pbrMetallicRoughness.metallicRoughnessTexture, out.metallicRoughnessTexture, "metallic-roughness");
+    map(m.emissiveTexture, out.emissiveTexture, "emissive");
+    if (m.normalTexture.index >= 0) {
+      out.normalTexture = map_image(as_texture_info(m.normalTexture), uv, "normal", out.name, scan);
+      out.normalScale = float(m.normalTexture.scale);
+      if (!std::isfinite(out.normalScale)) throw UserError("material '" + out.name + "': normalTexture.scale is not finite");
+    }
+    if (m.occlusionTexture.index >= 0) {
+      out.occlusionTexture = map_image(as_texture_info(m.occlusionTexture), uv, "occlusion", out.name, scan);
+      out.occlusionStrength = float(m.occlusionTexture.strength);
+      if (!(out.occlusionStrength >= 0.0f && out.occlusionStrength <= 1.0f)) throw UserError("material '" + out.name + "': occlusionTexture.strength is outside 0..1");
+    }
     return out;
+  }
+
+  template <typename Info>
+  static tinygltf::TextureInfo as_texture_info(const Info& info) {
+    tinygltf::TextureInfo t;
+    t.index = info.index;
+    t.texCoord = info.texCoord;
+    t.extensions = info.extensions;
+    return t;
+  }
+
+  // A map is carried when the bundle's UVs fit it (the base colour's set and transform) and its image
+  // reads; otherwise it is left out with a notice, never an error: the base colour is what a scan is.
+  int map_image(const tinygltf::TextureInfo& info, const UvTransform& base_uv, const std::string& kind, const std::string& material, Scan& scan) {
+    if (std::size_t(info.index) >= model_.textures.size()) throw UserError("material '" + material + "' names texture " + std::to_string(info.index) + ", which does not exist");
+    if (!texture_transform(info).same_as(base_uv)) return left_out(kind, "its texture coordinates differ from the base colour's");
+    const int image = model_.textures[std::size_t(info.index)].source;
+    if (image < 0 || std::size_t(image) >= model_.images.size()) return left_out(kind, "its image is not one texmesh reads");
+    if (const auto known = map_ids_.find(image); known != map_ids_.end()) return known->second;
+    int id = -1;
+    try {
+      const fs::path file = image_file(std::size_t(image));
+      std::error_code ec;
+      if (!fs::is_regular_file(file, ec)) throw InputError(path_.string(), 0, "image '" + file.string() + "' not found");
+      scan.mapImages.push_back(probe_image(file, path_.string(), 0, options_.imageLimits));
+      id = int(scan.mapImages.size() - 1);
+    } catch (const InputError& e) {
+      progress_.notice(e.message() + "; the " + kind + " map of material '" + material + "' is left out");
+    }
+    map_ids_[image] = id;
+    return id;
+  }
+
+  int left_out(const std::string& kind, const std::string& why) {
+    left_out_maps_[kind] = why;
+    return -1;
   }
 
   int texture_index(int texture, const std::string& material, Scan& scan) {
@@ -400,14 +455,14 @@ class GltfReader {
       id = int(scan.textures.size() - 1);
     } catch (const InputError& e) {
       if (!options_.allowMissingTexture) throw;
-      progress_.notice(std::string(e.what()) + "; material '" + material + "' becomes flat");
+      progress_.notice(e.message() + "; material '" + material + "' becomes flat");
     }
     image_ids_[image] = id;
     return id;
   }
 
   int flat(const std::string& problem, const std::string& material) {
-    if (!options_.allowMissingTexture) throw UserError(problem + " (pass --allow-missing-texture to use a flat material)");
+    if (!options_.allowMissingTexture) throw UserError(problem, Remedy{"read.allowMissingTexture", "to use a flat material"});
     progress_.notice(path_.string() + ": " + problem + "; material '" + material + "' becomes flat");
     return -1;
   }
@@ -454,7 +509,8 @@ class GltfReader {
   tinygltf::Model model_;
   std::map<int, int> image_ids_;
   std::map<std::size_t, std::string> image_data_uris_;
-  std::set<std::string> dropped_maps_;
+  std::map<int, int> map_ids_;  // glTF image -> Scan::mapImages
+  std::map<std::string, std::string> left_out_maps_;  // kind -> why
   std::set<std::string> scratch_names_;
 };
 

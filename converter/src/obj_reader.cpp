@@ -97,8 +97,8 @@ class ObjReader {
         std::error_code ec;
         if (!fs::is_regular_file(path, ec)) {
           if (!options_.allowMissingTexture)
-            throw InputError(obj_.string(), ref.line, "material library '" + name +
-                                                          "' not found (pass --allow-missing-texture to use flat materials)");
+            throw InputError(obj_.string(), ref.line, "material library '" + name + "' not found",
+                             Remedy{"read.allowMissingTexture", "to use flat materials"});
           progress_.notice(obj_.string() + ":" + std::to_string(ref.line) + ": material library '" + name +
                            "' not found; its materials become flat grey");
           continue;
@@ -126,7 +126,7 @@ class ObjReader {
     if (!fs::is_regular_file(path, ec)) {
       if (!options_.allowMissingTexture)
         throw InputError(mtl_path.string(), m.diffuseMapLine,
-                         "texture '" + m.diffuseMap + "' not found (pass --allow-missing-texture to use a flat material)");
+                         "texture '" + m.diffuseMap + "' not found", Remedy{"read.allowMissingTexture", "to use a flat material"});
       progress_.notice(mtl_path.string() + ":" + std::to_string(m.diffuseMapLine) + ": texture '" + m.diffuseMap +
                        "' not found; material '" + m.name + "' becomes flat");
       return -1;
@@ -136,7 +136,7 @@ class ObjReader {
       image = probe_image(path, mtl_path.string(), m.diffuseMapLine, options_.imageLimits);
     } catch (const InputError& e) {
       if (!options_.allowMissingTexture) throw;
-      progress_.notice(std::string(e.what()) + "; material '" + m.name + "' becomes flat");
+      progress_.notice(e.message() + "; material '" + m.name + "' becomes flat");
       return -1;
     }
     scan.textures.push_back(image);

@@ -101,13 +101,13 @@ Scan read_ply(const fs::path& path, const ScanReadOptions& options, Progress& pr
       const fs::path file = resolve_scan_reference(ply.textureFiles[m], ply_path.parent_path(), root, options.allowOutsidePaths, name, 0, "texture");
       std::error_code ec;
       try {
-        if (!fs::is_regular_file(file, ec)) throw InputError(name, 0, "texture '" + ply.textureFiles[m] + "' not found (pass --allow-missing-texture to use a flat material)");
+        if (!fs::is_regular_file(file, ec)) throw InputError(name, 0, "texture '" + ply.textureFiles[m] + "' not found", Remedy{"read.allowMissingTexture", "to use a flat material"});
         scan.textures.push_back(probe_image(file, name, 0, options.imageLimits));
         material.baseColorTexture = int(scan.textures.size() - 1);
         material.baseColorFactor = {1.0f, 1.0f, 1.0f, 1.0f};
       } catch (const InputError& e) {
         if (!options.allowMissingTexture) throw;
-        progress.notice(std::string(e.what()) + "; material '" + material.name + "' becomes flat");
+        progress.notice(e.message() + "; material '" + material.name + "' becomes flat");
       }
     }
     scan.materials.push_back(material);

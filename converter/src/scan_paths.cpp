@@ -26,8 +26,8 @@ fs::path resolve_scan_reference(const std::string& name, const fs::path& base, c
   if (p.is_relative()) p = base / p;
   p = fs::weakly_canonical(p);
   if (!allow_outside && !is_inside(p, root))
-    throw InputError(referrer, line, std::string(what) + " '" + name + "' is outside the input's folder " + root.string() +
-                                         " (pass --allow-outside-paths to allow it)");
+    throw InputError(referrer, line, std::string(what) + " '" + name + "' is outside the input's folder " + root.string(),
+                     Remedy{"read.allowOutsidePaths", "to allow it"});
   return p;
 }
 

@@ -48,7 +48,7 @@ StagedDirectory::StagedDirectory(fs::path target, bool replace) : target_(normal
   if (fs::exists(status)) {
     if (!fs::is_directory(status)) throw UserError(target_.string() + ": exists and is not a directory");
     if (!replace && !fs::is_empty(target_, ec))
-      throw UserError(target_.string() + ": exists and is not empty (pass --force to replace it)");
+      throw UserError(target_.string() + ": exists and is not empty", Remedy{"force", "to replace it"});
   }
   const fs::path parent = target_.parent_path();
   if (!fs::is_directory(parent, ec)) {

@@ -56,10 +56,10 @@ void check_alpha(const Pixels& px, const TextureImage& image, const std::vector<
                     std::to_string(transparent) + " of " + std::to_string(reached_count) + " reached texels are transparent)");
   } else if (!drop_alpha) {
     throw InputError(name, 0,
-                     std::to_string(transparent) + " of the texels the UVs reach are transparent, a blended material uses them, and JPEG has no alpha "
-                     "(pass --drop-alpha to drop it anyway)");
+                     std::to_string(transparent) + " of the texels the UVs reach are transparent, a blended material uses them, and JPEG has no alpha",
+                     Remedy{"tiles.dropAlpha", "to drop it anyway"});
   } else {
-    progress.notice(name + ": alpha channel dropped although " + std::to_string(transparent) + " reached texels are transparent (--drop-alpha)");
+    progress.notice(name + ": alpha channel dropped although " + std::to_string(transparent) + " reached texels are transparent, as tiles.dropAlpha asks");
   }
 }
 

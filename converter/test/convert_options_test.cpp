@@ -43,6 +43,8 @@ TEST(ConvertOptions, EachFieldOutOfRangeIsNamed) {
   EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.grid = {17, 4, 0}; }), "tiles.grid");
   EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.grid = {16, 16, 0}; }), "");
   EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.fallbackSize = 8; }), "tiles.fallbackSize");
+  EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.mapSize = 8; }), "tiles.mapSize");
+  EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.mapSize = 0; }), "");  // no maps
   EXPECT_EQ(field_refused([](ConvertOptions& o) { o.tiles.separateFiles = o.tiles.packs = false; }), "tiles.separateFiles");
   EXPECT_EQ(field_refused([](ConvertOptions& o) { o.lod.targets = {0.25, 0.5}; }), "lod.targets");
   EXPECT_EQ(field_refused([](ConvertOptions& o) { o.lod.targets = {1.5}; }), "lod.targets");

@@ -248,6 +248,42 @@ TEST(GltfReader, TextureTransformAndItsUvSetAreApplied) {
   EXPECT_TRUE(has_uv(1.0f, 0.25f));
 }
 
+// Maps on the base colour's UVs are carried (one image read once, however many slots use it); a map on
+// other UVs is left out with a notice, as the bundle keeps one set.
+TEST(GltfReader, MaterialMapsOnTheBaseColoursUvsAreCarried) {
+  TempDir dir;
+  HandMadeGltf g;
+  Pixels px{4, 4, 3, std::vector<std::uint8_t>(48, 128)};
+  for (const char* name : {"base.png", "normal.png", "orm.png", "glow.png"}) write_png(dir.path() / name, px);
+  json prim = triangle_primitive(g);
+  prim["attributes"]["TEXCOORD_1"] = g.floats({0, 0, 1, 0, 0, 1}, "VEC2", 2);
+  prim["material"] = 0;
+  g.doc()["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}, {"metallicRoughnessTexture", {{"index", 2}}}}},
+                           {"normalTexture", {{"index", 1}, {"scale", 0.7}}},
+                           {"occlusionTexture", {{"index", 2}, {"strength", 0.4}}},
+                           {"emissiveTexture", {{"index", 3}, {"texCoord", 1}}}}};
+  g.doc()["textures"] = {{{"source", 0}}, {{"source", 1}}, {{"source", 2}}, {{"source", 3}}};
+  g.doc()["images"] = {{{"uri", "base.png"}}, {{"uri", "normal.png"}}, {{"uri", "orm.png"}}, {{"uri", "glow.png"}}};
+  g.node({{"mesh", g.mesh(prim)}});
+  RecordingProgress progress;
+  const Scan s = read(g.write(dir), dir, progress);
+  ASSERT_EQ(s.materials.size(), 1u);
+  const Material& m = s.materials[0];
+  ASSERT_EQ(s.mapImages.size(), 2u);
+  EXPECT_EQ(s.mapImages[std::size_t(m.normalTexture)].path.filename(), "normal.png");
+  EXPECT_FLOAT_EQ(m.normalScale, 0.7f);
+  EXPECT_EQ(m.occlusionTexture, m.metallicRoughnessTexture) << "one image, read once";
+  EXPECT_EQ(s.mapImages[std::size_t(m.occlusionTexture)].path.filename(), "orm.png");
+  EXPECT_FLOAT_EQ(m.occlusionStrength, 0.4f);
+  EXPECT_EQ(m.emissiveTexture, -1);
+  EXPECT_TRUE(progress.said("emissive maps are left out (their factors are kept): its texture coordinates differ from the base colour's")) << progress.notices.size();
+  // A map whose image is missing is left out too; the base colour's would be an error.
+  std::filesystem::remove(dir.path() / "normal.png");
+  RecordingProgress again;
+  EXPECT_EQ(read(g.write(dir), dir, again).materials[0].normalTexture, -1);
+  EXPECT_TRUE(again.said("the normal map of material 'material_0' is left out"));
+}
+
 TEST(GltfReader, EmbeddedImagesBecomeFilesWithTheSamePixels) {
   TempDir dir;
   Pixels px{8, 4, 3, {}};
@@ -350,7 +386,7 @@ TEST(GltfReader, RefusesWhatItCannotReadWithOneLine) {
     g.node({{"mesh", g.mesh(prim)}});
     const auto file = g.write(dir);
     const std::string e = error_of(file, dir);
-    EXPECT_NE(e.find(uri == "missing.png" ? "not found (pass --allow-missing-texture" : "is outside the input's folder"), std::string::npos) << e;
+    EXPECT_NE(e.find(uri == "missing.png" ? "not found (set read.allowMissingTexture" : "is outside the input's folder"), std::string::npos) << e;
     EXPECT_EQ(e.find('\n'), std::string::npos);
     if (uri == "missing.png") {
       ScanReadOptions lenient;
@@ -425,8 +461,11 @@ TEST(GltfReader, TheSmithsonianDracoGlbReadsAsItsObj) {
   EXPECT_EQ(s.textures[0].width, 2048);
   // The GLB embeds the very JPEG the OBJ's material names.
   EXPECT_EQ(test::file_bytes(s.textures[0].path), test::file_bytes(folder / "usnm_1145291_diffuse.jpg"));
-  EXPECT_TRUE(progress.said("not carried into the bundle (their factors are): normal, occlusion"));
   ASSERT_EQ(s.materials.size(), 1u);
+  ASSERT_EQ(s.mapImages.size(), 2u);  // its normal and occlusion maps
+  EXPECT_GE(s.materials[0].normalTexture, 0);
+  EXPECT_GE(s.materials[0].occlusionTexture, 0);
+  EXPECT_NE(s.materials[0].normalTexture, s.materials[0].occlusionTexture);
   EXPECT_FLOAT_EQ(s.materials[0].metallicFactor, 0.1f);  // as the Smithsonian's material has them
   EXPECT_FLOAT_EQ(s.materials[0].roughnessFactor, 0.8f);
   // Draco quantized the positions; both sides within a small fraction of the diagonal.

@@ -69,7 +69,7 @@ INSTANTIATE_TEST_SUITE_P(
                     CorpusCase{"box_longline.obj", 12, ""}, CorpusCase{"box_mat_with_spaces.obj", 12, ""},
                     CorpusCase{"box_without_lineending.obj", 12, ""}, CorpusCase{"concave_polygon.obj", 64, ""},
                     CorpusCase{"cube_mtllib_after_g.obj", 0,
-                               ":2: material library 'cube_mtllib_after_g.mat' not found (pass --allow-missing-texture to use flat materials)"},
+                               ":2: material library 'cube_mtllib_after_g.mat' not found (set read.allowMissingTexture to use flat materials)"},
                     CorpusCase{"cube_usemtl.obj", 12, ""}, CorpusCase{"cube_with_vertexcolors.obj", 12, ""},
                     CorpusCase{"cube_with_vertexcolors_uni.obj", 12, ""}, CorpusCase{"empty_mat.obj", 256, ""},
                     CorpusCase{"multiple_spaces.obj", 1, ""}, CorpusCase{"number_formats.obj", 0, ":11: malformed number '3.1+e2'"},
@@ -194,7 +194,7 @@ TEST(ObjReader, PathsOutsideTheInputFolderAreRefusedUnlessAllowed) {
   dir.write("lib.mtl", "newmtl m\nKd 1 0 0\n");
   const auto obj = dir.write("in/s.obj", "mtllib ../lib.mtl\nusemtl m\n" + kTriangle + "f 1 2 3\n");
   EXPECT_EQ(error_of(obj), obj.string() + ":1: material library '../lib.mtl' is outside the input's folder " +
-                               std::filesystem::weakly_canonical(dir.path() / "in").string() + " (pass --allow-outside-paths to allow it)");
+                               std::filesystem::weakly_canonical(dir.path() / "in").string() + " (set read.allowOutsidePaths to allow it)");
   ScanReadOptions allow;
   allow.allowOutsidePaths = true;
   EXPECT_FLOAT_EQ(read(obj, allow).materials[0].baseColorFactor[1], 0.0f);
@@ -209,7 +209,7 @@ TEST(ObjReader, MissingTextureIsAnErrorUnlessAllowed) {
   dir.write("m.mtl", "newmtl m\nKd 0 0 1\nmap_Kd gone.jpg\n");
   const auto obj = dir.write("s.obj", "mtllib m.mtl\nusemtl m\n" + kTriangle + "f 1/1 2/2 3/3\n");
   EXPECT_EQ(error_of(obj), (dir.path() / "m.mtl").string() +
-                               ":3: texture 'gone.jpg' not found (pass --allow-missing-texture to use a flat material)");
+                               ":3: texture 'gone.jpg' not found (set read.allowMissingTexture to use a flat material)");
   ScanReadOptions allow;
   allow.allowMissingTexture = true;
   RecordingProgress progress;

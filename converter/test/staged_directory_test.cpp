@@ -75,7 +75,7 @@ TEST(StagedDirectory, RefusesANonEmptyTargetWithoutForce) {
     StagedDirectory staged(dir.path() / "out/", false);
     FAIL();
   } catch (const UserError& e) {
-    EXPECT_EQ(std::string(e.what()), (dir.path() / "out").string() + ": exists and is not empty (pass --force to replace it)");
+    EXPECT_EQ(std::string(e.what()), (dir.path() / "out").string() + ": exists and is not empty (set force to replace it)");
   }
   EXPECT_EQ(read_text(dir.path() / "out" / "keep.txt"), "mine");
   std::ofstream(dir.path() / "file") << "x";

@@ -18,9 +18,9 @@ JpegEncoder::~JpegEncoder() {
   tjDestroy(static_cast<tjhandle>(handle_));
 }
 
-std::vector<std::uint8_t> JpegEncoder::encode(const JpegImage& image, int quality) {
+std::vector<std::uint8_t> JpegEncoder::encode(const JpegImage& image, int quality, Chroma chroma) {
   const int format = image.channels == 1 ? TJPF_GRAY : TJPF_RGB;
-  const int subsampling = image.channels == 1 ? TJSAMP_GRAY : TJSAMP_420;
+  const int subsampling = image.channels == 1 ? TJSAMP_GRAY : (chroma == Chroma::Full ? TJSAMP_444 : TJSAMP_420);
   const unsigned long bound = tjBufSize(image.width, image.height, subsampling);
   if (bound > capacity_) {
     tjFree(buffer_);

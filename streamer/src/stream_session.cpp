@@ -25,6 +25,16 @@ constexpr double kShortestTexturePhase = 0.05;
 
 bool is_timeout(const std::string& error) { return error.rfind("timed out", 0) == 0; }
 
+// The materials stop using every texture that shows `image` (in any of glTF's five texture slots).
+void unmap_image(tinygltf::Model& model, int image) {
+  auto shows = [&](int texture) { return texture >= 0 && std::size_t(texture) < model.textures.size() && model.textures[std::size_t(texture)].source == image; };
+  for (tinygltf::Material& m : model.materials) {
+    for (int* slot : {&m.pbrMetallicRoughness.baseColorTexture.index, &m.pbrMetallicRoughness.metallicRoughnessTexture.index, &m.normalTexture.index,
+                      &m.occlusionTexture.index, &m.emissiveTexture.index})
+      if (shows(*slot)) *slot = -1;
+  }
+}
+
 // Every request of the mesh phase, how long it took, and the link they measured together.
 struct MeshRequests {
   nlohmann::json log = nlohmann::json::array();
@@ -188,9 +198,13 @@ void Session::fetch_core_files() {
     model_.buffers[std::size_t(b)].data = required(core_.bufferUris[std::size_t(b)], core_.bufferLengths[std::size_t(b)]);
     held_.insert(b);
   }
-  // The fallback images come after the mesh: a link too slow for them by the deadline still gets the
-  // mesh, shown in a neutral grey (what a canvas without a fallback starts as).
-  for (const tinygltf::Image& img : model_.images) {
+  // The images come after the mesh: a link too slow for them by the deadline still gets the mesh, a tiled
+  // texture's fallback shown in a neutral grey (what a canvas without a fallback starts as), a material
+  // map left out (grey would be a wrong map, not a neutral one).
+  std::set<int> fallback_images;
+  for (const TiledTexture& tex : ext.textures) fallback_images.insert(model_.textures[std::size_t(tex.texture)].source);
+  for (std::size_t i = 0; i < model_.images.size(); ++i) {
+    const tinygltf::Image& img = model_.images[i];
     ImageBytes ib;
     if (img.bufferView >= 0) {
       const auto view = buffer_view_bytes(model_, img.bufferView);
@@ -198,8 +212,14 @@ void Session::fetch_core_files() {
     } else {
       FetchResult r = fetch_with_retries(t_, img.uri, std::nullopt, deadline_, 0, mesh_, o_.cancelled);
       if (r.error == "interrupted" || cancelled()) throw Cancelled();
-      if (r.ok) ib.bytes = std::move(r.bytes);
-      else problem("fallback image " + t_.location(img.uri) + " (grey instead)", r.error);
+      if (r.ok) {
+        ib.bytes = std::move(r.bytes);
+      } else if (fallback_images.contains(int(i))) {
+        problem("fallback image " + t_.location(img.uri) + " (grey instead)", r.error);
+      } else {
+        problem("material map " + t_.location(img.uri) + " (left out)", r.error);
+        unmap_image(model_, int(i));
+      }
     }
     ib.mimeType = image_mime_type(ib.bytes);
     if (ib.mimeType.empty() && !ib.bytes.empty()) throw UserError(core_uri_ + ": image '" + img.name + img.uri + "' is neither JPEG nor PNG");

@@ -119,7 +119,7 @@ TEST_F(BadImages, AlphaThatABlendedMaterialShowsIsAnErrorUnlessDropped) {
     run(obj);
     FAIL() << "converted a blended texture with transparent texels silently";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("pass --drop-alpha"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(set tiles.dropAlpha to drop it anyway)"), std::string::npos) << e.what();
   }
   EXPECT_NO_THROW(run(obj, true));
 }

@@ -112,6 +112,27 @@ TEST(Cli, PathsTheSystemRefusesAreInputErrorsNamingThePath) {
   }
 }
 
+// The library names the option that gets past an error by its field; the CLI names the flag.
+TEST(Cli, ErrorsAnOptionGetsPastNameTheFlag) {
+  TempDir dir;
+  const std::string triangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl m\nf 1/1 2/2 3/3\n";
+  std::ofstream(dir.path() / "scan.mtl") << "newmtl m\nmap_Kd gone.png\n";
+  std::ofstream(dir.path() / "scan.obj") << "mtllib scan.mtl\n" << triangle;
+  std::ofstream(dir.path() / "outside.obj") << "mtllib ../elsewhere.mtl\n" << triangle;
+  for (const auto& [obj, said] :
+       {std::pair<std::string, std::string>{"scan.obj", ":2: texture 'gone.png' not found (pass --allow-missing-texture to use a flat material)"},
+        {"outside.obj", " (pass --allow-outside-paths to allow it)"}}) {
+    const auto r = run({kCli, "-q", "convert", (dir.path() / obj).string(), "-o", (dir.path() / "out").string()});
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    const auto err = lines(r.err);
+    ASSERT_EQ(err.size(), 1u) << r.err;
+    EXPECT_TRUE(err[0].ends_with(said)) << err[0];
+    EXPECT_FALSE(fs::exists(dir.path() / "out"));
+  }
+  const auto r = run({kCli, "-q", "convert", (dir.path() / "scan.obj").string(), "-o", (dir.path() / "out").string(), "--allow-missing-texture"});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+}
+
 TEST(Cli, MoreMaterialsThanABundleHoldsIsAnInputErrorNamingTheFile) {
   TempDir dir;
   std::ofstream mtl(dir.path() / "many.mtl"), obj(dir.path() / "many.obj");

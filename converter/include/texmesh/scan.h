@@ -29,6 +29,14 @@ struct Material {
   float metallicFactor = 0.0f;
   float roughnessFactor = 1.0f;
   std::array<float, 3> emissiveFactor{0.0f, 0.0f, 0.0f};
+  // glTF's other maps, indices into Scan::mapImages (-1 = none). They use the base colour's texture
+  // coordinates; the core carries them at a reduced size (TileOptions::mapSize), untiled and unstreamed.
+  int normalTexture = -1;
+  float normalScale = 1.0f;
+  int occlusionTexture = -1;
+  float occlusionStrength = 1.0f;  // 0..1
+  int metallicRoughnessTexture = -1;
+  int emissiveTexture = -1;
 };
 
 struct Primitive {
@@ -55,7 +63,8 @@ struct Scan {
   std::string name;  // from the input file's stem, used for output file names
   TriangleMesh mesh;
   std::vector<Material> materials;
-  std::vector<TextureImage> textures;
+  std::vector<TextureImage> textures;   // base colour textures: each is tiled and streamed
+  std::vector<TextureImage> mapImages;  // the materials' other maps: each goes into the core, reduced
 };
 
 }  // namespace texmesh

@@ -25,6 +25,7 @@ struct TileOptions {
   std::uint32_t lambdaCount = 96;  // rows of the rate-distortion grid, at most
   int fallbackSize = 1024;   // longer side of the core's JPEG
   int fallbackQuality = 75;
+  int mapSize = 256;         // longer side of the core's other material maps (normal, occlusion, ...); 0 leaves them out
   bool dropAlpha = false;    // drop alpha even where the UVs reach transparent texels
   bool previews = false;     // write previews/<stem>_density_L<k>.png and _quality_L<k>.png
   bool separateFiles = true, packs = true;

@@ -17,14 +17,18 @@ struct JpegImage {
   int channels = 3;  // 1 (grey) or 3 (RGB)
 };
 
+// 4:2:0 halves the chroma resolution, as photographs afford; full keeps it, for data a colour model does
+// not fit (a normal map's or a metallic-roughness map's independent channels).
+enum class Chroma { Subsampled, Full };
+
 class JpegEncoder {
  public:
   JpegEncoder();
   ~JpegEncoder();
   JpegEncoder(const JpegEncoder&) = delete;
   JpegEncoder& operator=(const JpegEncoder&) = delete;
-  // Baseline JPEG, 4:2:0 for colour (grey stays grey), standard Huffman tables.
-  std::vector<std::uint8_t> encode(const JpegImage& image, int quality);
+  // Baseline JPEG (grey stays grey), standard Huffman tables.
+  std::vector<std::uint8_t> encode(const JpegImage& image, int quality, Chroma chroma = Chroma::Subsampled);
 
  private:
   void* handle_;

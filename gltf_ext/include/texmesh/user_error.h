@@ -8,16 +8,35 @@
 
 namespace texmesh {
 
+// What the user can set to get past an error: a library option, named by its field
+// ("read.allowMissingTexture"), and what setting it does ("to use a flat material").
+struct Remedy {
+  std::string field;
+  std::string effect;
+};
+
+// what() reads "<message> (set <field> <effect>)" when there is a remedy; a front end that spells
+// options its own way (the CLI's flags) rebuilds the line from message() and remedy().
 class UserError : public std::runtime_error {
  public:
-  explicit UserError(const std::string& message) : std::runtime_error(message) {}
+  explicit UserError(const std::string& message, Remedy remedy = {})
+      : std::runtime_error(remedy.field.empty() ? message : message + " (set " + remedy.field + " " + remedy.effect + ")"),
+        message_(message),
+        remedy_(std::move(remedy)) {}
+
+  const std::string& message() const { return message_; }
+  const Remedy& remedy() const { return remedy_; }
+
+ private:
+  std::string message_;
+  Remedy remedy_;
 };
 
 // An error located in an input file: rendered "file:line: problem" (line omitted when 0).
 class InputError : public UserError {
  public:
-  InputError(std::string file, std::uint64_t line, std::string problem)
-      : UserError(format(file, line, problem)), file_(std::move(file)), line_(line), problem_(std::move(problem)) {}
+  InputError(std::string file, std::uint64_t line, std::string problem, Remedy remedy = {})
+      : UserError(format(file, line, problem), std::move(remedy)), file_(std::move(file)), line_(line), problem_(std::move(problem)) {}
 
   const std::string& file() const { return file_; }
   std::uint64_t line() const { return line_; }
