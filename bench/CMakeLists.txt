@@ -21,7 +21,7 @@ target_include_directories(bench_streamer PRIVATE ${PROJECT_SOURCE_DIR}/streamer
 
 add_custom_target(bench
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_all.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/../shared/data
-  DEPENDS bench_ingest bench_lod bench_tiles bench_streamer make_test_scan texmesh-gltf
+  DEPENDS bench_ingest bench_lod bench_tiles bench_streamer bench_resize make_test_scan texmesh-gltf
   USES_TERMINAL)
 
 # Start-up (bench/startup.py): a libc-only reference and the version line with the image stack linked.
@@ -43,3 +43,8 @@ add_executable(bench_progressive_tiles progressive_tiles.cpp)
 texmesh_target_defaults(bench_progressive_tiles)
 target_link_libraries(bench_progressive_tiles PRIVATE texmesh::streamer texmesh::converter JPEG::JPEG)
 target_include_directories(bench_progressive_tiles PRIVATE ${PROJECT_SOURCE_DIR}/converter/src)
+
+# The core texture's reduction against OpenImageIO's Lanczos and a TurboJPEG decode (bench/resize_bench.cpp).
+add_executable(bench_resize resize_bench.cpp)
+texmesh_target_defaults(bench_resize)
+target_link_libraries(bench_resize PRIVATE texmesh::converter PkgConfig::OIIO)

@@ -33,5 +33,15 @@ else
 fi
 
 echo
+echo "## The core texture's reduction"
+if [ -n "$data" ] && [ -f "$data/meshes/ycb_banana/texture_map.png" ]; then
+  for side in 1024 1000; do
+    "$build/bench/bench_resize" "$side" "$data/meshes/smithsonian_usnm_1145291/usnm_1145291_diffuse.jpg" "$data/meshes/ycb_banana/texture_map.png"
+  done
+else
+  echo "(needs ../shared/data: the Smithsonian and ycb_banana textures)"
+fi
+
+echo
 echo "## Start-up"
 python3 "$(dirname "$0")/startup.py" "$build"

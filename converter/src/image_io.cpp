@@ -1,7 +1,5 @@
 #include "texmesh/image_io.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 #include <unistd.h>
@@ -159,28 +157,6 @@ void write_png(const std::filesystem::path& path, const Pixels& pixels) {
   const OIIO::ImageSpec spec(pixels.width, pixels.height, pixels.channels, OIIO::TypeDesc::UINT8);
   if (!out->open(path.string(), spec) || !out->write_image(OIIO::TypeDesc::UINT8, pixels.data.data()) || !out->close())
     throw UserError(path.string() + ": cannot write PNG: " + out->geterror());
-}
-
-Pixels resize_to_fit(const Pixels& pixels, int max_side, const std::function<void(int rows_done, int rows)>& progress) {
-  const int longer = std::max(pixels.width, pixels.height);
-  if (longer <= max_side) return pixels;
-  const double scale = double(max_side) / longer;
-  Pixels out;
-  out.width = std::max(1, static_cast<int>(pixels.width * scale + 0.5));
-  out.height = std::max(1, static_cast<int>(pixels.height * scale + 0.5));
-  out.channels = pixels.channels;
-  const OIIO::ImageSpec spec(pixels.width, pixels.height, pixels.channels, OIIO::TypeDesc::UINT8);
-  const OIIO::ImageBuf src(spec, const_cast<std::uint8_t*>(pixels.data.data()));
-  out.data.resize(std::size_t(out.width) * std::size_t(out.height) * std::size_t(out.channels));
-  OIIO::ImageBuf dst(OIIO::ImageSpec(out.width, out.height, out.channels, OIIO::TypeDesc::UINT8), out.data.data());
-  // In bands of rows, so that a large reduction reports progress (and a Ctrl-C lands) between them.
-  constexpr int kBand = 64;
-  for (int y = 0; y < out.height; y += kBand) {
-    const OIIO::ROI band(0, out.width, y, std::min(out.height, y + kBand), 0, 1, 0, out.channels);
-    if (!OIIO::ImageBufAlgo::resize(dst, src, "", 0, band)) throw std::runtime_error("resize failed: " + dst.geterror());
-    if (progress) progress(band.yend, out.height);
-  }
-  return out;
 }
 
 }  // namespace texmesh

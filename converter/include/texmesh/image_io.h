@@ -1,5 +1,5 @@
 // Texture images in and out, through OpenImageIO: probing a file's header (with size limits checked
-// before any pixel is allocated), decoding to 8-bit pixels, and writing PNG.
+// before any pixel is allocated), decoding to 8-bit pixels, and writing PNG; and their reduction.
 #pragma once
 
 #include <cstdint>
@@ -37,7 +37,8 @@ Pixels load_pixels(const TextureImage& image);
 // Writes 8-bit pixels as PNG.
 void write_png(const std::filesystem::path& path, const Pixels& pixels);
 
-// A filtered reduction so the longer side is at most `max_side` (a copy when it already is).
+// A box-filtered reduction so the longer side is at most `max_side` (a copy when it already is): each
+// output texel the mean of the source area it covers (converter/src/area_reduce.cpp).
 // `progress` hears the output rows done, band by band (and may throw to stop).
 Pixels resize_to_fit(const Pixels& pixels, int max_side, const std::function<void(int rows_done, int rows)>& progress = {});
 
