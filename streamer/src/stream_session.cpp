@@ -202,7 +202,7 @@ void Session::fetch_core_files() {
   // texture's fallback shown in a neutral grey (what a canvas without a fallback starts as), a material
   // map left out (grey would be a wrong map, not a neutral one).
   std::set<int> fallback_images;
-  for (const TiledTexture& tex : ext.textures) fallback_images.insert(model_.textures[std::size_t(tex.texture)].source);
+  for (const TiledTexture& tex : ext.textures) fallback_images.insert(image_of_texture(model_, tex.texture));
   for (std::size_t i = 0; i < model_.images.size(); ++i) {
     const tinygltf::Image& img = model_.images[i];
     ImageBytes ib;
