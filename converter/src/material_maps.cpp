@@ -21,7 +21,6 @@ std::vector<ExportedImage> export_material_maps(const Scan& scan, int max_side, 
   if (scan.mapImages.empty()) return out;
   progress.begin("material maps", scan.mapImages.size());
   JpegEncoder encoder;
-  std::vector<std::string> names;
   for (std::size_t i = 0; i < scan.mapImages.size(); ++i) {
     const Pixels px = resize_to_fit(opaque_pixels(load_pixels(scan.mapImages[i])), max_side);
     ExportedImage image;
