@@ -1,8 +1,7 @@
 // resize_to_fit (texmesh/image_io.h): an exact box filter. Each output texel is the mean of the source
 // area it covers, fractional texels at its edges weighted by their share. A reduction by an integer
-// factor is a plain k x k mean. Separable: rows first into floats, then columns, so the cost is two passes
-// over the source whatever the factor (OpenImageIO's Lanczos took 12-48 taps per axis; issue 14), and no
-// buffer beyond two rows.
+// factor is a plain k x k mean. Separable, so the cost is about two passes over the source whatever the
+// factor (OpenImageIO's Lanczos took 12-48 taps per axis; issue 14), and no buffer beyond two rows.
 #include <algorithm>
 #include <cmath>
 #include <functional>

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "../../converter/test/test_files.h"
+#include "stream_test_support.h"
 #include "texmesh/convert.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/gltf_reader.h"
@@ -16,6 +17,7 @@ namespace texmesh {
 namespace {
 
 namespace fs = std::filesystem;
+using test::psnr;
 
 constexpr int kMapSize = 256;
 
@@ -45,12 +47,6 @@ class MaterialMaps : public testing::Test {
 test::TempDir* MaterialMaps::dir_ = nullptr;
 fs::path MaterialMaps::core_;
 
-double psnr(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
-  double se = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) se += (double(a[i]) - double(b[i])) * (double(a[i]) - double(b[i]));
-  return 10 * std::log10(255.0 * 255.0 / std::max(se / double(a.size()), 1e-12));
-}
-
 TEST_F(MaterialMaps, TheCoreCarriesTheScansMapsReducedAndFaithful) {
   const tinygltf::Model core = load_gltf(core_);
   ASSERT_EQ(core.materials.size(), 1u);
@@ -77,21 +73,15 @@ TEST_F(MaterialMaps, TheCoreCarriesTheScansMapsReducedAndFaithful) {
 }
 
 // Passes every request to the bundle's folder but those for the maps, which fail as a server's 404 would.
-class NoMapsTransport final : public Transport {
+class NoMapsTransport final : public test::WrappedTransport {
  public:
-  explicit NoMapsTransport(const fs::path& folder) : inner_(make_trace_transport(folder, BandwidthTrace::constant(2e6), 0, 0.01)) {}
+  explicit NoMapsTransport(const fs::path& folder) : WrappedTransport(make_trace_transport(folder, BandwidthTrace::constant(2e6), 0, 0.01)) {}
   FetchResult fetch(const std::string& uri, std::optional<ByteRange> range, double deadline, std::uint64_t expected, bool early) override {
     if (uri.rfind("maps/", 0) != 0) return inner_->fetch(uri, range, deadline, expected, early);
     FetchResult r;
     r.error = "HTTP 404";
     return r;
   }
-  double now() const override { return inner_->now(); }
-  void wait(double seconds) override { inner_->wait(seconds); }
-  std::string location(const std::string& uri) const override { return inner_->location(uri); }
-
- private:
-  std::unique_ptr<Transport> inner_;
 };
 
 TEST_F(MaterialMaps, AStreamKeepsTheMapsAndLeavesOutOneThatDoesNotArrive) {

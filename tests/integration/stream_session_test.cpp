@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "../../converter/test/test_files.h"
+#include "stream_test_support.h"
 #include "texmesh/accessor_data.h"
 #include "texmesh/convert.h"
 #include "texmesh/extension.h"
@@ -21,6 +22,8 @@ namespace texmesh {
 namespace {
 
 namespace fs = std::filesystem;
+using test::WrappedTransport;
+using test::psnr;
 
 // One Maria bundle for every test here (converting costs seconds).
 class StreamSession : public testing::Test {
@@ -58,18 +61,6 @@ std::uint32_t triangles(const tinygltf::Model& m) {
   for (const auto& p : m.meshes.at(0).primitives) n += std::uint32_t(m.accessors.at(std::size_t(p.indices)).count / 3);
   return n;
 }
-
-// A transport that passes everything to `inner` but what a subclass changes in fetch.
-class WrappedTransport : public Transport {
- public:
-  explicit WrappedTransport(std::unique_ptr<Transport> inner) : inner_(std::move(inner)) {}
-  double now() const override { return inner_->now(); }
-  void wait(double seconds) override { inner_->wait(seconds); }
-  std::string location(const std::string& uri) const override { return inner_->location(uri); }
-
- protected:
-  std::unique_ptr<Transport> inner_;
-};
 
 // Fails every request after the first `good` ones, as a server that went away would.
 class FailingTransport final : public WrappedTransport {
@@ -180,12 +171,6 @@ TEST_F(StreamSession, StoppingMidTransferKeepsWhatArrived) {
   EXPECT_GT(r.texture.delivered, 0u);
   EXPECT_LT(r.texture.delivered, r.texture.delivered + r.texture.dropped + 1);
   EXPECT_EQ(triangles(r.received), read_extension(load_gltf(core_)).levels[r.level].triangleCount);
-}
-
-double psnr(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
-  double se = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) se += (double(a[i]) - b[i]) * (double(a[i]) - b[i]);
-  return 10 * std::log10(255.0 * 255.0 / std::max(se / double(a.size()), 1e-12));
 }
 
 TEST_F(StreamSession, TheWrittenTextureKeepsTheQualityOfTheTilesThatArrived) {
