@@ -15,10 +15,11 @@ function(texmesh_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)
 endfunction()
 
-# texmesh_unit_test(NAME SOURCES src... LIBS lib... [LABEL l]): a GoogleTest binary registered with ctest,
-# labelled "unit" unless told otherwise.
+# texmesh_unit_test(NAME SOURCES src... LIBS lib... [LABEL l] [PROPERTIES name value...]): a GoogleTest
+# binary registered with ctest, each test labelled "unit" unless told otherwise (one label: the discovered
+# tests' properties cannot hold a list), with any further ctest properties.
 function(texmesh_unit_test name)
-  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   if(NOT ARG_LABEL)
     set(ARG_LABEL unit)
   endif()
@@ -28,5 +29,5 @@ function(texmesh_unit_test name)
   target_compile_definitions(${name} PRIVATE
     TEXMESH_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
     TEXMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} ${ARG_PROPERTIES} DISCOVERY_TIMEOUT 60)
 endfunction()

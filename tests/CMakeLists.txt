@@ -2,9 +2,22 @@
 # judge our output (Khronos glTF-Validator, three.js in headless Chromium).
 find_package(tinyobjloader REQUIRED)
 
+# Bundles of every real scan (.gltf and .glb), made once by the CLI (convert_scans below) and used by the
+# tools that judge them and by the C++ tests that stream them. Tests that use them carry the label "scans"
+# (the C++ ones that label alone), which the quick tier leaves out: they run after convert_scans, never
+# against bundles of an older build.
+set(TEXMESH_TEST_BUNDLES ${CMAKE_BINARY_DIR}/test-bundles)
+
+# texmesh_integration_test(NAME SOURCES... LIBS... [SCAN_BUNDLES]): a GoogleTest binary that may run the CLI;
+# SCAN_BUNDLES: its tests read the bundles convert_scans makes (test::scan_bundles()).
 function(texmesh_integration_test name)
-  texmesh_unit_test(${name} ${ARGN} LABEL integration)
-  target_compile_definitions(${name} PRIVATE TEXMESH_CLI="$<TARGET_FILE:texmesh-gltf>")
+  cmake_parse_arguments(ARG "SCAN_BUNDLES" "" "" ${ARGN})
+  if(ARG_SCAN_BUNDLES)
+    texmesh_unit_test(${name} ${ARG_UNPARSED_ARGUMENTS} LABEL scans PROPERTIES FIXTURES_REQUIRED scan_bundles)
+  else()
+    texmesh_unit_test(${name} ${ARG_UNPARSED_ARGUMENTS} LABEL integration)
+  endif()
+  target_compile_definitions(${name} PRIVATE TEXMESH_CLI="$<TARGET_FILE:texmesh-gltf>" TEXMESH_TEST_BUNDLES="${TEXMESH_TEST_BUNDLES}")
   add_dependencies(${name} texmesh-gltf)
 endfunction()
 
@@ -13,9 +26,9 @@ texmesh_integration_test(round_trip_tests SOURCES integration/round_trip_test.cp
 texmesh_integration_test(cli_tests SOURCES integration/cli_test.cpp LIBS texmesh::gltf_ext)
 texmesh_integration_test(tiles_tests SOURCES integration/tiles_test.cpp LIBS texmesh::converter libjpeg-turbo::turbojpeg)
 texmesh_integration_test(bad_images_tests SOURCES integration/bad_images_test.cpp LIBS texmesh::converter libjpeg-turbo::turbojpeg PkgConfig::OIIO)
-texmesh_integration_test(stream_session_tests SOURCES integration/stream_session_test.cpp LIBS texmesh::converter texmesh::streamer)
+texmesh_integration_test(stream_session_tests SOURCES integration/stream_session_test.cpp LIBS texmesh::converter texmesh::streamer SCAN_BUNDLES)
 texmesh_integration_test(lod_bundle_tests SOURCES integration/lod_bundle_test.cpp LIBS texmesh::converter draco::draco)
-texmesh_integration_test(material_maps_tests SOURCES integration/material_maps_test.cpp LIBS texmesh::converter texmesh::streamer)
+texmesh_integration_test(material_maps_tests SOURCES integration/material_maps_test.cpp LIBS texmesh::converter texmesh::streamer SCAN_BUNDLES)
 
 # The installed package (headers, static libraries, texmeshConfig.cmake) used by a project of its own.
 # (Not in the sanitizer build: a consumer built without the sanitizers cannot link its libraries.)
@@ -25,11 +38,10 @@ if(NOT TEXMESH_SANITIZE)
   set_tests_properties(install_consumer PROPERTIES LABELS integration TIMEOUT 300)
 endif()
 
-# Bundles of every real scan (.gltf and .glb), made once by the CLI and judged by the tools below.
-set(TEXMESH_TEST_BUNDLES ${CMAKE_BINARY_DIR}/test-bundles)
+# The scans' bundles (TEXMESH_TEST_BUNDLES above), judged by the tools below.
 add_test(NAME convert_scans
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/convert_scans.sh $<TARGET_FILE:texmesh-gltf> ${PROJECT_SOURCE_DIR}/../shared/data ${TEXMESH_TEST_BUNDLES})
-set_tests_properties(convert_scans PROPERTIES FIXTURES_SETUP scan_bundles SKIP_RETURN_CODE 77 LABELS integration)
+set_tests_properties(convert_scans PROPERTIES FIXTURES_SETUP scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;scans")
 
 add_test(NAME khronos_validator
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/validate_bundles.sh ${TEXMESH_TEST_BUNDLES})
@@ -73,7 +85,7 @@ set_tests_properties(js_reader_agrees PROPERTIES FIXTURES_REQUIRED scan_bundles 
 # validate on every converter output: the scans' bundles, deep.
 add_test(NAME validate_scans
   COMMAND sh -c "status=0; for f in ${TEXMESH_TEST_BUNDLES}/*-gltf/*.gltf ${TEXMESH_TEST_BUNDLES}/*-glb/*.glb ${TEXMESH_TEST_BUNDLES}/edge-cases/*/*.gltf ${TEXMESH_TEST_BUNDLES}/from-glb/*/*.gltf; do [ -e \"$f\" ] || { echo 'SKIP: no bundles'; exit 77; }; $<TARGET_FILE:texmesh-gltf> validate --deep \"$f\" || status=1; done; exit $status")
-set_tests_properties(validate_scans PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS integration)
+set_tests_properties(validate_scans PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;scans")
 # Ajv, a complete JSON Schema 2020-12 implementation, against validate's schema verdict on the
 # conformance suite's valid and broken bundles.
 set_tests_properties(conformance PROPERTIES FIXTURES_SETUP conformance_bundles)

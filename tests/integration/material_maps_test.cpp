@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "../../converter/test/test_files.h"
+#include "scan_bundles.h"
 #include "stream_test_support.h"
 #include "texmesh/convert.h"
 #include "texmesh/gltf_file.h"
@@ -19,33 +20,22 @@ namespace {
 namespace fs = std::filesystem;
 using test::psnr;
 
-constexpr int kMapSize = 256;
+// convert_scans converts the scan with the default options.
+const int kMapSize = TileOptions{}.mapSize;
 
 fs::path smithsonian_glb() { return test::shared_data() / "meshes/smithsonian_usnm_1145291/USNM_1145291-150k-2048-medium-100k-2048_draco.glb"; }
 
+// The Smithsonian GLB's bundle as convert_scans makes it.
 class MaterialMaps : public testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    if (!fs::is_regular_file(smithsonian_glb())) return;
-    dir_ = new test::TempDir;
-    ConvertOptions options;
-    options.input = smithsonian_glb();
-    options.outputDir = dir_->path() / "usnm";
-    options.tiles.mapSize = kMapSize;
-    SilentProgress progress;
-    core_ = convert(options, progress).coreFile;
+  void SetUp() override {
+    TEXMESH_REQUIRE_SHARED_DATA();
+    TEXMESH_REQUIRE_SCAN_BUNDLE(core_);
   }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
-  void SetUp() override { TEXMESH_REQUIRE_SHARED_DATA(); }
 
-  static test::TempDir* dir_;
-  static fs::path core_;
+  const fs::path core_ = test::scan_bundles() / "from-glb" / smithsonian_glb().stem() / (smithsonian_glb().stem().string() + ".gltf");
+  test::TempDir dir_;
 };
-test::TempDir* MaterialMaps::dir_ = nullptr;
-fs::path MaterialMaps::core_;
 
 TEST_F(MaterialMaps, TheCoreCarriesTheScansMapsReducedAndFaithful) {
   const tinygltf::Model core = load_gltf(core_);
@@ -53,7 +43,7 @@ TEST_F(MaterialMaps, TheCoreCarriesTheScansMapsReducedAndFaithful) {
   const tinygltf::Material& m = core.materials[0];
   // The source: its maps as the reader hands them over (embedded JPEGs written out).
   SilentProgress quiet;
-  const Scan scan = read_gltf(smithsonian_glb(), {}, quiet, dir_->path() / "source-images");
+  const Scan scan = read_gltf(smithsonian_glb(), {}, quiet, dir_.path() / "source-images");
   ASSERT_EQ(scan.mapImages.size(), 2u);
   for (const auto& [slot, source] : {std::pair{m.normalTexture.index, scan.materials[0].normalTexture}, {m.occlusionTexture.index, scan.materials[0].occlusionTexture}}) {
     ASSERT_GE(slot, 0);
@@ -115,14 +105,14 @@ TEST_F(MaterialMaps, MapSizeZeroLeavesThemOutWithANotice) {
   test::RecordingProgress progress;
   ConvertOptions options;
   options.input = smithsonian_glb();
-  options.outputDir = dir_->path() / "no-maps";
+  options.outputDir = dir_.path() / "no-maps";
   options.tiles.mapSize = 0;
   options.lod.targets = {0.5};
   const tinygltf::Model core = load_gltf(convert(options, progress).coreFile);
   EXPECT_EQ(core.images.size(), 1u);
   EXPECT_EQ(core.materials.at(0).normalTexture.index, -1);
   EXPECT_EQ(core.materials.at(0).occlusionTexture.index, -1);
-  EXPECT_FALSE(fs::exists(dir_->path() / "no-maps" / "maps"));
+  EXPECT_FALSE(fs::exists(dir_.path() / "no-maps" / "maps"));
   EXPECT_TRUE(progress.said("material map image(s) left out (tiles.mapSize is 0)"));
 }
 

@@ -7,12 +7,13 @@
 #include <cmath>
 
 #include "../../converter/test/test_files.h"
+#include "scan_bundles.h"
 #include "stream_test_support.h"
 #include "texmesh/accessor_data.h"
-#include "texmesh/convert.h"
 #include "texmesh/extension.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/jpeg_codec.h"
+#include "texmesh/progress.h"
 #include "texmesh/stream_session.h"
 #include "texmesh/tile_addressing.h"
 #include "texmesh/tile_tables.h"
@@ -25,23 +26,13 @@ namespace fs = std::filesystem;
 using test::WrappedTransport;
 using test::psnr;
 
-// One Maria bundle for every test here (converting costs seconds).
+// Maria's bundle as convert_scans makes it (default options), streamed by every test here.
 class StreamSession : public testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    if (!fs::is_directory(test::shared_data())) return;
-    dir_ = new test::TempDir;
-    ConvertOptions options;
-    options.input = test::shared_data() / "meshes" / "danish_statue_maria" / "Maria.obj";
-    options.outputDir = dir_->path() / "maria";
-    SilentProgress progress;
-    core_ = convert(options, progress).coreFile;
+  void SetUp() override {
+    TEXMESH_REQUIRE_SHARED_DATA();
+    TEXMESH_REQUIRE_SCAN_BUNDLE(core_);
   }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
-  void SetUp() override { TEXMESH_REQUIRE_SHARED_DATA(); }
 
   StreamResult stream_at(double rate, double limit, StreamOptions o = {}) {
     auto transport = make_trace_transport(core_.parent_path(), BandwidthTrace::constant(rate), 0, 0.01);
@@ -50,11 +41,8 @@ class StreamSession : public testing::Test {
     return stream_bundle(*transport, core_.filename().string(), o, quiet);
   }
 
-  static test::TempDir* dir_;
-  static fs::path core_;
+  const fs::path core_ = test::scan_bundles() / "Maria-gltf" / "Maria.gltf";
 };
-test::TempDir* StreamSession::dir_ = nullptr;
-fs::path StreamSession::core_;
 
 std::uint32_t triangles(const tinygltf::Model& m) {
   std::uint32_t n = 0;
