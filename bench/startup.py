@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """Start-up of the texmesh-gltf binary, timed from outside (spawn to exit, the user's clock), interleaved
 with its references in one run: a trivial C++ program linked against libc only, and the version line of a
-program that links the converter's image stack (the binary before `convert` became a module).
+program that links the converter's image stack (the binary before `convert` became a module). Each round
+runs the commands in a fresh random order, so none always follows the 0.3 s of the heavy one.
 Median of N rounds and peak RSS per command; Markdown on stdout.
 
 Usage: bench/startup.py BUILD_DIR [ROUNDS]
 """
 import os
+import random
 import statistics
 import sys
 import tempfile
@@ -25,8 +27,11 @@ with tempfile.TemporaryDirectory() as d:
     ]
     times = {name: [] for name, _ in commands}
     rss = {name: 0 for name, _ in commands}
+    order = list(commands)
+    shuffle = random.Random(1).shuffle
     for _ in range(rounds):
-        for name, cmd in commands:
+        shuffle(order)
+        for name, cmd in order:
             t0 = time.perf_counter()
             pid = os.posix_spawn(cmd[0], cmd, os.environ, file_actions=[(os.POSIX_SPAWN_OPEN, 1, os.devnull, os.O_WRONLY, 0),
                                                                           (os.POSIX_SPAWN_OPEN, 2, os.devnull, os.O_WRONLY, 0)])

@@ -3,6 +3,7 @@
 
 #include "atomic_output.h"
 #include "commands.h"
+#include "http_module.h"
 #include "process_clock.h"
 #include "terminal_progress.h"
 #include "texmesh/bandwidth_trace.h"
@@ -98,7 +99,7 @@ Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
               HttpOptions ho;
               ho.stallTimeout = o->stall;
               ho.cancelled = cancel_requested;
-              transport = make_http_transport(base, ho);
+              transport = load_http_transport()(base, ho);
             } else if (replay) {
               transport = make_trace_transport(base, BandwidthTrace::load(o->trace), o->traceOffset, o->latency);
             } else {

@@ -15,4 +15,4 @@ ConvertFunction load_converter();
 }  // namespace texmesh::cli
 
 // The module's one exported symbol.
-extern "C" texmesh::cli::ConvertFunction texmesh_convert_function();
+extern "C" void* texmesh_convert_function();

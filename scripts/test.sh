@@ -4,7 +4,7 @@
 # tests, then the libFuzzer targets for a bounded time each.
 #
 # --quick: the everyday tier, a few minutes on a built tree: the release build and every C++ test and
-# command-line check that needs neither the shared scans' bundles nor a browser, Node.js or a network
+# command-line check that needs neither the shared scans' bundles (label scans) nor a browser, Node.js or a network
 # (unit tests, the reader and converter integration tests, the conformance suite, the installed
 # package's consumer). The full run is what CI runs.
 set -euo pipefail
@@ -18,7 +18,7 @@ if [ "${1:-}" = "--quick" ]; then
   echo "== release build and the quick tier"
   cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
   cmake --build build/release -j "$jobs"
-  ctest --test-dir build/release --output-on-failure -j "$jobs" -LE "js|network|browser" -E "^(convert_scans|validate_scans)$"
+  ctest --test-dir build/release --output-on-failure -j "$jobs" -LE "js|network|browser|scans"
   echo "== quick tier passed (the full suite: scripts/test.sh)"
   exit 0
 fi
@@ -31,12 +31,12 @@ ctest --test-dir build/release --output-on-failure -j "$jobs"
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer build, unit and integration tests"
 cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTEXMESH_SANITIZE=ON -DTEXMESH_BUILD_BENCH=OFF -DTEXMESH_WASM=OFF >/dev/null
 cmake --build build/asan -j "$jobs"
-# detect_odr_violation=0: the converter module (cli/convert_module.h) carries its own copy of the static
-# libraries beside the executable's, by design; neither exports them, so no symbol is interposed.
+# detect_odr_violation=0: the CLI's modules (cli/module_loader.h) carry their own copies of the static
+# libraries beside the executable's, by design; none exports them, so no symbol is interposed.
 # intercept_tls_get_addr=0: the module's libraries keep thread-locals in dynamic TLS, whose scan crashes
 # LeakSanitizer's tracer now and then at exit (google/sanitizers#1322); leaks are still checked.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_odr_violation=0:intercept_tls_get_addr=0 LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/asan --output-on-failure -j "$jobs" -L "unit|integration" -LE js
+  ctest --test-dir build/asan --output-on-failure -j "$jobs" -L "unit|integration|scans" -LE js
 
 echo "== libFuzzer (clang, ASan+UBSan), 60 s each: validate, the bundle reader of inspect/extract, the stream client's handling of responses, the OBJ/MTL, PLY and glTF scan readers"
 CC=clang CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTEXMESH_FUZZ=ON -DTEXMESH_BUILD_TESTS=OFF -DTEXMESH_BUILD_BENCH=OFF -DTEXMESH_WASM=OFF >/dev/null
