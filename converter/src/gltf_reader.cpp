@@ -33,7 +33,8 @@ namespace {
 // shading the bundle does not carry.
 bool readable_required_extension(const std::string& name) {
   static const std::set<std::string> read{"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_mesh_quantization",
-                                          "KHR_texture_transform", "KHR_materials_unlit", "KHR_materials_emissive_strength"};
+                                          "KHR_texture_transform", "KHR_materials_unlit", "KHR_materials_emissive_strength",
+                                          "EXT_mesh_gpu_instancing"};
   return read.count(name) > 0;
 }
 

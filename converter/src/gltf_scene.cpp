@@ -1,7 +1,9 @@
 #include "gltf_scene.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include "texmesh/accessor_data.h"
 #include "texmesh/user_error.h"
 
 namespace texmesh {
@@ -20,34 +22,81 @@ Matrix4 multiply(const Matrix4& a, const Matrix4& b) {
   return r;
 }
 
-Matrix4 local_transform(const tinygltf::Node& node, std::size_t index) {
-  const std::string name = "node " + std::to_string(index);
-  Matrix4 m = kIdentity;
-  if (!node.matrix.empty()) {
-    if (node.matrix.size() != 16) throw UserError(name + ": matrix has " + std::to_string(node.matrix.size()) + " numbers, not 16");
-    for (std::size_t i = 0; i < 16; ++i) m[i] = node.matrix[i];
-  } else {
-    if ((!node.translation.empty() && node.translation.size() != 3) || (!node.rotation.empty() && node.rotation.size() != 4) ||
-        (!node.scale.empty() && node.scale.size() != 3))
-      throw UserError(name + ": translation, rotation or scale has the wrong number of components");
-    double x = 0, y = 0, z = 0, w = 1;
-    if (!node.rotation.empty()) {
-      x = node.rotation[0], y = node.rotation[1], z = node.rotation[2], w = node.rotation[3];
-      const double len = std::sqrt(x * x + y * y + z * z + w * w);
-      if (!(len > 0)) throw UserError(name + ": rotation is not a unit quaternion");
-      x /= len, y /= len, z /= len, w /= len;
-    }
-    const double sx = node.scale.empty() ? 1 : node.scale[0], sy = node.scale.empty() ? 1 : node.scale[1], sz = node.scale.empty() ? 1 : node.scale[2];
-    // T * R * S, column-major.
-    m = {(1 - 2 * (y * y + z * z)) * sx, (2 * (x * y + z * w)) * sx, (2 * (x * z - y * w)) * sx, 0,
-         (2 * (x * y - z * w)) * sy, (1 - 2 * (x * x + z * z)) * sy, (2 * (y * z + x * w)) * sy, 0,
-         (2 * (x * z + y * w)) * sz, (2 * (y * z - x * w)) * sz, (1 - 2 * (x * x + y * y)) * sz, 0,
-         0, 0, 0, 1};
-    if (!node.translation.empty()) m[12] = node.translation[0], m[13] = node.translation[1], m[14] = node.translation[2];
-  }
+// T * R * S, column-major; `q` a quaternion (x, y, z, w), normalised here.
+Matrix4 trs_matrix(const double t[3], const double q[4], const double sc[3], const std::string& name) {
+  const double len = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (!(len > 0) || !std::isfinite(len)) throw UserError(name + ": rotation is not a unit quaternion");
+  const double x = q[0] / len, y = q[1] / len, z = q[2] / len, w = q[3] / len;
+  const double sx = sc[0], sy = sc[1], sz = sc[2];
+  Matrix4 m = {(1 - 2 * (y * y + z * z)) * sx, (2 * (x * y + z * w)) * sx, (2 * (x * z - y * w)) * sx, 0,
+               (2 * (x * y - z * w)) * sy, (1 - 2 * (x * x + z * z)) * sy, (2 * (y * z + x * w)) * sy, 0,
+               (2 * (x * z + y * w)) * sz, (2 * (y * z - x * w)) * sz, (1 - 2 * (x * x + y * y)) * sz, 0,
+               t[0], t[1], t[2], 1};
   for (double v : m)
     if (!std::isfinite(v)) throw UserError(name + ": its transform is not finite");
   return m;
+}
+
+Matrix4 local_transform(const tinygltf::Node& node, std::size_t index) {
+  const std::string name = "node " + std::to_string(index);
+  if (!node.matrix.empty()) {
+    if (node.matrix.size() != 16) throw UserError(name + ": matrix has " + std::to_string(node.matrix.size()) + " numbers, not 16");
+    Matrix4 m{};
+    for (std::size_t i = 0; i < 16; ++i) m[i] = node.matrix[i];
+    for (double v : m)
+      if (!std::isfinite(v)) throw UserError(name + ": its transform is not finite");
+    return m;
+  }
+  if ((!node.translation.empty() && node.translation.size() != 3) || (!node.rotation.empty() && node.rotation.size() != 4) ||
+      (!node.scale.empty() && node.scale.size() != 3))
+    throw UserError(name + ": translation, rotation or scale has the wrong number of components");
+  double t[3] = {0, 0, 0}, q[4] = {0, 0, 0, 1}, sc[3] = {1, 1, 1};
+  std::copy(node.translation.begin(), node.translation.end(), t);
+  std::copy(node.rotation.begin(), node.rotation.end(), q);
+  std::copy(node.scale.begin(), node.scale.end(), sc);
+  return trs_matrix(t, q, sc, name);
+}
+
+// More copies of one mesh than any scan needs; the scene's vertex total is checked again by the reader.
+constexpr std::size_t kMaxInstancesPerNode = std::size_t(1) << 16;
+
+// EXT_mesh_gpu_instancing: the node's mesh drawn once per instance, each at the node's transform times
+// the instance's own translation, rotation and scale (accessors of equal count; a missing one is the
+// identity's part). An empty list when the node has no such extension.
+std::vector<Matrix4> instance_transforms(const tinygltf::Model& model, const tinygltf::Node& node, std::size_t index) {
+  const auto ext = node.extensions.find("EXT_mesh_gpu_instancing");
+  if (ext == node.extensions.end()) return {};
+  const std::string name = "node " + std::to_string(index) + " (EXT_mesh_gpu_instancing)";
+  const tinygltf::Value& attributes = ext->second.Get("attributes");
+  if (!attributes.IsObject()) throw UserError(name + ": no attributes object");
+  std::size_t count = 0;
+  bool any = false;
+  auto read = [&](const char* attribute, std::size_t components) {
+    const tinygltf::Value& a = attributes.Get(attribute);
+    if (!a.IsInt()) return std::vector<float>{};
+    std::vector<float> v = read_accessor_values(model, a.GetNumberAsInt());  // checks the index and the bytes
+    const tinygltf::Accessor& accessor = model.accessors[std::size_t(a.GetNumberAsInt())];
+    if (tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(accessor.type)) != int(components))
+      throw UserError(name + ": " + attribute + " is not a " + (components == 3 ? "VEC3" : "VEC4") + " accessor");
+    const std::size_t n = v.size() / components;
+    if (any && n != count)
+      throw UserError(name + ": " + attribute + " has " + std::to_string(n) + " instances, the other attributes " + std::to_string(count));
+    if (n > kMaxInstancesPerNode) throw UserError(name + ": " + std::to_string(n) + " instances, at most " + std::to_string(kMaxInstancesPerNode));
+    count = n;
+    any = true;
+    return v;
+  };
+  const std::vector<float> translation = read("TRANSLATION", 3), rotation = read("ROTATION", 4), scale = read("SCALE", 3);
+  if (!any || count == 0) throw UserError(name + ": no instances (it needs TRANSLATION, ROTATION or SCALE)");
+  std::vector<Matrix4> out(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    double t[3] = {0, 0, 0}, q[4] = {0, 0, 0, 1}, sc[3] = {1, 1, 1};
+    if (!translation.empty()) std::copy_n(&translation[3 * i], 3, t);
+    if (!rotation.empty()) std::copy_n(&rotation[4 * i], 4, q);
+    if (!scale.empty()) std::copy_n(&scale[3 * i], 3, sc);
+    out[i] = trs_matrix(t, q, sc, name + ", instance " + std::to_string(i));
+  }
+  return out;
 }
 
 // Deeper than any real scene, and shallow enough that the recursion stays far from the stack's end.
@@ -62,7 +111,9 @@ void walk(const tinygltf::Model& model, std::size_t node, const Matrix4& parent,
   const Matrix4 world = multiply(parent, local_transform(n, node));
   if (n.mesh >= 0) {
     if (std::size_t(n.mesh) >= model.meshes.size()) throw UserError("node " + std::to_string(node) + " names mesh " + std::to_string(n.mesh) + ", which does not exist");
-    out.push_back({std::size_t(n.mesh), node, world});
+    const std::vector<Matrix4> instances = instance_transforms(model, n, node);
+    if (instances.empty()) out.push_back({std::size_t(n.mesh), node, world});
+    for (const Matrix4& instance : instances) out.push_back({std::size_t(n.mesh), node, multiply(world, instance)});
   }
   for (int child : n.children) {
     if (child < 0) throw UserError("node " + std::to_string(node) + " has a negative child index");

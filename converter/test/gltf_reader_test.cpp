@@ -146,6 +146,46 @@ TEST(GltfReader, NodeTransformsPlaceEveryInstanceOfAMesh) {
   EXPECT_GT(worst_winding_agreement(s), 0.99);
 }
 
+TEST(GltfReader, GpuInstancingPlacesEveryInstanceAtTheNodesTransform) {
+  TempDir dir;
+  HandMadeGltf g;
+  const int mesh = g.mesh(triangle_primitive(g));
+  // Three instances under a node moved by +10 z: one at the node, one moved by +4 x, one turned 90
+  // degrees about z and scaled 3 (ROTATION as normalized shorts, as gltfpack writes it).
+  const int translation = g.floats({0, 0, 0, 4, 0, 0, 0, 0, 0}, "VEC3", 3);
+  const std::int16_t r = 23170;  // sqrt(1/2) * 32767
+  const std::vector<std::int16_t> rotations{0, 0, 0, 32767, 0, 0, 0, 32767, 0, 0, r, r};
+  const int rotation = g.accessor({{"bufferView", g.view(rotations.data(), rotations.size() * 2)}, {"componentType", 5122}, {"normalized", true},
+                                   {"count", 3}, {"type", "VEC4"}});
+  const int scale = g.floats({1, 1, 1, 1, 1, 1, 3, 3, 3}, "VEC3", 3);
+  g.node({{"mesh", mesh}, {"translation", {0, 0, 10}},
+          {"extensions", {{"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", translation}, {"ROTATION", rotation}, {"SCALE", scale}}}}}}}});
+  g.doc()["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
+  g.doc()["extensionsRequired"] = {"EXT_mesh_gpu_instancing"};
+  RecordingProgress progress;
+  const Scan s = read(g.write(dir), dir, progress);
+  EXPECT_EQ(s.mesh.triangleCount(), 3u);
+  EXPECT_TRUE(has_position(s, {1, 0, 10}));
+  EXPECT_TRUE(has_position(s, {5, 0, 10}));
+  EXPECT_TRUE(has_position(s, {0, 3, 10}, 1e-3f));
+  EXPECT_TRUE(has_position(s, {-3, 0, 10}, 1e-3f));
+  EXPECT_FALSE(has_position(s, {1, 0, 0}));
+  EXPECT_GT(worst_winding_agreement(s), 0.99);
+
+  // Attributes that disagree on the count, or of the wrong type, are refused with one line.
+  HandMadeGltf bad;
+  const int two = bad.floats({0, 0, 0, 1, 1, 1}, "VEC3", 3), three = bad.floats({1, 1, 1, 1, 1, 1, 1, 1, 1}, "VEC3", 3);
+  bad.node({{"mesh", bad.mesh(triangle_primitive(bad))},
+            {"extensions", {{"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", two}, {"SCALE", three}}}}}}}});
+  const std::string e = error_of(bad.write(dir, "bad.gltf"), dir);
+  EXPECT_NE(e.find("node 0 (EXT_mesh_gpu_instancing): SCALE has 3 instances, the other attributes 2"), std::string::npos) << e;
+  HandMadeGltf wrong;
+  const int vec2 = wrong.floats({0, 0, 1, 1}, "VEC2", 2);
+  wrong.node({{"mesh", wrong.mesh(triangle_primitive(wrong))}, {"extensions", {{"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", vec2}}}}}}}});
+  const std::string f = error_of(wrong.write(dir, "wrong.gltf"), dir);
+  EXPECT_NE(f.find("TRANSLATION is not a VEC3 accessor"), std::string::npos) << f;
+}
+
 TEST(GltfReader, AMirroringTransformTurnsTheWindingSoFacesStayOutward) {
   TempDir dir;
   HandMadeGltf g;

@@ -30,7 +30,6 @@ std::vector<PaperRow> paper_protocol(const StreamingBundle& b, std::size_t level
     // T0 = D / beta0, D the default-quality size: the budget a static plan believes it needs.
     const TilePlan probe = plan_tiles(b.ext, b.tables, level, 1.0, beta0);
     const double T0 = double(probe.defaultBytes) / beta0;
-    const TilePlan plan = plan_tiles(b.ext, b.tables, level, T0, beta0);
     PaperRow row;
     row.beta0 = beta0;
     row.T0 = T0;

@@ -20,6 +20,8 @@
 
 namespace texmesh {
 
+// `path`: a .gltf or .glb file. Throws InputError (one line, the file named) for anything it cannot read
+// or refuses, UserError for an option the scan breaks, Cancelled when `progress` says stop.
 Scan read_gltf(const std::filesystem::path& path, const ScanReadOptions& options, Progress& progress, const std::filesystem::path& scratch);
 
 }  // namespace texmesh

@@ -41,6 +41,11 @@ struct LodSet {
   std::vector<std::int16_t> vertexRank;      // per vertex of `mesh`: its surface vertex's rank (-1: never a feature)
 };
 
+// The scale-space ranking and the nested levels of `mesh` (every index in range, as the readers give it).
+// Each coarser level's vertices are a prefix of the next finer level's, and no vertex moves; a target the
+// error bound keeps out of reach still gets a level at the closest count reached, unless that is above
+// 0.8x the last level saved (a near copy costs a client an index buffer for nothing). The scale space and the
+// error measurement use `options.threads` cores. Throws Cancelled when `progress` says stop.
 LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress& progress);
 
 }  // namespace texmesh

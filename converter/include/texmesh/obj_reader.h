@@ -15,7 +15,8 @@
 
 namespace texmesh {
 
-
+// Throws InputError for any problem in the OBJ, its MTL files or its textures' headers, Cancelled when
+// `progress` says stop. Texture pixels are not decoded here (only their headers are probed).
 Scan read_obj(const std::filesystem::path& objPath, const ScanReadOptions& options, Progress& progress);
 
 }  // namespace texmesh

@@ -16,6 +16,8 @@
 
 namespace texmesh {
 
+// Throws InputError for any problem in the file or its textures' headers, Cancelled when `progress` says
+// stop.
 Scan read_ply(const std::filesystem::path& path, const ScanReadOptions& options, Progress& progress);
 
 }  // namespace texmesh

@@ -52,6 +52,7 @@ struct TriangleMesh {
   std::vector<Primitive> primitives;
 
   std::size_t vertexCount() const { return positions.size() / 3; }
+  // Triangles over all primitives.
   std::size_t triangleCount() const {
     std::size_t n = 0;
     for (const auto& p : primitives) n += p.indices.size() / 3;

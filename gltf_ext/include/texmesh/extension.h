@@ -102,15 +102,18 @@ struct StreamingExtension {
   int tables = -1;  // buffer holding the binary tables
 };
 
+// The extension object as the spec lays it out (members in the schema's names, optional ones left out
+// at their defaults). Does not check the rules; validate_bundle does.
 tinygltf::Value to_value(const StreamingExtension& ext);
 
 // Reads the extension object; throws UserError "<json pointer>: <reason>" (pointer relative to the
 // glTF root) for a missing member, a wrong type or an out-of-range number.
 StreamingExtension extension_from_value(const tinygltf::Value& value);
 
-// The extension of a loaded model, or nullptr-like empty optional semantics: throws UserError when the
-// model does not carry it.
+// The extension of a loaded model, read as extension_from_value does; throws UserError when the model
+// does not carry it.
 StreamingExtension read_extension(const tinygltf::Model& model);
+// Whether the model's root carries TEXMESH_adaptive_streaming (whatever its contents).
 bool has_extension(const tinygltf::Model& model);
 
 // Adds or replaces the extension on a model and lists it in extensionsUsed.

@@ -88,7 +88,9 @@ struct BundleSummary {
 // Throws UserError when the file cannot be read as glTF.
 BundleSummary summarize_bundle(const std::filesystem::path& path);
 
+// The summary as `inspect --json` prints it: every member above, sizes in bytes, PSNR in dB.
 nlohmann::json to_json(const BundleSummary& summary);
+// The summary as lines for a terminal (sizes in KB = 1000 bytes), ending in a newline.
 std::string to_text(const BundleSummary& summary);
 
 }  // namespace texmesh

@@ -43,6 +43,9 @@ struct JpegParts {
 
 // Throws std::runtime_error when `jpeg` is not a baseline stream with its tables before the scan.
 JpegParts split_jpeg_tables(std::span<const std::uint8_t> jpeg);
+// The inverse of split_jpeg_tables: one decodable stream of a quality's shared tables and a tile stored
+// without them (the spec's tile files). Checks only the lengths (throws std::runtime_error for a part
+// shorter than its markers); a mismatched pair fails in decode_jpeg.
 std::vector<std::uint8_t> splice_jpeg_tables(std::span<const std::uint8_t> tables, std::span<const std::uint8_t> tile);
 
 // Decodes to 8-bit pixels (`channels` 1 or 3). Throws std::runtime_error on a corrupt stream, and before

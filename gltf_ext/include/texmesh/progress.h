@@ -14,6 +14,7 @@ class Progress {
   virtual void begin(std::string_view step, std::uint64_t total) = 0;
   // `done` of the step's units are complete. Throws Cancelled when the user asked to stop.
   virtual void advance(std::uint64_t done) = 0;
+  // The step begun last is over (also after an exception, when the caller unwinds through it).
   virtual void end() = 0;
   // A one-line notice for the user (a dropped alpha channel, an ignored statement).
   virtual void notice(std::string_view message) = 0;

@@ -18,6 +18,7 @@ std::string expand_uri_template(const std::string& uri_template, int quality, st
 struct TileRect {
   std::uint32_t column = 0, row = 0, x0 = 0, y0 = 0, width = 0, height = 0;
 };
+// Tile `tile` (row-major, 0 <= tile < columns * rows; beyond that the rectangle is empty).
 TileRect tile_rect(const TiledTexture& texture, std::uint32_t tile);
 
 // Byte offset of every tile in every quality's pack, [quality][tiles + 1]: tile t spans

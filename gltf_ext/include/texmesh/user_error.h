@@ -19,6 +19,7 @@ struct Remedy {
 // options its own way (the CLI's flags) rebuilds the line from message() and remedy().
 class UserError : public std::runtime_error {
  public:
+  // `message`: one line, no trailing period; `remedy`: the option that would let the input through, if any.
   explicit UserError(const std::string& message, Remedy remedy = {})
       : std::runtime_error(remedy.field.empty() ? message : message + " (set " + remedy.field + " " + remedy.effect + ")"),
         message_(message),

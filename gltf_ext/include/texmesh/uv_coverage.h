@@ -16,6 +16,7 @@ namespace texmesh {
 struct UvTriangle {
   double u[3], v[3];
 };
+// `texcoords`: u, v per vertex; `triangle`: three vertex indices, which the caller has range-checked.
 UvTriangle uv_triangle(std::span<const float> texcoords, const std::uint32_t* triangle);
 
 // Separating-axis test of a triangle against the box [x0, x1] x [y0, y1] (UV units).

@@ -5,6 +5,7 @@
 
 namespace texmesh {
 
+// "texmesh-gltf X.Y.Z", the project's version as CMake sets it.
 std::string generator_name();
 
 }  // namespace texmesh

@@ -15,12 +15,13 @@ class BandwidthTrace {
   static BandwidthTrace load(const std::filesystem::path& path);
   // A constant link (for tests, and for a fixed bandwidth without a recorded trace).
   static BandwidthTrace constant(double bytes_per_second);
+  // The same trace with every rate multiplied by `factor` (> 0; the name is kept).
   BandwidthTrace scaled(double factor) const;
 
   double duration() const { return times_.back(); }
   double rate_at(double t) const;                    // bytes per second at time t (looping)
   double mean_rate(double from, double to) const;    // average over [from, to) (looping)
-  double bytes_between(double from, double to) const;
+  double bytes_between(double from, double to) const;  // bytes the link carries in [from, to); times < 0 count as 0
   // When `bytes` have crossed the link, starting at `start`.
   double transfer_end(double start, double bytes) const;
   const std::string& name() const { return name_; }

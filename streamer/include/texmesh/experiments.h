@@ -44,6 +44,8 @@ struct PaperRow {
   std::vector<std::pair<SchedulePolicy, double>> piPercent;  // Pi / T0 * 100 per policy (static included)
 };
 
+// The paper protocol on level `level`: one row per `beta0s` entry (bytes/s), each policy replayed from
+// the trace's start with `latency` seconds per request. Deterministic for a given trace.
 std::vector<PaperRow> paper_protocol(const StreamingBundle& bundle, std::size_t level, const BandwidthTrace& trace,
                                      const std::vector<double>& beta0s, const std::vector<SchedulePolicy>& policies, double latency);
 
@@ -78,12 +80,18 @@ struct PolicySummary {
   double meanQuality = 0, meanBytes = 0, meanDropped = 0;
 };
 
+// The realistic protocol: per trace, `offsetsPerTrace` start offsets drawn from options.seed (the same
+// offsets for every policy and limit), one run per offset, limit and policy. Offsets whose history has no
+// bandwidth at all are skipped (no estimate to plan with). Deterministic for a given seed.
 std::vector<RealisticRun> realistic_protocol(const StreamingBundle& bundle, std::size_t level, const std::vector<BandwidthTrace>& traces,
                                              const std::vector<SchedulePolicy>& policies, const RealisticOptions& options);
+// One summary per policy and limit over all its runs, and one more over its feasible runs when any were.
 std::vector<PolicySummary> summarize_runs(const std::vector<RealisticRun>& runs);
 
+// Median, 95th percentile (linear between the nearest ranks) and maximum; all 0 for no values.
 Quantiles quantiles(std::vector<double> values);
 
+// The rows and runs as `simulate --json` writes them (times in seconds, rates in bytes/s, % of T0).
 nlohmann::json to_json(const std::vector<PaperRow>& rows);
 nlohmann::json to_json(const std::vector<RealisticRun>& runs, const std::vector<PolicySummary>& summary);
 

@@ -71,6 +71,7 @@ struct StreamResult {
 // and Cancelled when the user stops before the core arrived; never after.
 StreamResult stream_bundle(Transport& transport, const std::string& core, const StreamOptions& options, Progress& progress);
 
+// "complete", "source failed" or "interrupted", as reports and the command line print the status.
 const char* status_name(StreamStatus status);
 
 }  // namespace texmesh

@@ -49,6 +49,8 @@ inline constexpr double kAnytimeBaseShare = 0.3;
 
 enum class SchedulePolicy { Paper, Smoothed, Equal, Static, Deadline, RateDistortion };
 
+// A policy's name in reports and options ("rd", "deadline", "paper", "smoothed", "equal", "static"), and
+// back; parse_policy gives nothing for any other name.
 const char* policy_name(SchedulePolicy policy);
 std::optional<SchedulePolicy> parse_policy(const std::string& name);
 
@@ -86,8 +88,8 @@ std::vector<double> harmonic_weights(std::size_t remaining);
 class ThroughputEstimate {
  public:
   ThroughputEstimate(double initial, std::size_t window) : initial_(initial), window_(window) {}
-  void add(double bytes_per_second);
-  double value() const;
+  void add(double bytes_per_second);  // one tile's throughput; zero, negative or non-finite ones are ignored
+  double value() const;               // bytes per second
   double last() const { return samples_.empty() ? initial_ : samples_.back(); }
 
  private:
@@ -103,6 +105,7 @@ class ThroughputEstimate {
 class LinkModel {
  public:
   LinkModel(double initial_rate, std::size_t window) : throughput_(initial_rate, window), window_(window) {}
+  // One request's bytes and the seconds it took; a zero, negative or non-finite time is ignored.
   void add(std::uint64_t bytes, double seconds);
   double overhead() const { return overhead_; }
   double rate() const { return rate_ > 0 ? rate_ : throughput_.value(); }

@@ -51,6 +51,8 @@ class Transport {
   virtual std::string location(const std::string& uri) const = 0;
 };
 
+// Bytes from files under `folder`, as fast as the disk gives them, time from a steady clock. A URI that
+// leaves the folder (.., absolute, a symbolic link out) fails with a "refused" error, not a read.
 std::unique_ptr<Transport> make_local_transport(const std::filesystem::path& folder);
 
 struct HttpOptions {
