@@ -183,10 +183,13 @@ Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
             options->lod.analysis = *analysis == "cylindrical" ? LodOptions::Analysis::Cylindrical : LodOptions::Analysis::Surface;
             options->lod.axis = *axis == "x" ? 0 : (*axis == "y" ? 1 : 2);
             options->lod.targets = parse_level_targets(*levels);
-            TerminalProgress progress(global.quiet);
+            TerminalProgress progress(global.quiet, global.verbose);
             ConvertResult r;
             try {
-              r = load_converter()(*options, progress);
+              progress.begin("loading the converter", 0);
+              const ConvertFunction convert = load_converter();
+              progress.end();
+              r = convert(*options, progress);
             } catch (const OptionError& e) {
               throw UserError(flag_of(e.field()) + ": " + e.problem());
             } catch (const UserError& e) {

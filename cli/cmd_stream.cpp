@@ -111,7 +111,7 @@ Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
               so.clockOrigin = transport->now() - seconds_since_process_start();
               so.outputSeconds = planned_output_seconds;
             }
-            TerminalProgress progress(global.quiet);
+            TerminalProgress progress(global.quiet, global.verbose);
             const StreamResult r = stream_bundle(*transport, core, so, progress);
             save_glb_atomically(r.received, o->output);
             if (!o->report.empty()) write_text_atomically(o->report, r.report.dump(2) + "\n");

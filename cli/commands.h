@@ -15,6 +15,7 @@ struct Command {
 
 struct GlobalOptions {
   bool quiet = false;
+  bool verbose = false;  // the time of each step when convert or stream ends
 };
 
 Command add_convert_command(CLI::App& app, const GlobalOptions& global);

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
              "Exit codes: 0 success, 1 check failed, 2 bad input or usage, 3 internal error, 130 interrupted.");
   GlobalOptions global;
   app.add_flag("-q,--quiet", global.quiet, "No progress line and no notices, only errors (e.g. texmesh-gltf -q convert scan.obj -o out)");
+  app.add_flag("-v,--verbose", global.verbose, "When convert or stream ends, the wall time of each of its steps on stderr (e.g. texmesh-gltf -v convert scan.obj)");
 
   const Command commands[] = {add_convert_command(app, global), add_inspect_command(app, global), add_extract_command(app, global), add_simulate_command(app, global),
                               add_stream_command(app, global), add_validate_command(app, global), add_view_command(app, global)};

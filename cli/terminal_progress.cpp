@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstdio>
 
+#include "process_clock.h"
 #include "texmesh/user_error.h"
 
 namespace texmesh::cli {
@@ -29,9 +30,15 @@ void install_cancel_handlers() {
 
 bool cancel_requested() { return g_cancel != 0; }
 
-TerminalProgress::TerminalProgress(bool quiet) : show_(!quiet && isatty(STDERR_FILENO)), quiet_(quiet) {}
+TerminalProgress::TerminalProgress(bool quiet, bool step_times)
+    : show_(!quiet && isatty(STDERR_FILENO)), quiet_(quiet), step_times_(step_times) {}
 
-TerminalProgress::~TerminalProgress() { clear_line(); }
+TerminalProgress::~TerminalProgress() {
+  clear_line();
+  if (step_times_)
+    std::fprintf(stderr, "texmesh-gltf: time per step:\n%s",
+                 times_.table(seconds_since_process_start(), std::chrono::steady_clock::now()).c_str());
+}
 
 void TerminalProgress::begin(std::string_view step, std::uint64_t total) {
   if (cancel_requested()) throw Cancelled();
@@ -39,6 +46,7 @@ void TerminalProgress::begin(std::string_view step, std::uint64_t total) {
   total_ = total;
   done_ = 0;
   step_start_ = std::chrono::steady_clock::now();
+  if (step_times_) times_.begin(step_, step_start_);
   draw(true);
 }
 
@@ -51,6 +59,7 @@ void TerminalProgress::advance(std::uint64_t done) {
 void TerminalProgress::end() {
   if (cancel_requested()) throw Cancelled();
   done_ = total_;
+  if (step_times_) times_.end(std::chrono::steady_clock::now());
 }
 
 void TerminalProgress::notice(std::string_view message) {

@@ -1,17 +1,19 @@
 // Progress on the terminal: one self-rewriting line on stderr when it is a TTY, nothing otherwise.
-// Notices are printed in both cases unless quiet. Every update checks whether the user pressed Ctrl-C.
+// Notices are printed in both cases unless quiet; with `step_times`, the wall time of every step when the
+// command ends (StepTimes). Every update checks whether the user pressed Ctrl-C.
 #pragma once
 
 #include <chrono>
 #include <string>
 
+#include "step_times.h"
 #include "texmesh/progress.h"
 
 namespace texmesh::cli {
 
 class TerminalProgress final : public Progress {
  public:
-  explicit TerminalProgress(bool quiet);
+  explicit TerminalProgress(bool quiet, bool step_times = false);
   ~TerminalProgress() override;
 
   void begin(std::string_view step, std::uint64_t total) override;
@@ -25,6 +27,8 @@ class TerminalProgress final : public Progress {
 
   bool show_;
   bool quiet_;
+  bool step_times_;
+  StepTimes times_;
   std::string step_;
   std::uint64_t total_ = 0;
   std::uint64_t done_ = 0;

@@ -35,7 +35,7 @@ target_include_directories(texmesh_gltf_ext PUBLIC $<BUILD_INTERFACE:${CMAKE_CUR
   PRIVATE src)
 set_target_properties(texmesh_gltf_ext PROPERTIES EXPORT_NAME gltf_ext)
 target_compile_definitions(texmesh_gltf_ext PRIVATE TEXMESH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(texmesh_gltf_ext PUBLIC TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PRIVATE libjpeg-turbo::turbojpeg meshoptimizer::meshoptimizer)
+target_link_libraries(texmesh_gltf_ext PUBLIC TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PRIVATE libjpeg-turbo::turbojpeg meshoptimizer::meshoptimizer Threads::Threads)
 # Debian's libdraco.so carries its own, differently built copy of tinygltf and exports its symbols: whatever
 # links texmesh (our executables, and a consumer of the installed package) loads libtinygltf.so first, so
 # that every tinygltf call binds there (tests check it). An interface option, so it travels with the target.

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <fstream>
 #include <mutex>
@@ -182,12 +183,25 @@ LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
   };
 
   progress.begin("encoding tiles", qualities * tiles);
+  // The calling thread reports progress (progress is not thread-safe) and wakes when the last worker ends,
+  // not at the next poll.
+  std::mutex wake_lock;
+  std::condition_variable wake;
+  int running = hardware_threads(job.threads);
   std::vector<std::thread> pool;
-  for (int i = 0; i < hardware_threads(job.threads); ++i) pool.emplace_back(worker);
+  for (int i = running; i > 0; --i)
+    pool.emplace_back([&] {
+      worker();
+      std::lock_guard<std::mutex> guard(wake_lock);
+      if (--running == 0) wake.notify_all();
+    });
   try {
-    while (tiles_done < qualities * tiles && !stop) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::unique_lock<std::mutex> lock(wake_lock);
+    while (running > 0) {
+      wake.wait_for(lock, std::chrono::milliseconds(100));
+      lock.unlock();
       progress.advance(tiles_done);
+      lock.lock();
     }
   } catch (...) {  // cancelled: let the workers finish their tile and stop
     stop = true;

@@ -1,11 +1,13 @@
 #include "bundle_rules.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <optional>
 #include <span>
+#include <thread>
 
 #include "texmesh/accessor_data.h"
 #include "texmesh/bundle_uri.h"
@@ -235,6 +237,42 @@ void check_rate_distortion(const TiledTexture& tex, const TileTables& tables, st
   }
 }
 
+struct TileDecodeProblem {
+  std::size_t tile = 0;
+  std::string problem;
+};
+
+// Rule 12's decode of one quality's tiles, spliced with its tables, each at its rectangle's size: the first
+// tile (in index order) that fails, if any. Spread over the cores when there are enough tiles to pay for
+// the threads (the converter's self-check waits on this).
+std::optional<TileDecodeProblem> first_undecodable_tile(const TiledTexture& tex, const std::vector<std::uint8_t>& jpeg_tables,
+                                                        const std::vector<std::vector<std::uint8_t>>& tiles) {
+  std::vector<std::string> problems(tiles.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i; (i = next++) < tiles.size();) {
+      const TileRect r = tile_rect(tex, std::uint32_t(i));
+      try {
+        int w = 0, h = 0;
+        decode_jpeg(splice_jpeg_tables(jpeg_tables, tiles[i]), 3, w, h, std::uint64_t(r.width) * r.height);
+        if (std::uint32_t(w) != r.width || std::uint32_t(h) != r.height)
+          problems[i] = "decodes to " + std::to_string(w) + "x" + std::to_string(h) + ", not " + std::to_string(r.width) + "x" + std::to_string(r.height);
+      } catch (const std::exception& e) {
+        problems[i] = e.what();
+      }
+    }
+  };
+  constexpr std::size_t kTilesPerThread = 32;
+  const std::size_t threads = std::clamp<std::size_t>(tiles.size() / kTilesPerThread, 1, std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> helpers;
+  for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(work);
+  work();
+  for (std::thread& t : helpers) t.join();
+  for (std::size_t i = 0; i < tiles.size(); ++i)
+    if (!problems[i].empty()) return TileDecodeProblem{i, problems[i]};
+  return std::nullopt;
+}
+
 // Rule 10: the tables against their definitions and against the stored files; rule 12 with `deep`.
 // Every level's geometry, read once for all textures (nullopt: unreadable, which rules 4 and 5 report).
 class LevelsOnce {
@@ -451,24 +489,22 @@ void check_tables(const tinygltf::Model& m, LevelsOnce& levels, std::size_t leve
       return;
     }
     const std::vector<std::uint8_t> pack = tex.packUri.empty() ? std::vector<std::uint8_t>{} : read_all(folder / expand_uri_template(tex.packUri, quality));
+    std::vector<std::vector<std::uint8_t>> tile_bytes(tiles);
     std::uint64_t offset = 0;
     for (std::size_t i = 0; i < tiles; ++i) {
       const TileRect r = tile_rect(tex, std::uint32_t(i));
       const std::uint64_t length = tables.size(k, i, tiles);
-      const std::vector<std::uint8_t> tile = pack.empty() ? read_all(folder / expand_uri_template(tex.tileUri, quality, r.column, r.row))
-                                                          : std::vector<std::uint8_t>(pack.begin() + std::ptrdiff_t(offset), pack.begin() + std::ptrdiff_t(offset + length));
+      tile_bytes[i] = pack.empty() ? read_all(folder / expand_uri_template(tex.tileUri, quality, r.column, r.row))
+                                   : std::vector<std::uint8_t>(pack.begin() + std::ptrdiff_t(offset), pack.begin() + std::ptrdiff_t(offset + length));
       offset += length;
-      ++sink.result().tilesDecoded;
-      if (options.checkpoint) options.checkpoint(sink.result().tilesDecoded);
-      try {
-        int w = 0, h = 0;
-        decode_jpeg(splice_jpeg_tables(jpeg_tables, tile), 3, w, h, std::uint64_t(r.width) * r.height);
-        if (std::uint32_t(w) != r.width || std::uint32_t(h) != r.height)
-          throw std::runtime_error("decodes to " + std::to_string(w) + "x" + std::to_string(h) + ", not " + std::to_string(r.width) + "x" + std::to_string(r.height));
-      } catch (const std::exception& e) {
-        sink.add(12, at + "/sizes", "tile (" + std::to_string(r.column) + ", " + std::to_string(r.row) + ") at quality " + std::to_string(quality) + ": " + e.what());
-        return;
-      }
+    }
+    const std::optional<TileDecodeProblem> bad = first_undecodable_tile(tex, jpeg_tables, tile_bytes);
+    sink.result().tilesDecoded += bad ? bad->tile + 1 : tiles;
+    if (options.checkpoint) options.checkpoint(sink.result().tilesDecoded);
+    if (bad) {
+      const TileRect r = tile_rect(tex, std::uint32_t(bad->tile));
+      sink.add(12, at + "/sizes", "tile (" + std::to_string(r.column) + ", " + std::to_string(r.row) + ") at quality " + std::to_string(quality) + ": " + bad->problem);
+      return;
     }
   }
 }

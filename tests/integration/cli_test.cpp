@@ -1,11 +1,12 @@
 // The command line as users meet it: exit codes, one-line errors, help text, output that appears whole
-// or not at all (even when the run is killed), and inspect's JSON.
+// or not at all (even when the run is killed), inspect's JSON, and --verbose's time per step.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include "../../converter/test/test_files.h"
 #include "process.h"
@@ -227,6 +228,38 @@ TEST(Cli, OptionsAreCheckedBeforeTheScanIsReadAndNamedByTheirFlag) {
     EXPECT_EQ(err[0], "texmesh-gltf: error: " + message);
     EXPECT_FALSE(fs::exists(dir.path() / "out"));
   }
+}
+
+TEST(Cli, VerboseConvertTellsWhereItsTimeWent) {
+  TEXMESH_REQUIRE_SHARED_DATA();
+  TempDir out;
+  const auto r = run({kCli, "-v", "convert", (test::shared_data() / "meshes/spot/spot.obj").string(), "-o", (out.path() / "spot").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const std::size_t table = r.err.find("texmesh-gltf: time per step:\n");
+  ASSERT_NE(table, std::string::npos) << r.err;
+  EXPECT_GT(table, r.err.find("texmesh-gltf: wrote ")) << "the table comes after the summary";
+  // Every stage of the chain, once, in the order it ran, with seconds and a share of the whole.
+  std::size_t at = table;
+  for (const char* step : {"loading the converter", "parsing", "scale space", "levels of detail", "measuring level error", "encoding tiles",
+                           "writing glTF", "checking the written bundle", "outside the steps", "total, since the process started"}) {
+    const std::size_t line = r.err.find(std::string("\n  ") + step + " ", at);
+    ASSERT_NE(line, std::string::npos) << step << "\n" << r.err;
+    at = line + 1;
+  }
+  double total = 0, sum = 0;
+  std::istringstream lines(r.err.substr(table));
+  for (std::string line; std::getline(lines, line);) {
+    const std::size_t s = line.rfind(" s");
+    if (line.rfind("  ", 0) != 0 || s == std::string::npos) continue;
+    const std::size_t start = line.find_last_of(' ', s - 1) + 1;
+    const double seconds = std::stod(line.substr(start, s - start));
+    (line.find("total, since") != std::string::npos ? total : sum) += seconds;
+  }
+  EXPECT_GT(total, 0.0);
+  EXPECT_NEAR(sum, total, 0.01) << "the steps and the time outside them add up to the total";
+  // Without -v there is no table.
+  EXPECT_EQ(run({kCli, "convert", (test::shared_data() / "meshes/spot/spot.obj").string(), "-o", (out.path() / "quiet").string()}).err.find("time per step"),
+            std::string::npos);
 }
 
 TEST(Cli, FailedRunLeavesAnExistingOutputAsItWas) {

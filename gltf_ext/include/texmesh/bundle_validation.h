@@ -17,8 +17,9 @@ struct Violation {
 };
 
 struct ValidationOptions {
-  bool deep = false;  // also decode every tile at every quality (rule 12)
-  // Called after each tile decoded, with the count so far: for progress, and a place to stop (it may throw).
+  bool deep = false;  // also decode every tile at every quality (rule 12), on every core
+  // Called on the calling thread after each quality's tiles are decoded, with the count of tiles decoded
+  // so far: for progress, and a place to stop (it may throw).
   std::function<void(std::size_t tiles_decoded)> checkpoint;
 };
 

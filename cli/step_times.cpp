@@ -1,0 +1,47 @@
+#include "step_times.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <utility>
+
+namespace texmesh::cli {
+
+void StepTimes::begin(std::string_view step, Clock::time_point now) {
+  end(now);
+  auto it = std::find_if(steps_.begin(), steps_.end(), [&](const Step& s) { return s.name == step; });
+  if (it == steps_.end()) it = steps_.insert(steps_.end(), Step{std::string(step), 0, 0});
+  ++it->runs;
+  open_ = std::size_t(it - steps_.begin()) + 1;
+  started_ = now;
+}
+
+void StepTimes::end(Clock::time_point now) {
+  if (!open_) return;
+  steps_[open_ - 1].seconds += std::chrono::duration<double>(now - started_).count();
+  open_ = 0;
+}
+
+std::string StepTimes::table(double total_seconds, Clock::time_point now) {
+  end(now);
+  std::vector<std::pair<std::string, double>> rows;
+  double in_steps = 0;
+  for (const Step& s : steps_) {
+    rows.emplace_back(s.runs > 1 ? s.name + " (" + std::to_string(s.runs) + "x)" : s.name, s.seconds);
+    in_steps += s.seconds;
+  }
+  rows.emplace_back("outside the steps", std::max(0.0, total_seconds - in_steps));
+  const std::string total = "total, since the process started";
+  std::size_t width = total.size();
+  for (const auto& r : rows) width = std::max(width, r.first.size());
+  std::string out;
+  char line[512];
+  for (const auto& [name, seconds] : rows) {
+    const double share = total_seconds > 0 ? 100 * seconds / total_seconds : 0;
+    std::snprintf(line, sizeof line, "  %-*s %7.3f s %5.1f%%\n", int(width), name.c_str(), seconds, share);
+    out += line;
+  }
+  std::snprintf(line, sizeof line, "  %-*s %7.3f s\n", int(width), total.c_str(), total_seconds);
+  return out + line;
+}
+
+}  // namespace texmesh::cli
