@@ -1,6 +1,6 @@
 // `stream` from a URL is the only use of libcurl, whose ~40 shared libraries (TLS, Kerberos, LDAP, ...)
-// cost every start of the executable 20 ms of dynamic loading. The HTTP transport lives in a module
-// beside the executable, loaded when a URL is streamed.
+// were most of every subcommand's start-up (docs/benchmarks.md, Start-up). The HTTP transport lives in a
+// module beside the executable, loaded when a URL is streamed.
 #pragma once
 
 #include <memory>
