@@ -263,7 +263,9 @@ ConvertResult write_bundle(StagedDirectory& staged, const Scan& scan, const Conv
   ConvertResult result;
   for (const auto& entry : fs::recursive_directory_iterator(staged.path()))
     if (entry.is_regular_file())
-      result.files.push_back({fs::relative(entry.path(), staged.path()).string(), entry.file_size()});
+      // lexically: the iterator's paths are under staged.path() already, and fs::relative would resolve
+      // both through every symbolic link, component by component, for each of thousands of files.
+      result.files.push_back({entry.path().lexically_relative(staged.path()).string(), entry.file_size()});
   std::sort(result.files.begin(), result.files.end(), [](const BundleFile& a, const BundleFile& b) { return a.name < b.name; });
   staged.commit();
   result.coreFile = staged.target() / core_file.filename();

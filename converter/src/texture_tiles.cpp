@@ -87,6 +87,7 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
   progress.end();
 
   // The finest level's triangles of this texture tell which tiles and texels are in use.
+  progress.begin("used tiles", 0);
   const LodLevelInfo& finest = lods.levels.back();
   std::vector<std::uint32_t> triangles;
   for (std::size_t p : primitives) triangles.insert(triangles.end(), finest.indices[p].begin(), finest.indices[p].end());
@@ -115,6 +116,7 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
     const std::vector<std::uint8_t> reached = tiles_reached(rec, lods.mesh.texcoords, coarse);
     for (std::size_t t = 0; t < reached.size(); ++t) out.tables.used[t] |= reached[t];
   }
+  progress.end();
 
   LadderJob job;
   job.pixels = &px;
@@ -136,6 +138,7 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
   out.tables.sizes = std::move(ladder_result.sizes);
 
   // Per level: which vertices of this texture it has, their statistics, and the Gamma table.
+  progress.begin("quality tables (eq. 5)", lods.levels.size());
   const QualityRule base{o.quality, o.qualityLow, o.qualityHigh, o.deltaQ < 0 ? double(o.qualityHigh - o.qualityLow) : o.deltaQ};
   const std::size_t levels = lods.levels.size();
   const Pixels preview_base = o.previews ? resize_to_fit(px, 1024) : Pixels{};
@@ -175,7 +178,9 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
       write_tile_preview(bundle / "previews" / (stem + "_density" + level_tag + ".png"), preview_base, grid, stats.eta, out.tables.used);
       write_tile_preview(bundle / "previews" / (stem + "_quality" + level_tag + ".png"), preview_base, grid, quality_value, out.tables.used);
     }
+    progress.advance(k + 1);
   }
+  progress.end();
 
   // The core's texture: the whole image, reduced, as one ordinary JPEG.
   progress.begin("fallback texture", 100);

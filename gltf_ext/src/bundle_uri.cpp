@@ -37,6 +37,24 @@ std::string relative_uri_problem(const std::string& uri) {
 std::string confined_file_problem(const std::filesystem::path& folder, const std::filesystem::path& file) {
   namespace fs = std::filesystem;
   std::error_code ec;
+  // The common case first, without resolving the folder's own path for every file of a bundle: `file` is
+  // spelled below `folder` and no component below it is a link, so it cannot leave.
+  const fs::path below = file.lexically_relative(folder);
+  bool plain = !below.empty();
+  for (const fs::path& part : below) plain = plain && part != ".." && part != "." && !part.empty();
+  if (plain) {
+    fs::path at = folder;
+    for (const fs::path& part : below) {
+      at /= part;
+      const fs::file_status st = fs::symlink_status(at, ec);
+      if (ec || !fs::exists(st)) return "not found";
+      if (fs::is_symlink(st)) {
+        plain = false;
+        break;
+      }
+      if (at == file) return fs::is_regular_file(st) ? std::string() : "is not a regular file";
+    }
+  }
   const fs::path real = fs::canonical(file, ec);
   if (ec) return "not found";
   const fs::path root = fs::canonical(folder, ec);

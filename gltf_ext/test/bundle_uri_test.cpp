@@ -43,12 +43,18 @@ TEST(BundleUri, ConfinedFilesAreRegularFilesInsideTheFolderWithLinksResolved) {
   std::ofstream(root / "outside.bin") << "b";
   fs::create_symlink(root / "outside.bin", root / "bundle" / "out.bin");
   fs::create_symlink(root / "bundle" / "sub" / "a.bin", root / "bundle" / "in.bin");
+  fs::create_directory_symlink(root, root / "bundle" / "up");  // a folder link that leaves
+  fs::create_directory_symlink(root / "bundle" / "sub", root / "bundle" / "alias");  // one that stays
   ASSERT_EQ(::mkfifo((root / "bundle" / "fifo.bin").c_str(), 0600), 0);
   const fs::path bundle = root / "bundle";
   EXPECT_EQ(confined_file_problem(bundle, bundle / "sub" / "a.bin"), "");
   EXPECT_EQ(confined_file_problem(bundle, bundle / "in.bin"), "") << "a link that stays inside is fine";
   EXPECT_NE(confined_file_problem(bundle, bundle / "out.bin").find("outside the bundle's folder"), std::string::npos);
   EXPECT_NE(confined_file_problem(bundle, bundle / ".." / "outside.bin").find("outside the bundle's folder"), std::string::npos);
+  EXPECT_NE(confined_file_problem(bundle, bundle / "up" / "outside.bin").find("outside the bundle's folder"), std::string::npos);
+  EXPECT_EQ(confined_file_problem(bundle, bundle / "alias" / "a.bin"), "");
+  EXPECT_NE(confined_file_problem(bundle, bundle / "sub" / ".." / ".." / "outside.bin").find("outside the bundle's folder"), std::string::npos);
+  EXPECT_EQ(confined_file_problem(bundle, bundle / "sub" / "a.bin" / "x"), "not found") << "a file is not a folder";
   EXPECT_EQ(confined_file_problem(bundle, bundle / "fifo.bin"), "is not a regular file");
   EXPECT_EQ(confined_file_problem(bundle, bundle / "sub"), "is not a regular file");
   EXPECT_EQ(confined_file_problem(bundle, bundle / "missing.bin"), "not found");
