@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "feature_stats.h"
@@ -78,6 +79,20 @@ TEST(TileGrid, TilesAndTexelsTheUvsReach) {
   const std::size_t inside = std::size_t(0.35 * 512) + std::size_t(0.6 * 512) * 512, outside = 10 + 400 * 512;
   EXPECT_EQ(texels[inside], 1);
   EXPECT_EQ(texels[outside], 0);
+}
+
+TEST(TileGrid, HostileTextureCoordinatesReachTilesWithoutOverflow) {
+  // A validate fuzz input: one corner 4.4e20 textures away, one NaN. The cell indices once overflowed int.
+  TiledTexture record;
+  record.width = record.height = 512;
+  record.tileWidth = record.tileHeight = 128;
+  record.columns = record.rows = 4;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<float> uv = {0.1f, 0.1f, 4.4e20f, 0.2f, 0.3f, -4.4e20f, 0.5f, 0.5f, nan, 0.5f, 0.6f, nan};
+  const std::vector<std::uint32_t> tris = {0, 1, 2, 3, 4, 5};
+  const auto used = tiles_reached(record, uv, tris);
+  ASSERT_EQ(used.size(), 16u);
+  EXPECT_EQ(used[0], 1) << "the tile of the finite corner is reached";
 }
 
 TEST(FeatureStats, EtaFollowsEquation4OverUsedTiles) {

@@ -41,9 +41,12 @@ std::vector<std::uint8_t> tiles_reached(const TiledTexture& g, std::span<const f
     const UvTriangle t = uv_triangle(tc, &tris[i]);
     const double minu = std::min({t.u[0], t.u[1], t.u[2]}), maxu = std::max({t.u[0], t.u[1], t.u[2]});
     const double minv = std::min({t.v[0], t.v[1], t.v[2]}), maxv = std::max({t.v[0], t.v[1], t.v[2]});
-    // Tiles in texel units, the triangle possibly spanning the texture's repetition.
-    const int x_lo = static_cast<int>(std::floor(minu * width / g.tileWidth)), x_hi = static_cast<int>(std::floor(maxu * width / g.tileWidth));
-    const int y_lo = static_cast<int>(std::floor(minv * height / g.tileHeight)), y_hi = static_cast<int>(std::floor(maxv * height / g.tileHeight));
+    // Tiles in texel units, the triangle possibly spanning the texture's repetition. A cell index is held
+    // within 2^20 tiles of the texture (no real UV lies a million tiles away), so a hostile coordinate
+    // (1e20) cannot overflow the int it becomes; a NaN counts as cell 0.
+    auto cell = [](double x) { return x == x ? static_cast<int>(std::clamp(std::floor(x), -1048576.0, 1048576.0)) : 0; };
+    const int x_lo = cell(minu * width / g.tileWidth), x_hi = cell(maxu * width / g.tileWidth);
+    const int y_lo = cell(minv * height / g.tileHeight), y_hi = cell(maxv * height / g.tileHeight);
     for (int y = y_lo; y <= std::min(y_hi, y_lo + 2 * rows); ++y)
       for (int x = x_lo; x <= std::min(x_hi, x_lo + 2 * columns); ++x) {
         const int wx = ((x % columns) + columns) % columns, wy = ((y % rows) + rows) % rows;
@@ -51,8 +54,8 @@ std::vector<std::uint8_t> tiles_reached(const TiledTexture& g, std::span<const f
         if (used[tile]) continue;
         // the tile's box in UV units of this repetition
         const TileRect r = tile_rect(g, std::uint32_t(tile));
-        const double bx0 = double(x / columns * int(g.width) + int(r.x0)) / width, bx1 = bx0 + double(r.width) / width;
-        const double by0 = double(y / rows * int(g.height) + int(r.y0)) / height, by1 = by0 + double(r.height) / height;
+        const double bx0 = (double(x / columns) * width + double(r.x0)) / width, bx1 = bx0 + double(r.width) / width;
+        const double by0 = (double(y / rows) * height + double(r.y0)) / height, by1 = by0 + double(r.height) / height;
         if (uv_overlaps(t, bx0, by0, bx1, by1)) used[tile] = 1;
       }
   }
