@@ -48,10 +48,7 @@ std::string confined_file_problem(const std::filesystem::path& folder, const std
       at /= part;
       const fs::file_status st = fs::symlink_status(at, ec);
       if (ec || !fs::exists(st)) return "not found";
-      if (fs::is_symlink(st)) {
-        plain = false;
-        break;
-      }
+      if (fs::is_symlink(st)) break;  // a link below the folder: resolve it the full way below
       if (at == file) return fs::is_regular_file(st) ? std::string() : "is not a regular file";
     }
   }
