@@ -6,8 +6,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "convert_module.h"
-#include "http_module.h"
 
 namespace texmesh::cli {
 
@@ -22,14 +20,6 @@ void* load_module_entry(const char* module_file, const char* entry, const char* 
   auto* function = reinterpret_cast<void* (*)()>(dlsym(handle, entry));
   if (!function) throw std::runtime_error(module.string() + " is not texmesh's " + what + " module");
   return function();
-}
-
-ConvertFunction load_converter() {
-  return reinterpret_cast<ConvertFunction>(load_module_entry(TEXMESH_CONVERT_MODULE, "texmesh_convert_function", "converter"));
-}
-
-HttpTransportFunction load_http_transport() {
-  return reinterpret_cast<HttpTransportFunction>(load_module_entry(TEXMESH_HTTP_MODULE, "texmesh_http_transport_function", "HTTP"));
 }
 
 }  // namespace texmesh::cli

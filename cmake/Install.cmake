@@ -3,7 +3,7 @@
 # fix for Debian's libdraco travels as an interface link option of texmesh::gltf_ext.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS texmesh_gltf_ext texmesh_converter texmesh_streamer EXPORT texmeshTargets
+install(TARGETS texmesh_gltf_ext texmesh_converter_core texmesh_image_formats texmesh_converter texmesh_streamer EXPORT texmeshTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 foreach(dir gltf_ext converter streamer)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

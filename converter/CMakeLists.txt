@@ -1,5 +1,8 @@
-# From a textured scan to a glTF bundle: ingestion, analysis, levels, tiles, writing.
-add_library(texmesh_converter
+# From a textured scan to a glTF bundle: ingestion, analysis, levels, tiles, writing. The core reads JPEG
+# and PNG textures itself; the other formats come from OpenImageIO through two functions
+# (src/other_image_formats.h) that texmesh::converter links in (texmesh_image_formats) and the CLI loads
+# from a module (cli/images_module.h).
+add_library(texmesh_converter_core STATIC
   src/convert.cpp
   src/convert_options.cpp
   src/core_model.cpp
@@ -22,6 +25,7 @@ add_library(texmesh_converter
   src/gltf_reader.cpp
   src/gltf_scene.cpp
   src/image_io.cpp
+  src/png_file.cpp
   src/area_reduce.cpp
   src/mesh_builder.cpp
   src/mtl_parser.cpp
@@ -36,14 +40,24 @@ add_library(texmesh_converter
   src/text_decoding.cpp
   src/triangulate.cpp
 )
-add_library(texmesh::converter ALIAS texmesh_converter)
-texmesh_target_defaults(texmesh_converter)
-target_include_directories(texmesh_converter PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+texmesh_target_defaults(texmesh_converter_core)
+target_include_directories(texmesh_converter_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE src)
-set_target_properties(texmesh_converter PROPERTIES EXPORT_NAME converter)
-target_link_libraries(texmesh_converter
+set_target_properties(texmesh_converter_core PROPERTIES EXPORT_NAME converter_core)
+target_link_libraries(texmesh_converter_core
   PUBLIC texmesh::gltf_ext
-  PRIVATE PkgConfig::OIIO libjpeg-turbo::turbojpeg meshoptimizer::meshoptimizer draco::draco Threads::Threads)
+  PRIVATE PNG::PNG libjpeg-turbo::turbojpeg meshoptimizer::meshoptimizer draco::draco Threads::Threads)
+
+add_library(texmesh_image_formats STATIC src/other_images_oiio.cpp)
+texmesh_target_defaults(texmesh_image_formats)
+target_include_directories(texmesh_image_formats PRIVATE src ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set_target_properties(texmesh_image_formats PROPERTIES EXPORT_NAME converter_image_formats)
+target_link_libraries(texmesh_image_formats PUBLIC texmesh::gltf_ext PRIVATE PkgConfig::OIIO)
+
+add_library(texmesh_converter INTERFACE)
+add_library(texmesh::converter ALIAS texmesh_converter)
+set_target_properties(texmesh_converter PROPERTIES EXPORT_NAME converter)
+target_link_libraries(texmesh_converter INTERFACE texmesh_converter_core texmesh_image_formats)
 
 if(TEXMESH_BUILD_TESTS)
   texmesh_unit_test(converter_tests

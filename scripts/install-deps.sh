@@ -8,7 +8,7 @@ apt_packages=(
   # build
   build-essential cmake ninja-build pkg-config
   # the six libraries of the design, and what they need
-  libtinygltf-dev nlohmann-json3-dev libdraco-dev libopenimageio-dev libturbojpeg0-dev libjpeg62-turbo-dev
+  libtinygltf-dev nlohmann-json3-dev libdraco-dev libopenimageio-dev libturbojpeg0-dev libpng-dev libjpeg62-turbo-dev
   libcli11-dev libmeshoptimizer-dev libcurl4-openssl-dev libeigen3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libtinyobjloader-dev gltfpack assimp-utils

@@ -1,85 +1,59 @@
 #include "texmesh/image_io.h"
 
-#include <OpenImageIO/imageio.h>
-
-#include <unistd.h>
-
-#include <algorithm>
-#include <cstdio>
 #include <fstream>
-#include <functional>
+#include <span>
 
+#include "other_image_formats.h"
+#include "png_file.h"
 #include "texmesh/image_header.h"
+#include "texmesh/jpeg_codec.h"
 #include "texmesh/user_error.h"
 
 namespace texmesh {
 namespace {
 
-// libpng reports a broken file on stderr by itself, before OpenImageIO returns its error; that would
-// break the promise of one error line. Its words are captured instead and become part of our message.
-class CapturedStderr {
- public:
-  CapturedStderr() : file_(std::tmpfile()) {
-    std::fflush(stderr);
-    saved_ = dup(2);
-    if (file_ && saved_ >= 0) dup2(fileno(file_), 2);
-  }
-  ~CapturedStderr() { restore(); }
-  std::string text() {
-    restore();
-    std::string out;
-    if (!file_) return out;
-    std::rewind(file_);
-    char buf[512];
-    while (std::fgets(buf, sizeof buf, file_)) out += buf;
-    std::fclose(file_);
-    file_ = nullptr;
-    while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-    const auto nl = out.rfind('\n');
-    return nl == std::string::npos ? out : out.substr(nl + 1);  // the last message says most
-  }
-
- private:
-  void restore() {
-    if (saved_ < 0) return;
-    std::fflush(stderr);
-    dup2(saved_, 2);
-    close(saved_);
-    saved_ = -1;
-  }
-  std::FILE* file_;
-  int saved_ = -1;
-};
-
-// One line is enough for the user.
-std::string first_line(std::string e) {
-  const auto nl = e.find('\n');
-  if (nl != std::string::npos) e = e.substr(0, nl);
-  while (!e.empty() && (e.back() == '\r' || e.back() == ' ')) e.pop_back();
-  return e;
+std::vector<std::uint8_t> read_bytes(const std::filesystem::path& path, std::size_t at_most) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::uint8_t> bytes(at_most);
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
+  return bytes;
 }
 
-std::string oiio_error(const std::string& fallback) {
-  const std::string e = first_line(OIIO::geterror());
-  return e.empty() ? fallback : e;
+// Who decodes a file, decided from its first bytes alike when probing and when loading. TurboJPEG
+// takes what a tile's decoder takes (8-bit grey and YCbCr or RGB colour), libpng every PNG; CMYK and
+// 12-bit JPEG, headers beyond the first 64 KiB and every other format go to the general reader.
+enum class Reader { TurboJpeg, Libpng, Other };
+
+std::optional<ImageHeader> header_of(const std::filesystem::path& path) { return read_image_header(read_bytes(path, 64 * 1024)); }
+
+Reader reader_of(const std::optional<ImageHeader>& header) {
+  if (!header) return Reader::Other;
+  if (header->mimeType == "image/png") return Reader::Libpng;
+  if (header->bitsPerChannel == 8 && (header->channels == 1 || header->channels == 3)) return Reader::TurboJpeg;
+  return Reader::Other;
 }
 
-// Opens an image with its colour as stored: OpenImageIO multiplies RGB by alpha on reading unless told the
-// caller wants unassociated alpha, and glTF shows a texture's stored RGB (alpha only blends or masks).
-std::unique_ptr<OIIO::ImageInput> open_as_stored(const std::filesystem::path& path) {
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  return OIIO::ImageInput::open(path.string(), &config);
+Pixels load_jpeg(const TextureImage& image) {
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(image.path, ec);
+  if (ec) throw InputError(image.path.string(), 0, "cannot read image: " + ec.message());
+  const std::vector<std::uint8_t> bytes = read_bytes(image.path, static_cast<std::size_t>(size));
+  Pixels px;
+  px.channels = image.channels;
+  try {
+    px.data = decode_jpeg(bytes, image.channels, px.width, px.height, std::uint64_t(image.width) * std::uint64_t(image.height));
+  } catch (const std::runtime_error& e) {
+    // TurboJPEG stops on libjpeg's warnings too ("Premature end of JPEG file"): a file cut short is an error.
+    throw InputError(image.path.string(), 0, std::string("corrupt or truncated image: ") + e.what());
+  }
+  if (px.width != image.width || px.height != image.height) throw InputError(image.path.string(), 0, "image changed while it was being read");
+  return px;
 }
 
 // A PNG or JPEG whose declared size needs more bytes than the file has is cut short or forged: refused
 // before anything decodes it (a 1.5 KB JPEG claiming 16000x16000 took 100 s and 1.6 GB to decode to grey).
-void check_declared_size_fits_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::vector<std::uint8_t> head(64 * 1024);
-  in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  const auto header = read_image_header(head);
+void check_declared_size_fits_file(const std::filesystem::path& path, const std::optional<ImageHeader>& header) {
   std::error_code ec;
   const std::uint64_t bytes = std::filesystem::file_size(path, ec);
   if (!header || ec || bytes >= header->minimumFileBytes) return;
@@ -96,67 +70,33 @@ TextureImage probe_image(const std::filesystem::path& path, const std::string& r
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError(referrer, line, "texture '" + path.string() + "' not found");
-  CapturedStderr library_messages;
-  auto in = open_as_stored(path);
-  if (!in) {
-    const std::string said = library_messages.text();
-    throw InputError(path.string(), 0, "cannot read image: " + oiio_error(said.empty() ? "unknown format" : said));
+  const auto header = header_of(path);
+  TextureImage image;
+  switch (reader_of(header)) {
+    case Reader::TurboJpeg: image = TextureImage{path, "jpeg", header->width, header->height, header->channels, 8}; break;
+    case Reader::Libpng: image = probe_png(path); break;
+    case Reader::Other: image = probe_other_image(path); break;
   }
-  library_messages.text();
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-    throw InputError(path.string(), 0, "image has no pixels");
-  if (spec.width > limits.maxSide || spec.height > limits.maxSide ||
-      std::uint64_t(spec.width) * std::uint64_t(spec.height) > limits.maxPixels)
+  if (image.width <= 0 || image.height <= 0 || image.channels <= 0) throw InputError(path.string(), 0, "image has no pixels");
+  if (image.width > limits.maxSide || image.height > limits.maxSide ||
+      std::uint64_t(image.width) * std::uint64_t(image.height) > limits.maxPixels)
     throw InputError(path.string(), 0,
-                     "image claims " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                     "image claims " + std::to_string(image.width) + "x" + std::to_string(image.height) +
                          " pixels, more than the limit of " + std::to_string(limits.maxSide) + " per side and " +
                          std::to_string(limits.maxPixels) + " in all");
-  if (spec.nchannels > 4)
-    throw InputError(path.string(), 0, "image has " + std::to_string(spec.nchannels) + " channels; at most 4 are supported");
-  check_declared_size_fits_file(path);
-  TextureImage image;
-  image.path = path;
-  image.format = in->format_name();
-  image.width = spec.width;
-  image.height = spec.height;
-  image.channels = spec.nchannels;
-  image.bitsPerChannel = static_cast<int>(spec.format.size() * 8);
-  in->close();
+  if (image.channels > 4)
+    throw InputError(path.string(), 0, "image has " + std::to_string(image.channels) + " channels; at most 4 are supported");
+  check_declared_size_fits_file(path, header);
   return image;
 }
 
 Pixels load_pixels(const TextureImage& image) {
-  CapturedStderr library_messages;
-  auto in = open_as_stored(image.path);
-  if (!in) throw InputError(image.path.string(), 0, "cannot read image: " + oiio_error("unknown format"));
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width != image.width || spec.height != image.height || spec.nchannels != image.channels)
-    throw InputError(image.path.string(), 0, "image changed while it was being read");
-  Pixels px;
-  px.width = spec.width;
-  px.height = spec.height;
-  px.channels = spec.nchannels;
-  px.data.resize(std::size_t(px.width) * std::size_t(px.height) * std::size_t(px.channels));
-  // A file cut short decodes "successfully" with the missing rows grey; the decoders say so only as a
-  // warning (libjpeg's "Premature end of JPEG file", libpng's "Read Error"), which is an error here.
-  const bool read = in->read_image(0, 0, 0, px.channels, OIIO::TypeDesc::UINT8, px.data.data());
-  const std::string said = library_messages.text();
-  const std::string oiio = in->has_error() ? in->geterror() : std::string();
-  const bool cut_short = said.find("Premature end") != std::string::npos || said.find("Corrupt") != std::string::npos ||
-                         said.find("Read Error") != std::string::npos || said.find("truncated") != std::string::npos;
-  if (!read || !oiio.empty() || cut_short)
-    throw InputError(image.path.string(), 0, "corrupt or truncated image: " + first_line(!oiio.empty() ? oiio : !said.empty() ? said : oiio_error("unreadable")));
-  in->close();
-  return px;
-}
-
-void write_png(const std::filesystem::path& path, const Pixels& pixels) {
-  auto out = OIIO::ImageOutput::create(path.string());
-  if (!out) throw std::runtime_error("PNG writer unavailable: " + oiio_error("unknown"));
-  const OIIO::ImageSpec spec(pixels.width, pixels.height, pixels.channels, OIIO::TypeDesc::UINT8);
-  if (!out->open(path.string(), spec) || !out->write_image(OIIO::TypeDesc::UINT8, pixels.data.data()) || !out->close())
-    throw UserError(path.string() + ": cannot write PNG: " + out->geterror());
+  switch (reader_of(header_of(image.path))) {
+    case Reader::TurboJpeg: return load_jpeg(image);
+    case Reader::Libpng: return load_png(image);
+    case Reader::Other: break;
+  }
+  return load_other_image(image);
 }
 
 }  // namespace texmesh

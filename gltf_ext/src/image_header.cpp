@@ -19,6 +19,7 @@ std::optional<ImageHeader> png(std::span<const std::uint8_t> b) {
   static const int channels_of_color_type[7] = {1, 0, 3, 1, 2, 0, 4};
   const std::uint8_t color_type = b[25];
   ImageHeader h{"image/png", int(be32(b, 16)), int(be32(b, 20)), color_type < 7 ? channels_of_color_type[color_type] : 0};
+  h.bitsPerChannel = b[24];
   const std::uint64_t bits_per_row = std::uint64_t(be32(b, 16)) * std::uint64_t(std::max(h.channels, 1)) * b[24];
   constexpr std::uint64_t kDeflateMaxRatio = 1032;
   h.minimumFileBytes = (bits_per_row + 7) / 8 * be32(b, 20) / kDeflateMaxRatio;
@@ -44,6 +45,7 @@ std::optional<ImageHeader> jpeg(std::span<const std::uint8_t> b) {
     if (sof) {
       if (at + 10 > b.size()) return std::nullopt;
       ImageHeader h{"image/jpeg", int(be16(b, at + 7)), int(be16(b, at + 5)), int(b[at + 9])};
+      h.bitsPerChannel = b[at + 4];
       const bool arithmetic = marker >= 0xC9;
       const std::uint64_t blocks = (std::uint64_t(h.width) + 7) / 8 * ((std::uint64_t(h.height) + 7) / 8);
       h.minimumFileBytes = arithmetic ? 0 : blocks / 2 / 8;

@@ -1,6 +1,6 @@
 // Generates a textured test scan the project can rely on when no real one is at hand: a bumpy surface of
 // revolution (open at both ends, like a turntable scan), a UV seam where the angle wraps, and a JPEG
-// texture with detail of several scales. Writes <out>/<name>.obj, .mtl and _texture.jpg.
+// texture with detail of several scales. Writes <out>/<name>.obj, .mtl and _texture.jpg (or --texture-format).
 #include <CLI/CLI.hpp>
 #include <OpenImageIO/imageio.h>
 
@@ -44,7 +44,7 @@ void write_texture(const std::filesystem::path& path, int size) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"make_test_scan: writes a generated textured scan (OBJ + MTL + JPEG) for demos and benchmarks"};
+  CLI::App app{"make_test_scan: writes a generated textured scan (OBJ + MTL + a JPEG texture, or another format) for demos and benchmarks"};
   std::filesystem::path out = "test-scan";
   std::string name = "vase";
   long triangles = 200000;
@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
   app.add_option("--name", name, "File name stem (e.g. --name vase)");
   app.add_option("--triangles", triangles, "Approximate triangle count (e.g. --triangles 1000000)")->check(CLI::Range(100L, 50000000L));
   app.add_option("--texture", texture, "Texture side in pixels (e.g. --texture 4096)")->check(CLI::Range(16, 16384));
+  std::string format = "jpg";
+  app.add_option("--texture-format", format, "The texture file's extension, any format OpenImageIO writes (e.g. --texture-format tif)");
   CLI11_PARSE(app, argc, argv);
 
   // rows x cols quads, two triangles each, with cols = 2 rows (the surface is about twice as wide as tall).
@@ -84,8 +86,8 @@ int main(int argc, char** argv) {
       std::snprintf(line, sizeof line, "f %ld/%ld %ld/%ld %ld/%ld\n", v(r, c), t(r, c), v(r + 1, c + 1), t(r + 1, c + 1), v(r, c + 1), t(r, c + 1));
       obj << line;
     }
-  std::ofstream(out / (name + ".mtl")) << "newmtl " << name << "\nKd 1 1 1\nmap_Kd " << name << "_texture.jpg\n";
-  write_texture(out / (name + "_texture.jpg"), texture);
+  std::ofstream(out / (name + ".mtl")) << "newmtl " << name << "\nKd 1 1 1\nmap_Kd " << name << "_texture." << format << "\n";
+  write_texture(out / (name + "_texture." + format), texture);
   std::printf("%s: %ld triangles, %dx%d texture\n", (out / (name + ".obj")).string().c_str(), 2L * rows * cols, texture, texture);
   return obj ? 0 : 1;
 }

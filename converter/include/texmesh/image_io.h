@@ -1,5 +1,6 @@
-// Texture images in and out, through OpenImageIO: probing a file's header (with size limits checked
-// before any pixel is allocated), decoding to 8-bit pixels, and writing PNG; and their reduction.
+// Texture images in and out: probing a file's header (with size limits checked before any pixel is
+// allocated), decoding to 8-bit pixels (JPEG through TurboJPEG, PNG through libpng, every other format
+// through OpenImageIO), and writing PNG; and their reduction.
 #pragma once
 
 #include <cstdint>
@@ -34,7 +35,7 @@ TextureImage probe_image(const std::filesystem::path& path, const std::string& r
 // Decodes the whole image to 8 bits per channel. Throws InputError for a corrupt or truncated file.
 Pixels load_pixels(const TextureImage& image);
 
-// Writes 8-bit pixels as PNG.
+// Writes 8-bit pixels as PNG (1 to 4 channels). Throws UserError naming the file when it cannot be written.
 void write_png(const std::filesystem::path& path, const Pixels& pixels);
 
 // A box-filtered reduction so the longer side is at most `max_side` (a copy when it already is): each

@@ -13,7 +13,7 @@ namespace texmesh {
 // An image file a material uses as its base colour. Pixels are read on demand (see image_io.h).
 struct TextureImage {
   std::filesystem::path path;  // absolute, resolved against the MTL file's folder
-  std::string format;          // "png", "jpeg", "tiff", ... as OpenImageIO names it
+  std::string format;          // "png", "jpeg", "tiff", ... (OpenImageIO's names)
   int width = 0;
   int height = 0;
   int channels = 0;

@@ -13,6 +13,7 @@ struct ImageHeader {
   int width = 0;
   int height = 0;
   int channels = 0;
+  int bitsPerChannel = 0;  // PNG bit depth (1-16, palette indices for a palette); JPEG sample precision (8, 12, 16)
   // The fewest bytes any valid file with these dimensions can hold (0 when the coding has no useful floor:
   // arithmetic-coded JPEG). A file smaller than this is cut short or lies about its size, which a reader
   // can tell before allocating width x height pixels. PNG: deflate packs at most 1032 bytes of rows into

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# JPEG and PNG textures convert without OpenImageIO; every other format loads it as a module
+# (cli/images_module.h). With the module present a TIFF or TGA texture converts to a valid bundle; with
+# it missing, JPEG and PNG scans still convert and a TIFF scan fails with one line naming the file.
+# Usage: image_formats_module.sh EXECUTABLE MAKE_TEST_SCAN WORK_DIR
+set -euo pipefail
+exe=$1 make_scan=$2 work=$3
+modules=$(dirname "$exe")
+rm -rf "$work" && mkdir -p "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+
+for format in jpg png tif tga; do
+  "$make_scan" -o "$work/$format" --name s --triangles 2000 --texture 256 --texture-format "$format" >/dev/null
+  "$exe" --quiet convert "$work/$format/s.obj" -o "$work/$format/bundle" || fail "the $format scan did not convert"
+  "$exe" --quiet validate "$work/$format/bundle/s.gltf" >/dev/null || fail "the $format scan's bundle is not valid"
+done
+
+# The executable and its converter module alone (modules are found beside the executable).
+lone="$work/without-images-module"
+mkdir -p "$lone"
+cp "$exe" "$modules/texmesh-convert.so" "$lone/"
+for format in jpg png; do
+  "$lone/$(basename "$exe")" --quiet convert "$work/$format/s.obj" -o "$work/$format/again" || fail "the $format scan needs the image formats module"
+  cmp -s "$work/$format/bundle/s.gltf" "$work/$format/again/s.gltf" || fail "the $format scan converts differently without the module"
+done
+set +e
+"$lone/$(basename "$exe")" --quiet convert "$work/tif/s.obj" -o "$work/tif/again" 2>"$work/err"
+status=$?
+set -e
+[ $status -ne 0 ] || fail "a TIFF scan converted without the image formats module"
+[ "$(wc -l <"$work/err")" -eq 1 ] || fail "not one line: $(cat "$work/err")"
+grep -q "s_texture.tif.*reader of other formats is missing" "$work/err" || fail "the error does not name the file and the cause: $(cat "$work/err")"
+[ ! -e "$work/tif/again" ] || fail "the failed run left output"
+echo "jpg, png, tif, tga convert; without the module jpg and png still do and tif says: $(cat "$work/err") (exit $status)"
