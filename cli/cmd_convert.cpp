@@ -1,3 +1,5 @@
+#include <malloc.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -11,6 +13,16 @@
 
 namespace texmesh::cli {
 namespace {
+
+// A conversion allocates and frees buffers of megabytes at every stage (a 2048^2 texture's texel
+// weights alone are 32 MB). glibc gives such blocks back to the kernel when freed, and every page of
+// the next one faults in afresh: 0.1 s of the Smithsonian scan's 1.85 s (docs/benchmarks.md). Blocks up
+// to 32 MiB (glibc's largest threshold) come from the heap instead, and the heap is not trimmed; the
+// process ends when the conversion does, so what it keeps costs nothing after (peak RSS +5 MB there).
+void keep_freed_memory_for_reuse() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+}
 
 // "0.5,0.25" -> {0.5, 0.25}; "none" -> {}. The ranges are checked by the library (lod.targets).
 std::vector<double> parse_level_targets(const std::string& text) {
@@ -184,6 +196,7 @@ Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
             options->lod.axis = *axis == "x" ? 0 : (*axis == "y" ? 1 : 2);
             options->lod.targets = parse_level_targets(*levels);
             TerminalProgress progress(global.quiet, global.verbose);
+            keep_freed_memory_for_reuse();
             ConvertResult r;
             try {
               progress.begin("loading the converter", 0);

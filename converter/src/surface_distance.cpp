@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <utility>
 
 #include "parallel.h"
 
@@ -105,11 +106,51 @@ struct Partial {
   std::size_t n = 0;
 };
 
-Partial distances(const std::vector<double>& pts, const TriangleBvh& surface, int threads) {
+// Spreads the low 21 bits of x to every third bit.
+std::uint64_t spread3(std::uint64_t x) {
+  x &= 0x1FFFFF;
+  x = (x | x << 32) & 0x1F00000000FFFFull;
+  x = (x | x << 16) & 0x1F0000FF0000FFull;
+  x = (x | x << 8) & 0x100F00F00F00F00Full;
+  x = (x | x << 4) & 0x10C30C30C30C30C3ull;
+  x = (x | x << 2) & 0x1249249249249249ull;
+  return x;
+}
+
+// The points' indices in Morton order: consecutive points are near each other, so each query starts
+// from its predecessor's nearest triangle (TriangleBvh::distance) and walks memory the tree keeps close.
+std::vector<std::uint32_t> spatial_order(const std::vector<double>& pts) {
+  const std::size_t n = pts.size() / 3;
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], pts[3 * i + std::size_t(d)]), hi[d] = std::max(hi[d], pts[3 * i + std::size_t(d)]);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t code = 0;
+    for (int d = 0; d < 3; ++d) {
+      const double extent = hi[d] - lo[d];
+      const double t = extent > 0 ? (pts[3 * i + std::size_t(d)] - lo[d]) / extent : 0.0;
+      code |= spread3(static_cast<std::uint64_t>(std::clamp(t, 0.0, 1.0) * 2097151.0)) << d;
+    }
+    keyed[i] = {code, static_cast<std::uint32_t>(i)};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = keyed[i].second;
+  return order;
+}
+
+// Each point's distance, queried in `order`; summed in the points' own order, so the figures do not
+// depend on the query order.
+Partial distances(const std::vector<double>& pts, const std::vector<std::uint32_t>& order, const TriangleBvh& surface, int threads) {
   const std::size_t n = pts.size() / 3;
   std::vector<double> d(n);
   parallel_for(n, threads, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) d[i] = surface.distance(&pts[3 * i]);
+    std::uint32_t nearest = TriangleBvh::kNoTriangle;
+    for (std::size_t k = b; k < e; ++k) {
+      const std::size_t i = order[k];
+      d[i] = surface.distance(&pts[3 * i], nearest);
+    }
   });
   Partial p;
   p.n = n;
@@ -172,8 +213,12 @@ TriangleBvh::TriangleBvh(const std::vector<float>& positions, const std::vector<
         corners_[9 * i + 3 * std::size_t(k) + std::size_t(d)] = positions[3 * std::size_t(triangles[3 * std::size_t(order[i]) + std::size_t(k)]) + std::size_t(d)];
 }
 
-double TriangleBvh::distance(const double p[3]) const {
+double TriangleBvh::distance(const double p[3], std::uint32_t& nearest) const {
   if (nodes_.empty() || corners_.empty()) return INFINITY;
+  auto triangle_distance2 = [&](std::uint32_t i) {
+    const float* c = &corners_[9 * std::size_t(i)];
+    return point_triangle_distance2(p, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]});
+  };
   auto box_distance2 = [&](const Node& n) {
     double d2 = 0;
     for (int d = 0; d < 3; ++d) {
@@ -183,6 +228,8 @@ double TriangleBvh::distance(const double p[3]) const {
     return d2;
   };
   double best = INFINITY;
+  if (nearest < corners_.size() / 9) best = triangle_distance2(nearest);
+  else nearest = kNoTriangle;
   std::uint32_t stack[128];
   int top = 0;
   stack[top++] = 0;
@@ -190,10 +237,8 @@ double TriangleBvh::distance(const double p[3]) const {
     const Node& n = nodes_[stack[--top]];
     if (box_distance2(n) >= best) continue;
     if (n.count > 0) {
-      for (std::uint32_t i = n.first; i < n.first + n.count; ++i) {
-        const float* c = &corners_[9 * std::size_t(i)];
-        best = std::min(best, point_triangle_distance2(p, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]}));
-      }
+      for (std::uint32_t i = n.first; i < n.first + n.count; ++i)
+        if (const double d2 = triangle_distance2(i); d2 < best) best = d2, nearest = i;
       continue;
     }
     const double dl = box_distance2(nodes_[n.first]), dr = box_distance2(nodes_[n.first + 1]);
@@ -215,12 +260,14 @@ SurfaceErrorMeter::SurfaceErrorMeter(const std::vector<float>& positions, const 
   samples_on_original_ = area_samples(positions, triangles, samples, 0x7E3A5CA1u);
   const std::vector<double> vertices = vertex_samples(positions, triangles, samples);
   samples_on_original_.insert(samples_on_original_.end(), vertices.begin(), vertices.end());
+  original_order_ = spatial_order(samples_on_original_);
 }
 
 SurfaceError SurfaceErrorMeter::measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles) const {
   const TriangleBvh other(positions, triangles);
-  const Partial to_other = distances(samples_on_original_, other, threads_);
-  const Partial to_original = distances(area_samples(positions, triangles, samples_, 0x3C6EF372u), original_, threads_);
+  const Partial to_other = distances(samples_on_original_, original_order_, other, threads_);
+  const std::vector<double> on_other = area_samples(positions, triangles, samples_, 0x3C6EF372u);
+  const Partial to_original = distances(on_other, spatial_order(on_other), original_, threads_);
   SurfaceError e;
   e.max = std::max(to_other.max, to_original.max);
   const std::size_t n = to_other.n + to_original.n;

@@ -17,8 +17,15 @@ struct SurfaceError {
 class TriangleBvh {
  public:
   TriangleBvh(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles);
-  // Distance from p to the nearest point of the surface.
-  double distance(const double p[3]) const;
+  static constexpr std::uint32_t kNoTriangle = 0xFFFFFFFFu;
+  // Distance from p to the nearest point of the surface. `nearest`, in: a triangle whose distance bounds
+  // the search (the answer for a nearby point, which prunes most of the tree) or kNoTriangle; out: the
+  // triangle the distance is to (an index of this hierarchy's own).
+  double distance(const double p[3], std::uint32_t& nearest) const;
+  double distance(const double p[3]) const {
+    std::uint32_t none = kNoTriangle;
+    return distance(p, none);
+  }
 
  private:
   struct Node {
@@ -41,6 +48,7 @@ class SurfaceErrorMeter {
  private:
   TriangleBvh original_;
   std::vector<double> samples_on_original_;
+  std::vector<std::uint32_t> original_order_;  // samples_on_original_ along a space-filling curve
   std::size_t samples_;
   int threads_;
 };

@@ -55,7 +55,9 @@ namespace {
 // and every texel whose centre lies inside it; a triangle spanning many repetitions gives its corners only.
 template <typename Visit>
 void for_each_texel(int width, int height, const UvTriangle& t, Visit&& visit) {
-  auto at = [&](long x, long y) { visit(((x % width) + width) % width, ((y % height) + height) % height); };
+  // Wrapping is needed only outside the texture; the two 64-bit divisions cost more than the test.
+  auto wrapped = [](long v, long size) { return v >= 0 && v < size ? v : ((v % size) + size) % size; };
+  auto at = [&](long x, long y) { visit(wrapped(x, width), wrapped(y, height)); };
   double px[3], py[3];
   for (int k = 0; k < 3; ++k) {
     px[k] = t.u[k] * width;
@@ -64,16 +66,19 @@ void for_each_texel(int width, int height, const UvTriangle& t, Visit&& visit) {
   }
   const double area = (px[1] - px[0]) * (py[2] - py[0]) - (py[1] - py[0]) * (px[2] - px[0]);
   if (area == 0) return;
+  const double orientation = area > 0 ? 1.0 : -1.0;
   const long y0 = static_cast<long>(std::floor(std::min({py[0], py[1], py[2]}))), y1 = static_cast<long>(std::ceil(std::max({py[0], py[1], py[2]})));
   const long x0 = static_cast<long>(std::floor(std::min({px[0], px[1], px[2]}))), x1 = static_cast<long>(std::ceil(std::max({px[0], px[1], px[2]})));
   if ((x1 - x0) * (y1 - y0) > 4l * width * height) return;
   for (long y = y0; y <= y1; ++y)
     for (long x = x0; x <= x1; ++x) {
       const double cx = x + 0.5, cy = y + 0.5;
+      // The centre's barycentric weights are edge / area; their signs are the edges' times the area's,
+      // without the three divisions.
       double w[3];
       for (int k = 0; k < 3; ++k) {
         const int a = (k + 1) % 3, b = (k + 2) % 3;
-        w[k] = ((px[b] - px[a]) * (cy - py[a]) - (py[b] - py[a]) * (cx - px[a])) / area;
+        w[k] = orientation * ((px[b] - px[a]) * (cy - py[a]) - (py[b] - py[a]) * (cx - px[a]));
       }
       if (w[0] >= 0 && w[1] >= 0 && w[2] >= 0) at(x, y);
     }
@@ -101,10 +106,12 @@ std::vector<std::uint8_t> texels_reached(int width, int height, std::span<const 
 std::vector<float> texel_weights(int width, int height, std::span<const float> tc, std::span<const float> positions, std::span<const std::uint32_t> tris,
                                  bool by_surface) {
   std::vector<double> weight(std::size_t(width) * std::size_t(height), 0.0);
+  std::vector<std::uint8_t> reached(weight.size(), 0);  // texels_reached, in the same pass
   std::vector<std::size_t> texels;
   for (std::size_t i = 0; i + 2 < tris.size(); i += 3) {
     texels.clear();
     for_each_texel(width, height, uv_triangle(tc, &tris[i]), [&](long x, long y) { texels.push_back(std::size_t(y) * std::size_t(width) + std::size_t(x)); });
+    for (std::size_t k : texels) reached[k] = 1;
     if (!by_surface) {
       for (std::size_t k : texels) weight[k] = 1;
       continue;
@@ -121,7 +128,6 @@ std::vector<float> texel_weights(int width, int height, std::span<const float> t
   }
   // A texel that the UVs reach but whose triangles have no area still counts a little.
   const double floor_weight = covered && total > 0 ? 1e-3 * total / double(covered) : 1.0;
-  std::vector<std::uint8_t> reached = texels_reached(width, height, tc, tris);
   std::size_t reached_count = 0;
   double sum = 0;
   for (std::size_t k = 0; k < weight.size(); ++k)

@@ -250,11 +250,12 @@ std::optional<TileDecodeProblem> first_undecodable_tile(const TiledTexture& tex,
   std::vector<std::string> problems(tiles.size());
   std::atomic<std::size_t> next{0};
   auto work = [&] {
+    JpegDecoder decoder;
     for (std::size_t i; (i = next++) < tiles.size();) {
       const TileRect r = tile_rect(tex, std::uint32_t(i));
       try {
         int w = 0, h = 0;
-        decode_jpeg(splice_jpeg_tables(jpeg_tables, tiles[i]), 3, w, h, std::uint64_t(r.width) * r.height);
+        decoder.check(splice_jpeg_tables(jpeg_tables, tiles[i]), w, h, std::uint64_t(r.width) * r.height);
         if (std::uint32_t(w) != r.width || std::uint32_t(h) != r.height)
           problems[i] = "decodes to " + std::to_string(w) + "x" + std::to_string(h) + ", not " + std::to_string(r.width) + "x" + std::to_string(r.height);
       } catch (const std::exception& e) {
@@ -346,17 +347,19 @@ void check_eq5(const TiledTexture& tex, const TileTables& tables, const TileScal
       const std::size_t stored = st.qualities[g * tiles + i];
       if (stored >= ladder.size()) return;  // reported as out of bounds
       bool fits = stored == low;
-      std::string want = "ladder index " + std::to_string(low) + " (an unused tile's)";
+      double q = 0;
+      std::size_t best = 0;
       if (tables.used[i]) {
-        const double q = std::clamp(sc.defaultQuality + (eta[i] - gamma) * sc.deltaQ, double(sc.qualityRange[0]), double(sc.qualityRange[1]));
+        q = std::clamp(sc.defaultQuality + (eta[i] - gamma) * sc.deltaQ, double(sc.qualityRange[0]), double(sc.qualityRange[1]));
         double nearest = 1e300;
-        std::size_t best = 0;
         for (std::size_t k = 0; k < ladder.size(); ++k)
           if (std::fabs(ladder[k] - q) < nearest) nearest = std::fabs(ladder[k] - q), best = k;
         fits = std::fabs(ladder[stored] - q) <= nearest + 1e-9;
-        want = "eq. 5 gives quality " + std::to_string(q) + ", nearest ladder index " + std::to_string(best);
       }
       if (!fits) {
+        // The message is built only here: formatting it for every tile and row cost more than the check.
+        const std::string want = tables.used[i] ? "eq. 5 gives quality " + std::to_string(q) + ", nearest ladder index " + std::to_string(best)
+                                                : "ladder index " + std::to_string(low) + " (an unused tile's)";
         sink.add(10, sp + "/gamma/qualities", "row " + std::to_string(g) + ", tile " + std::to_string(i) + ": ladder index " + std::to_string(stored) + ", but " + want);
         return;
       }

@@ -70,10 +70,14 @@ JpegDecoder::JpegDecoder() : handle_(tjInitDecompress()) {
 
 JpegDecoder::~JpegDecoder() { tjDestroy(handle_); }
 
-const std::vector<std::uint8_t>& JpegDecoder::decode(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height, std::uint64_t max_pixels) {
+namespace {
+
+// The header's size, checked against what the caller expects and against the stream's length before any
+// pixel is allocated; throws std::runtime_error.
+void read_checked_header(tjhandle handle, std::span<const std::uint8_t> jpeg, int& width, int& height, std::uint64_t max_pixels) {
   int subsamp = 0, colorspace = 0;
-  if (tjDecompressHeader3(handle_, jpeg.data(), static_cast<unsigned long>(jpeg.size()), &width, &height, &subsamp, &colorspace) != 0)
-    throw std::runtime_error(std::string("TurboJPEG: ") + tjGetErrorStr2(handle_));
+  if (tjDecompressHeader3(handle, jpeg.data(), static_cast<unsigned long>(jpeg.size()), &width, &height, &subsamp, &colorspace) != 0)
+    throw std::runtime_error(std::string("TurboJPEG: ") + tjGetErrorStr2(handle));
   if (std::uint64_t(width) * std::uint64_t(height) > max_pixels)
     throw std::runtime_error("JPEG claims " + std::to_string(width) + "x" + std::to_string(height) + " texels, more than expected");
   // A stream smaller than any JPEG of its declared size is cut short or forged: refused before the
@@ -81,12 +85,30 @@ const std::vector<std::uint8_t>& JpegDecoder::decode(std::span<const std::uint8_
   if (const auto header = read_image_header(jpeg); header && jpeg.size() < header->minimumFileBytes)
     throw std::runtime_error("JPEG claims " + std::to_string(width) + "x" + std::to_string(height) + " texels in " + std::to_string(jpeg.size()) +
                              " bytes, fewer than any JPEG that size holds");
-  pixels_.resize(std::size_t(width) * std::size_t(height) * std::size_t(channels));
+}
+
+// libjpeg's warnings (a cut or corrupt stream) stop the decode and are errors.
+void decompress(tjhandle handle, std::span<const std::uint8_t> jpeg, std::uint8_t* out, int width, int height, int channels) {
   const int format = channels == 1 ? TJPF_GRAY : TJPF_RGB;
-  if (tjDecompress2(handle_, jpeg.data(), static_cast<unsigned long>(jpeg.size()), pixels_.data(), width, width * channels, height, format,
+  if (tjDecompress2(handle, jpeg.data(), static_cast<unsigned long>(jpeg.size()), out, width, width * channels, height, format,
                     TJFLAG_ACCURATEDCT | TJFLAG_STOPONWARNING) != 0)
-    throw std::runtime_error(std::string("TurboJPEG: ") + tjGetErrorStr2(handle_));
+    throw std::runtime_error(std::string("TurboJPEG: ") + tjGetErrorStr2(handle));
+}
+
+}  // namespace
+
+const std::vector<std::uint8_t>& JpegDecoder::decode(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height, std::uint64_t max_pixels) {
+  read_checked_header(handle_, jpeg, width, height, max_pixels);
+  pixels_.resize(std::size_t(width) * std::size_t(height) * std::size_t(channels));
+  decompress(handle_, jpeg, pixels_.data(), width, height, channels);
   return pixels_;
+}
+
+void JpegDecoder::check(std::span<const std::uint8_t> jpeg, int& width, int& height, std::uint64_t max_pixels) {
+  read_checked_header(handle_, jpeg, width, height, max_pixels);
+  const int w = (width + 7) / 8, h = (height + 7) / 8;  // TurboJPEG picks its 1/8 scale for this size
+  pixels_.resize(std::size_t(w) * std::size_t(h) * 3);
+  decompress(handle_, jpeg, pixels_.data(), w, h, 3);
 }
 
 std::vector<std::uint8_t> decode_jpeg(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height, std::uint64_t max_pixels) {

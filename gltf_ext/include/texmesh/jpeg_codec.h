@@ -63,6 +63,10 @@ class JpegDecoder {
   // The pixels stay valid until the next call.
   const std::vector<std::uint8_t>& decode(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height,
                                           std::uint64_t max_pixels = std::uint64_t(1) << 28);
+  // Whether the stream decodes, as decode would tell (same errors), and its size: every entropy-coded
+  // bit is read, but each 8x8 block is reconstructed only as its mean (TurboJPEG's 1/8 scale), which
+  // costs a fraction of the full inverse DCT and colour conversion. For checks that keep no pixels.
+  void check(std::span<const std::uint8_t> jpeg, int& width, int& height, std::uint64_t max_pixels = std::uint64_t(1) << 28);
 
  private:
   void* handle_;
