@@ -24,6 +24,7 @@ TEST(ImageHeader, Png) {
   EXPECT_EQ(h->width, 256);
   EXPECT_EQ(h->height, 128);
   EXPECT_EQ(h->channels, 4);
+  EXPECT_EQ(h->bitsPerChannel, 8);
   EXPECT_EQ(h->minimumFileBytes, 256u * 4 * 128 / 1032) << "deflate packs at most 1032 bytes into one";
 }
 
@@ -38,6 +39,7 @@ TEST(ImageHeader, JpegAfterApplicationSegments) {
   EXPECT_EQ(h->width, 640);
   EXPECT_EQ(h->height, 480);
   EXPECT_EQ(h->channels, 3);
+  EXPECT_EQ(h->bitsPerChannel, 8);
   EXPECT_EQ(h->minimumFileBytes, 80u * 60 / 16) << "half a bit per 8x8 block at least";
   std::vector<std::uint8_t> arithmetic = jpeg;
   arithmetic[21] = 0xC9;
@@ -65,6 +67,30 @@ TEST(ImageHeader, ForgedJpegSizeIsRefusedBeforeDecoding) {
     ADD_FAILURE() << "decoded a " << jpeg.size() << "-byte JPEG claiming 16000x16000";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("fewer than any JPEG that size holds"), std::string::npos) << e.what();
+  }
+}
+
+// check() reads every entropy-coded bit as decode() does (at 1/8 scale): it tells the same streams
+// apart, a whole one from one cut short or with its scan data damaged, and reports the full size.
+TEST(JpegDecoder, CheckFailsWhereDecodeFails) {
+  std::vector<std::uint8_t> rgb(136 * 72 * 3);
+  for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = std::uint8_t((i * 37) ^ (i >> 7));
+  JpegDecoder decoder;
+  for (int channels : {1, 3}) {
+    const std::vector<std::uint8_t> jpeg = JpegEncoder().encode({rgb.data(), 136, 72, 136 * channels, channels}, 90);
+    int w = 0, h = 0;
+    decoder.check(jpeg, w, h);
+    EXPECT_EQ(w, 136);
+    EXPECT_EQ(h, 72);
+    const std::vector<std::uint8_t> cut(jpeg.begin(), jpeg.begin() + std::ptrdiff_t(jpeg.size() * 3 / 4));
+    EXPECT_THROW(decoder.decode(cut, 3, w, h), std::runtime_error);
+    EXPECT_THROW(decoder.check(cut, w, h), std::runtime_error) << channels << " channels, cut to " << cut.size() << " bytes";
+    // A run of 0xFF bytes mid-scan is no valid Huffman data.
+    std::vector<std::uint8_t> damaged = jpeg;
+    std::fill(damaged.end() - std::ptrdiff_t(jpeg.size() / 3), damaged.end() - 2, std::uint8_t(0xFF));
+    EXPECT_THROW(decoder.decode(damaged, 3, w, h), std::runtime_error);
+    EXPECT_THROW(decoder.check(damaged, w, h), std::runtime_error) << channels << " channels, damaged";
+    EXPECT_THROW(decoder.check(jpeg, w, h, 136 * 71), std::runtime_error) << "more texels than the caller allows";
   }
 }
 
