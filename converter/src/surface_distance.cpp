@@ -228,8 +228,14 @@ double TriangleBvh::distance(const double p[3], std::uint32_t& nearest) const {
     return d2;
   };
   double best = INFINITY;
-  if (nearest < corners_.size() / 9) best = triangle_distance2(nearest);
-  else nearest = kNoTriangle;
+  // A degenerate hint can give NaN (Ericson's formula divides by its zero area), which would bound
+  // nothing: the search then starts unbounded, as without a hint.
+  if (nearest < corners_.size() / 9) {
+    const double d2 = triangle_distance2(nearest);
+    best = d2 < INFINITY ? d2 : INFINITY;
+  } else {
+    nearest = kNoTriangle;
+  }
   std::uint32_t stack[128];
   int top = 0;
   stack[top++] = 0;
