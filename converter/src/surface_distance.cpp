@@ -130,7 +130,8 @@ std::vector<std::uint32_t> spatial_order(const std::vector<double>& pts) {
     for (int d = 0; d < 3; ++d) {
       const double extent = hi[d] - lo[d];
       const double t = extent > 0 ? (pts[3 * i + std::size_t(d)] - lo[d]) / extent : 0.0;
-      code |= spread3(static_cast<std::uint64_t>(std::clamp(t, 0.0, 1.0) * 2097151.0)) << d;
+      const double cell = t >= 0 ? std::min(t, 1.0) * 2097151.0 : 0.0;  // a NaN coordinate sorts first, not undefined
+      code |= spread3(static_cast<std::uint64_t>(cell)) << d;
     }
     keyed[i] = {code, static_cast<std::uint32_t>(i)};
   }
