@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # JPEG and PNG textures convert without OpenImageIO; every other format loads it as a module
 # (cli/images_module.h). With the module present a TIFF or TGA texture converts to a valid bundle; with
-# it missing, JPEG and PNG scans still convert and a TIFF scan fails with one line naming the file.
+# it missing, JPEG and PNG scans still convert and a TIFF scan fails with one line naming the file; a
+# broken TIFF fails through the module with one line too.
 # Usage: image_formats_module.sh EXECUTABLE MAKE_TEST_SCAN WORK_DIR
 set -euo pipefail
 exe=$1 make_scan=$2 work=$3
@@ -14,6 +15,18 @@ for format in jpg png tif tga; do
   "$exe" --quiet convert "$work/$format/s.obj" -o "$work/$format/bundle" || fail "the $format scan did not convert"
   "$exe" --quiet validate "$work/$format/bundle/s.gltf" >/dev/null || fail "the $format scan's bundle is not valid"
 done
+
+# A TIFF cut short: the module's error crosses into the converter as one line naming the file.
+cut="$work/tif-cut"
+cp -r "$work/tif" "$cut" && rm -rf "$cut/bundle"
+head -c $(($(stat -c %s "$cut/s_texture.tif") / 2)) "$work/tif/s_texture.tif" >"$cut/s_texture.tif"
+set +e
+"$exe" --quiet convert "$cut/s.obj" -o "$cut/bundle" 2>"$work/err"
+status=$?
+set -e
+[ $status -eq 2 ] || fail "a cut TIFF gave exit $status, not 2: $(cat "$work/err")"
+[ "$(wc -l <"$work/err")" -eq 1 ] && grep -q "s_texture.tif: corrupt or truncated image" "$work/err" || fail "a cut TIFF said: $(cat "$work/err")"
+[ ! -e "$cut/bundle" ] || fail "the failed run left output"
 
 # The executable and its converter module alone (modules are found beside the executable).
 lone="$work/without-images-module"
