@@ -71,6 +71,7 @@ TextureImage probe_image(const std::filesystem::path& path, const std::string& r
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError(referrer, line, "texture '" + path.string() + "' not found");
   const auto header = header_of(path);
+  check_declared_size_fits_file(path, header);  // before a reader meets the missing bytes with a vaguer error
   TextureImage image;
   switch (reader_of(header)) {
     case Reader::TurboJpeg: image = TextureImage{path, "jpeg", header->width, header->height, header->channels, 8}; break;
@@ -86,7 +87,6 @@ TextureImage probe_image(const std::filesystem::path& path, const std::string& r
                          std::to_string(limits.maxPixels) + " in all");
   if (image.channels > 4)
     throw InputError(path.string(), 0, "image has " + std::to_string(image.channels) + " channels; at most 4 are supported");
-  check_declared_size_fits_file(path, header);
   return image;
 }
 

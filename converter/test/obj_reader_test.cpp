@@ -237,8 +237,16 @@ TEST(ObjReader, HugeImageHeaderIsRefusedBeforeReadingPixels) {
     probe_image(p, "m.mtl", 3);
     FAIL() << "accepted a 10-gigapixel header";
   } catch (const InputError& e) {
-    const std::string m = e.what();
-    EXPECT_TRUE(m.find("more than the limit") != std::string::npos || m.find("cannot read image") != std::string::npos) << m;
+    // Refused from the header and the file's size, before any reader meets the missing bytes.
+    EXPECT_NE(std::string(e.what()).find("image claims 100000x100000 pixels in 33 bytes"), std::string::npos) << e.what();
+  }
+  // A whole file beyond the limits is refused by them, still before any pixel is read.
+  write_png(dir.path() / "big.png", Pixels{64, 64, 3, std::vector<std::uint8_t>(64 * 64 * 3, 7)});
+  try {
+    probe_image(dir.path() / "big.png", "m.mtl", 3, ImageLimits{32, 1024});
+    FAIL() << "accepted a 64x64 image under a 32-texel side limit";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("more than the limit of 32 per side"), std::string::npos) << e.what();
   }
 }
 
