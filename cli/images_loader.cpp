@@ -23,7 +23,8 @@ const cli::OtherImageFunctions& other_image_functions(const std::filesystem::pat
     }
   });
   if (!functions)
-    throw InputError(image.string(), 0, "is neither a JPEG nor a PNG, and the reader of other formats is missing (" + problem + ")");
+    throw InputError(image.string(), 0, "is not a JPEG or PNG the converter reads itself (8-bit grey or colour JPEG, any PNG), and the reader of other formats is missing (" +
+                         problem + ")");
   return *functions;
 }
 

@@ -36,6 +36,17 @@ for format in jpg png; do
   "$lone/$(basename "$exe")" --quiet convert "$work/$format/s.obj" -o "$work/$format/again" || fail "the $format scan needs the image formats module"
   cmp -s "$work/$format/bundle/s.gltf" "$work/$format/again/s.gltf" || fail "the $format scan converts differently without the module"
 done
+# A JPEG whose metadata pushes its frame header past the first 64 KiB (three 60 KB APP1 segments, as
+# cameras' EXIF thumbnails and colour profiles do) is still TurboJPEG's.
+big="$work/jpg-metadata"
+cp -r "$work/jpg" "$big" && rm -rf "$big/bundle" "$big/again"
+python3 - "$work/jpg/s_texture.jpg" "$big/s_texture.jpg" <<'PY'
+import sys
+data = open(sys.argv[1], "rb").read()
+app1 = b"\xff\xe1" + (60002).to_bytes(2, "big") + b"x" * 60000
+open(sys.argv[2], "wb").write(data[:2] + app1 * 3 + data[2:])
+PY
+"$lone/$(basename "$exe")" --quiet convert "$big/s.obj" -o "$big/bundle" || fail "a JPEG with 180 KB of metadata needs the image formats module"
 set +e
 "$lone/$(basename "$exe")" --quiet convert "$work/tif/s.obj" -o "$work/tif/again" 2>"$work/err"
 status=$?

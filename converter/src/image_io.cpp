@@ -22,10 +22,20 @@ std::vector<std::uint8_t> read_bytes(const std::filesystem::path& path, std::siz
 
 // Who decodes a file, decided from its first bytes alike when probing and when loading. TurboJPEG
 // takes what a tile's decoder takes (8-bit grey and YCbCr or RGB colour), libpng every PNG; CMYK and
-// 12-bit JPEG, headers beyond the first 64 KiB and every other format go to the general reader.
+// 12-bit JPEG and every other format go to the general reader.
 enum class Reader { TurboJpeg, Libpng, Other };
 
-std::optional<ImageHeader> header_of(const std::filesystem::path& path) { return read_image_header(read_bytes(path, 64 * 1024)); }
+// The first 64 KiB hold a PNG's header and most JPEGs' frame header; a JPEG whose metadata (EXIF
+// thumbnails, a colour profile in many APP2 segments) pushes the frame header further is read whole.
+std::optional<ImageHeader> header_of(const std::filesystem::path& path) {
+  const std::vector<std::uint8_t> head = read_bytes(path, 64 * 1024);
+  auto header = read_image_header(head);
+  const bool jpeg = head.size() >= 2 && head[0] == 0xFF && head[1] == 0xD8;
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  if (!header && jpeg && !ec && size > head.size()) header = read_image_header(read_bytes(path, static_cast<std::size_t>(size)));
+  return header;
+}
 
 Reader reader_of(const std::optional<ImageHeader>& header) {
   if (!header) return Reader::Other;
