@@ -1,5 +1,6 @@
 #include "texmesh/image_io.h"
 
+#include <algorithm>
 #include <fstream>
 #include <span>
 
@@ -25,15 +26,18 @@ std::vector<std::uint8_t> read_bytes(const std::filesystem::path& path, std::siz
 // 12-bit JPEG and every other format go to the general reader.
 enum class Reader { TurboJpeg, Libpng, Other };
 
-// The first 64 KiB hold a PNG's header and most JPEGs' frame header; a JPEG whose metadata (EXIF
-// thumbnails, a colour profile in many APP2 segments) pushes the frame header further is read whole.
+// The first 64 KiB hold a PNG's header and most JPEGs' frame header; for a JPEG whose metadata (EXIF
+// thumbnails, a colour profile in many APP2 segments) pushes the frame header further, up to 16 MiB are
+// searched (no more: a hostile file of gigabytes is not read into memory here).
 std::optional<ImageHeader> header_of(const std::filesystem::path& path) {
   const std::vector<std::uint8_t> head = read_bytes(path, 64 * 1024);
   auto header = read_image_header(head);
   const bool jpeg = head.size() >= 2 && head[0] == 0xFF && head[1] == 0xD8;
   std::error_code ec;
   const std::uint64_t size = std::filesystem::file_size(path, ec);
-  if (!header && jpeg && !ec && size > head.size()) header = read_image_header(read_bytes(path, static_cast<std::size_t>(size)));
+  constexpr std::uint64_t kMetadataSearch = 16 << 20;
+  if (!header && jpeg && !ec && size > head.size())
+    header = read_image_header(read_bytes(path, static_cast<std::size_t>(std::min(size, kMetadataSearch))));
   return header;
 }
 
