@@ -409,7 +409,7 @@ void check_tables(const tinygltf::Model& m, LevelsOnce& levels, std::size_t leve
   const std::string at = texture_ptr(t);
   TileTables tables;
   try {
-    tables = read_tile_tables(m, tex, t);
+    tables = read_tile_tables_as_stored(m, tex, t);
   } catch (const UserError& e) {
     sink.add_reader_error(10, e.what(), at);
     return;

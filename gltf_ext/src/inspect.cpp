@@ -12,6 +12,7 @@
 #include "texmesh/image_header.h"
 #include "texmesh/rate_distortion.h"
 #include "texmesh/tile_tables.h"
+#include "texmesh/user_error.h"
 
 namespace texmesh {
 namespace fs = std::filesystem;
@@ -95,7 +96,7 @@ BundleSummary summarize_bundle(const fs::path& path) {
   for (const auto& b : m.buffers) s.buffers.push_back({b.uri, b.data.size()});
   s.extensionsUsed = m.extensionsUsed;
   s.extensionsRequired = m.extensionsRequired;
-  if (has_extension(m)) {
+  if (has_extension(m)) try {
     const StreamingExtension ext = read_extension(m);
     s.hasExtension = true;
     s.fallbackLevel = ext.fallbackLevel;
@@ -171,6 +172,8 @@ BundleSummary summarize_bundle(const fs::path& path) {
       }
       s.tiledTextures.push_back(row);
     }
+  } catch (const UserError& e) {
+    throw UserError(path.string() + ": " + e.what());  // the extension's errors name a JSON pointer, not the file
   }
   return s;
 }

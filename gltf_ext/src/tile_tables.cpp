@@ -49,6 +49,23 @@ To same_bits(From from) {
   return to;
 }
 
+// Empty when every value a reader indexes with or sums is usable, else what is not.
+std::string unusable_value(const TiledTexture& texture, const TileTables& tables) {
+  const std::size_t ladder = texture.qualities.size();
+  for (std::size_t s = 0; s < tables.scales.size(); ++s)
+    for (std::uint8_t q : tables.scales[s].qualities)
+      if (q >= ladder) return "scale " + std::to_string(s) + ": a Gamma choice " + std::to_string(q) + " past the ladder of " + std::to_string(ladder);
+  if (!tables.rd) return {};
+  for (std::uint8_t q : tables.rd->qualities)
+    if (q >= ladder && q != kKeepFallback) return "a rate-distortion choice " + std::to_string(q) + " past the ladder of " + std::to_string(ladder);
+  for (const std::vector<float>* d : {&tables.rd->distortions, &tables.rd->fallbackDistortions})
+    for (float e : *d)
+      if (!std::isfinite(e) || e < 0) return "a distortion that is not a finite value >= 0";
+  for (double l : tables.rd->lambdas)
+    if (!std::isfinite(l)) return "a slope that is not finite";
+  return {};
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> table_bytes(const std::vector<std::uint32_t>& values) { return little_endian(values); }
@@ -64,7 +81,7 @@ std::vector<std::uint8_t> table_bytes(const std::vector<double>& values) {
   return little_endian(bits);
 }
 
-TileTables read_tile_tables(const tinygltf::Model& model, const TiledTexture& t, std::size_t index) {
+TileTables read_tile_tables_as_stored(const tinygltf::Model& model, const TiledTexture& t, std::size_t index) {
   const std::string at = std::string("/extensions/") + kExtensionName + "/textures/" + std::to_string(index);
   const std::size_t tiles = t.tileCount();
   TileTables out;
@@ -100,20 +117,11 @@ TileTables read_tile_tables(const tinygltf::Model& model, const TiledTexture& t,
   return out;
 }
 
-std::string tile_tables_problem(const TiledTexture& texture, const TileTables& tables) {
-  const std::size_t ladder = texture.qualities.size();
-  for (std::size_t s = 0; s < tables.scales.size(); ++s)
-    for (std::uint8_t q : tables.scales[s].qualities)
-      if (q >= ladder) return "scale " + std::to_string(s) + ": a Gamma choice " + std::to_string(q) + " past the ladder of " + std::to_string(ladder);
-  if (!tables.rd) return {};
-  for (std::uint8_t q : tables.rd->qualities)
-    if (q >= ladder && q != kKeepFallback) return "a rate-distortion choice " + std::to_string(q) + " past the ladder of " + std::to_string(ladder);
-  for (const std::vector<float>* d : {&tables.rd->distortions, &tables.rd->fallbackDistortions})
-    for (float e : *d)
-      if (!std::isfinite(e) || e < 0) return "a distortion that is not a finite value >= 0";
-  for (double l : tables.rd->lambdas)
-    if (!std::isfinite(l)) return "a slope that is not finite";
-  return {};
+TileTables read_tile_tables(const tinygltf::Model& model, const TiledTexture& t, std::size_t index) {
+  TileTables tables = read_tile_tables_as_stored(model, t, index);
+  if (const std::string why = unusable_value(t, tables); !why.empty())
+    throw UserError(std::string("/extensions/") + kExtensionName + "/textures/" + std::to_string(index) + ": " + why);
+  return tables;
 }
 
 }  // namespace texmesh

@@ -311,10 +311,7 @@ bool Session::fetch_tables() {
   }
   // Tables a server garbled leave the texture at the fallback; past the core nothing throws.
   try {
-    for (std::size_t t = 0; t < ext.textures.size(); ++t) {
-      tables_.push_back(read_tile_tables(model_, ext.textures[t], t));
-      if (const std::string why = tile_tables_problem(ext.textures[t], tables_.back()); !why.empty()) throw UserError("texture " + std::to_string(t) + ": " + why);
-    }
+    for (std::size_t t = 0; t < ext.textures.size(); ++t) tables_.push_back(read_tile_tables(model_, ext.textures[t], t));
   } catch (const UserError& e) {
     tables_.clear();
     problem("tile tables", e.what());

@@ -57,6 +57,20 @@ PY
   *) echo "run_fuzz.sh: unknown target '$target'" >&2; exit 2 ;;
 esac
 echo "fuzzing $target for $seconds s ($(ls "$work/corpus" | wc -l) seeds)"
+status=0
 TEXMESH_FUZZ_BUNDLE="$work/bundle" "$fuzzer" "$work/corpus" -dict="$dict" -max_total_time="$seconds" -max_len=262144 \
-  -timeout=20 -rss_limit_mb=3072 -artifact_prefix="$work/artifacts/" -print_final_stats=1 2>&1 | grep -v "^#[0-9]*.*\(NEW\|REDUCE\|pulse\)" | tail -25
+  -timeout=20 -rss_limit_mb=3072 -artifact_prefix="$work/artifacts/" -print_final_stats=1 > "$work/fuzz.log" 2>&1 || status=$?
+grep -v "^#[0-9]*.*\(NEW\|REDUCE\|pulse\)" "$work/fuzz.log" | tail -12
+if [ "$status" -ne 0 ]; then
+  # The report last, where a log cut to its tail still shows it: what went wrong, where, and the input.
+  echo "== $target failed (exit $status); the report, from $work/fuzz.log:"
+  grep -m1 -A45 "ERROR: \|runtime error: \|deadly signal\|out-of-memory\|Timeout" "$work/fuzz.log" |
+    grep -v "^  [A-Z][a-z].*: *[0-9a-f ]*$\|^\(=>\|  \)0x[0-9a-f]*: \| in fuzzer::\| in __libc_start\| in _start \| in main (" || true
+  for crash in "$work"/artifacts/*; do
+    [ -f "$crash" ] || continue
+    echo "input $crash ($(stat -c %s "$crash") bytes)$([ "$(stat -c %s "$crash")" -le 4096 ] && echo ", base64:")"
+    [ "$(stat -c %s "$crash")" -le 4096 ] && base64 -w0 "$crash" && echo
+  done
+  exit 1
+fi
 echo "fuzzing $target done: no crash, leak, timeout or sanitizer report"

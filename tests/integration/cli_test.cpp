@@ -10,6 +10,8 @@
 
 #include "../../converter/test/test_files.h"
 #include "process.h"
+#include "texmesh/extension.h"
+#include "texmesh/gltf_file.h"
 
 namespace texmesh {
 namespace {
@@ -328,6 +330,33 @@ TEST(Cli, InspectPrintsTextAndJson) {
   const auto missing = run({kCli, "inspect", (out.path() / "nope.gltf").string()});
   EXPECT_EQ(missing.exitCode, 2);
   EXPECT_EQ(lines(missing.err).size(), 1u);
+}
+
+// A bundle whose stored tables a disk or a server garbled: inspect refuses it in one line (it once read
+// past its distortion table, indexing with a rate-distortion choice off the ladder), and validate names
+// the value under rule 10.
+TEST(Cli, InspectRefusesGarbledTilesTablesInOneLine) {
+  TEXMESH_REQUIRE_SHARED_DATA();
+  TempDir out;
+  const fs::path target = out.path() / "spot";
+  ASSERT_EQ(run({kCli, "-q", "convert", (test::shared_data() / "meshes/spot/spot.obj").string(), "-o", target.string()}).exitCode, 0);
+  const fs::path core = target / "spot.gltf";
+  const tinygltf::Model model = load_gltf(core);
+  const StreamingExtension ext = read_extension(model);
+  ASSERT_TRUE(ext.textures.at(0).rateDistortion);
+  const tinygltf::BufferView& view = model.bufferViews.at(std::size_t(ext.textures[0].rateDistortion->lambda.qualities));
+  {
+    std::fstream tables(target / model.buffers.at(std::size_t(view.buffer)).uri, std::ios::binary | std::ios::in | std::ios::out);
+    tables.seekp(std::streamoff(view.byteOffset));
+    tables.put(char(200));
+  }
+  const auto inspected = run({kCli, "inspect", core.string()});
+  EXPECT_EQ(inspected.exitCode, 2) << inspected.out << inspected.err;
+  EXPECT_EQ(lines(inspected.err).size(), 1u) << inspected.err;
+  EXPECT_NE(inspected.err.find("a rate-distortion choice 200 past the ladder"), std::string::npos) << inspected.err;
+  const auto validated = run({kCli, "validate", core.string()});
+  EXPECT_NE(validated.exitCode, 0);
+  EXPECT_NE(validated.out.find("is neither a ladder index nor 255"), std::string::npos) << validated.out << validated.err;
 }
 
 }  // namespace

@@ -172,10 +172,8 @@ TM_EXPORT int tm_set_tables(int handle, const std::uint8_t* bytes, std::size_t l
         s->tables.clear();
         s->packOffsets.clear();
         for (std::size_t t = 0; t < s->core.ext.textures.size(); ++t) {
+          // Tables a server garbled are refused here (the page keeps the fallback texture).
           s->tables.push_back(read_tile_tables(model, s->core.ext.textures[t], t));
-          // Tables a server garbled are refused (the page keeps the fallback texture) rather than used as indices.
-          if (const std::string why = tile_tables_problem(s->core.ext.textures[t], s->tables.back()); !why.empty())
-            throw UserError("texture " + std::to_string(t) + ": " + why);
           s->packOffsets.push_back(pack_offsets(s->core.ext.textures[t], s->tables.back()));
         }
         return 1;

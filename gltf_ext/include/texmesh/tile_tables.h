@@ -53,12 +53,14 @@ std::vector<std::uint8_t> table_bytes(const std::vector<std::uint64_t>& values);
 std::vector<std::uint8_t> table_bytes(const std::vector<float>& values);
 std::vector<std::uint8_t> table_bytes(const std::vector<double>& values);
 
-// Reads and size-checks every table of `texture` (throws UserError "<json pointer>: reason").
+// Reads every table of `texture`, checks their sizes and that every value a reader uses as an index or a
+// cost is usable: Gamma choices within the ladder, rate-distortion choices within the ladder or
+// kKeepFallback, distortions finite and >= 0, slopes finite (throws UserError "<json pointer>: reason").
+// Tables a server or a disk garbled are refused here, before any client indexes with them.
 TileTables read_tile_tables(const tinygltf::Model& model, const TiledTexture& texture, std::size_t texture_index);
 
-// Empty when every table value a client uses as an index or a cost is usable: Gamma choices within the
-// ladder, rate-distortion choices within the ladder or kKeepFallback, distortions finite and >= 0; else
-// what is not, for a client to refuse tables a server garbled (validate checks more, rule 10).
-std::string tile_tables_problem(const TiledTexture& texture, const TileTables& tables);
+// The same tables with only their sizes checked, for validate, which judges each value by its own rules
+// (rule 10) and must see the values as stored. Nothing else should index with these.
+TileTables read_tile_tables_as_stored(const tinygltf::Model& model, const TiledTexture& texture, std::size_t texture_index);
 
 }  // namespace texmesh
