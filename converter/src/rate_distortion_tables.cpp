@@ -8,6 +8,41 @@
 namespace texmesh {
 namespace {
 constexpr double kSmallestShare = 500;
+
+// A slope at which one tile's equal-slope choice moves to fewer bytes, and by how many.
+struct Step {
+  double lambda;
+  std::uint64_t drop;
+};
+
+// Every step of every used tile: the grid's total is a staircase in lambda, so the slope at which it
+// first fits a target is one of these (each tile walks its lower hull from the choice at `lo`).
+std::vector<Step> steps_of(const TileRateDistortion& table, const std::vector<std::uint8_t>& used, double lo) {
+  const std::size_t tiles = table.tiles;
+  auto bytes = [&](std::size_t t, std::size_t k) { return k == kKeepFallback ? 0.0 : double(table.sizes[k * tiles + t]); };
+  auto distortion = [&](std::size_t t, std::size_t k) { return equal_slope_cost(table, t, k, 0.0); };
+  std::vector<Step> steps;
+  for (std::size_t t = 0; t < tiles; ++t) {
+    if (!used[t]) continue;
+    for (std::size_t at = equal_slope_index(table, t, lo); bytes(t, at) > 0;) {
+      // Of the choices with fewer bytes, the one that overtakes `at` at the smallest slope (ties: fewer bytes).
+      std::size_t next = at;
+      double slope = INFINITY;
+      for (std::size_t k = 0; k <= table.qualities; ++k) {
+        const std::size_t choice = k == table.qualities ? kKeepFallback : k;
+        if (!(bytes(t, choice) < bytes(t, at))) continue;
+        const double s = (distortion(t, choice) - distortion(t, at)) / (bytes(t, at) - bytes(t, choice));
+        if (s < slope || (s == slope && bytes(t, choice) < bytes(t, next))) slope = s, next = choice;
+      }
+      if (next == at) break;
+      steps.push_back({slope, std::uint64_t(bytes(t, at) - bytes(t, next))});
+      at = next;
+    }
+  }
+  std::sort(steps.begin(), steps.end(), [](const Step& a, const Step& b) { return a.lambda < b.lambda; });
+  return steps;
+}
+
 }  // namespace
 
 RateDistortionTables rate_distortion_tables(const std::vector<std::uint32_t>& sizes, const std::vector<double>& distortions,
@@ -49,16 +84,18 @@ RateDistortionTables rate_distortion_tables(const std::vector<std::uint32_t>& si
     lo /= 2, hi *= 2;  // beyond the extremes every tile sits at its end point
     // Rows below a 500th of the whole add nothing a client would choose between.
     const double most = double(total_at(lo)), least = std::max(most / kSmallestShare, std::min(most, double(total_at(hi))));
+    const std::vector<Step> steps = steps_of(table, used, lo);
+    std::size_t step = 0;
+    double stepped = most;  // the staircase's total past steps [0, step)
     for (std::uint32_t g = 0; g < count; ++g) {
-      // The smallest slope whose total fits this row's target: bisection in log lambda.
+      // The smallest slope whose total fits this row's target: the step that brings the total under it.
       const double target = most * std::pow(least / most, double(g) / double(count - 1));
-      double a = std::log(lo), b = std::log(hi);
-      for (int i = 0; i < 60; ++i) {
-        const double mid = 0.5 * (a + b);
-        if (double(total_at(std::exp(mid))) <= target) b = mid;
-        else a = mid;
-      }
-      const double lambda = g == 0 ? lo : g + 1 == count ? hi : std::exp(b);
+      while (stepped > target && step < steps.size()) stepped -= double(steps[step++].drop);
+      double lambda = step == 0 ? lo : std::clamp(steps[step - 1].lambda, lo, hi);
+      // A slope computed at a breakpoint may round to its near side: nudge it up until the rule agrees.
+      for (double nudge = 1e-15; step > 0 && double(total_at(lambda)) > target && nudge < 1e-6; nudge *= 4) lambda = steps[step - 1].lambda * (1 + nudge);
+      if (g == 0) lambda = lo;
+      if (g + 1 == count) lambda = hi;
       // A row that repeats the previous one's choice adds nothing.
       if (r.lambdas.empty() || (lambda > r.lambdas.back() && total_at(lambda) < total_at(r.lambdas.back()))) r.lambdas.push_back(lambda);
     }
