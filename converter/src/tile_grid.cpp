@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "texmesh/user_error.h"
@@ -105,42 +106,45 @@ std::vector<std::uint8_t> texels_reached(int width, int height, std::span<const 
 
 std::vector<float> texel_weights(int width, int height, std::span<const float> tc, std::span<const float> positions, std::span<const std::uint32_t> tris,
                                  bool by_surface) {
-  std::vector<double> weight(std::size_t(width) * std::size_t(height), 0.0);
-  std::vector<std::uint8_t> reached(weight.size(), 0);  // texels_reached, in the same pass
+  // One buffer, the weights themselves: a texel no triangle reached stays 0, one reached only by
+  // triangles without area is marked with the least normal float (a floor lifts it below).
+  constexpr float kReachedWithoutArea = std::numeric_limits<float>::min();
+  std::vector<float> weight(std::size_t(width) * std::size_t(height), 0.0f);
   std::vector<std::size_t> texels;
   for (std::size_t i = 0; i + 2 < tris.size(); i += 3) {
     texels.clear();
     for_each_texel(width, height, uv_triangle(tc, &tris[i]), [&](long x, long y) { texels.push_back(std::size_t(y) * std::size_t(width) + std::size_t(x)); });
-    for (std::size_t k : texels) reached[k] = 1;
+    // The triangle's surface spread evenly over the texels it covers.
+    const float share = by_surface ? float(surface_area(positions, &tris[i]) / double(texels.size())) : 1.0f;
     if (!by_surface) {
       for (std::size_t k : texels) weight[k] = 1;
-      continue;
+    } else if (share > 0) {
+      for (std::size_t k : texels) weight[k] += share;
+    } else {
+      for (std::size_t k : texels) weight[k] = std::max(weight[k], kReachedWithoutArea);
     }
-    // The triangle's surface spread evenly over the texels it covers.
-    const double share = surface_area(positions, &tris[i]) / double(texels.size());
-    for (std::size_t k : texels) weight[k] += share;
   }
   double total = 0;
-  std::size_t covered = 0;
-  for (double w : weight) {
-    total += w;
-    covered += w > 0;
+  std::size_t covered = 0, reached = 0;
+  for (float w : weight) {
+    const bool has_area = w > kReachedWithoutArea;
+    total += has_area ? double(w) : 0.0;
+    covered += has_area;
+    reached += w > 0;
   }
   // A texel that the UVs reach but whose triangles have no area still counts a little.
   const double floor_weight = covered && total > 0 ? 1e-3 * total / double(covered) : 1.0;
-  std::size_t reached_count = 0;
   double sum = 0;
-  for (std::size_t k = 0; k < weight.size(); ++k)
-    if (reached[k]) {
-      weight[k] = std::max(weight[k], floor_weight);
-      sum += weight[k];
-      ++reached_count;
+  for (float& w : weight)
+    if (w > 0) {
+      w = float(std::max(double(w), floor_weight));
+      sum += w;
     }
-  std::vector<float> out(weight.size(), 0.0f);
-  if (sum > 0)
-    for (std::size_t k = 0; k < weight.size(); ++k)
-      if (reached[k]) out[k] = float(weight[k] * double(reached_count) / sum);
-  return out;
+  if (sum > 0) {
+    const float scale = float(double(reached) / sum);
+    for (float& w : weight) w *= scale;
+  }
+  return weight;
 }
 
 }  // namespace texmesh
