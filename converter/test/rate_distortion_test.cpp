@@ -37,6 +37,34 @@ TEST(TexelWeights, FollowTheSurfaceEachTexelCoversAndAverageOne) {
   EXPECT_FLOAT_EQ(flat[std::size_t(8 * 64 + 4)], flat[std::size_t(8 * 64 + 40)]);
 }
 
+TEST(TexelWeights, TexelsOfTrianglesWithoutAreaCountALittle) {
+  // The two triangles on the top half of the texture; a third, collapsed on the surface (its corners in
+  // a line), on the bottom half.
+  TwoTriangles m;
+  for (std::size_t i = 1; i < m.uv.size(); i += 2) m.uv[i] *= 0.5f;
+  m.uv.insert(m.uv.end(), {0.0f, 0.6f, 1.0f, 0.6f, 0.5f, 1.0f});
+  m.xyz.insert(m.xyz.end(), {0, 5, 0, 1, 5, 0, 2, 5, 0});
+  m.tris.insert(m.tris.end(), {6, 7, 8});
+  const std::vector<float> w = texel_weights(64, 64, m.uv, m.xyz, m.tris, true);
+  const std::vector<std::uint8_t> reached = texels_reached(64, 64, m.uv, m.tris);
+  double with_area = 0;  // mean over the texels of the triangles with area (the top half)
+  std::size_t top = 0;
+  for (std::size_t i = 0; i < 32 * 64; ++i)
+    if (reached[i]) with_area += w[i], ++top;
+  with_area /= double(top);
+  const float without = w[std::size_t(50 * 64 + 32)];
+  ASSERT_TRUE(reached[std::size_t(50 * 64 + 32)]);
+  EXPECT_GT(without, 0.0f) << "reached, so it counts";
+  EXPECT_NEAR(without / with_area, 1e-3, 1e-4) << "a thousandth of a mean texel with area";
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    EXPECT_EQ(w[i] > 0, reached[i] != 0) << "texel " << i;
+    if (reached[i]) sum += w[i], ++count;
+  }
+  EXPECT_NEAR(sum / double(count), 1.0, 1e-4);
+}
+
 // Tiles whose error halves every few qualities, with sizes that grow; one tile whose fallback is perfect.
 struct Ladder {
   std::size_t qualities = 10, tiles = 24;
