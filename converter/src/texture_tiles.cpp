@@ -131,7 +131,7 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
   job.packs = o.packs;
   job.threads = o.threads;
   progress.begin("texel weights", 0);
-  const std::vector<float> weights = texel_weights(px.width, px.height, lods.mesh.texcoords, lods.mesh.positions, triangles, o.surfaceWeights);
+  const std::vector<float> weights = texel_weights(px.width, px.height, lods.mesh.texcoords, lods.mesh.positions, triangles, o.surfaceWeights, o.threads);
   progress.end();
   job.weights = &weights;
   LadderResult ladder_result = encode_ladder(job, progress);

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <thread>
 
+#include "parallel.h"
 #include "texmesh/user_error.h"
 #include "texmesh/uv_coverage.h"
 
@@ -105,25 +107,39 @@ std::vector<std::uint8_t> texels_reached(int width, int height, std::span<const 
 }
 
 std::vector<float> texel_weights(int width, int height, std::span<const float> tc, std::span<const float> positions, std::span<const std::uint32_t> tris,
-                                 bool by_surface) {
+                                 bool by_surface, int threads) {
   // One buffer, the weights themselves: a texel no triangle reached stays 0, one reached only by
   // triangles without area is marked with the least normal float (a floor lifts it below).
   constexpr float kReachedWithoutArea = std::numeric_limits<float>::min();
   std::vector<float> weight(std::size_t(width) * std::size_t(height), 0.0f);
-  std::vector<std::size_t> texels;
-  for (std::size_t i = 0; i + 2 < tris.size(); i += 3) {
-    texels.clear();
-    for_each_texel(width, height, uv_triangle(tc, &tris[i]), [&](long x, long y) { texels.push_back(std::size_t(y) * std::size_t(width) + std::size_t(x)); });
-    // The triangle's surface spread evenly over the texels it covers.
-    const float share = by_surface ? float(surface_area(positions, &tris[i]) / double(texels.size())) : 1.0f;
-    if (!by_surface) {
-      for (std::size_t k : texels) weight[k] = 1;
-    } else if (share > 0) {
-      for (std::size_t k : texels) weight[k] += share;
-    } else {
-      for (std::size_t k : texels) weight[k] = std::max(weight[k], kReachedWithoutArea);
+  // Each thread owns a band of rows and adds the triangles that reach it, in triangle order: the same
+  // sums, to the bit, as one thread adding them all.
+  const int bands = std::clamp(hardware_threads(threads), 1, std::max(1, height / 64));
+  auto add_band = [&](int band) {
+    const std::size_t first = std::size_t(height) * std::size_t(band) / std::size_t(bands) * std::size_t(width),
+                      last = std::size_t(height) * std::size_t(band + 1) / std::size_t(bands) * std::size_t(width);
+    std::vector<std::size_t> texels;
+    for (std::size_t i = 0; i + 2 < tris.size(); i += 3) {
+      const UvTriangle t = uv_triangle(tc, &tris[i]);
+      // Rows it visits, when it does not wrap: a triangle wholly in another band is that band's.
+      const double lo = std::floor(std::min({t.v[0], t.v[1], t.v[2]}) * double(height)), hi = std::ceil(std::max({t.v[0], t.v[1], t.v[2]}) * double(height));
+      if (lo >= 0 && hi < height && (std::size_t(hi + 1) * std::size_t(width) <= first || std::size_t(lo) * std::size_t(width) >= last)) continue;
+      texels.clear();
+      for_each_texel(width, height, t, [&](long x, long y) { texels.push_back(std::size_t(y) * std::size_t(width) + std::size_t(x)); });
+      // The triangle's surface spread evenly over the texels it covers.
+      const float share = by_surface ? float(surface_area(positions, &tris[i]) / double(texels.size())) : 1.0f;
+      for (std::size_t k : texels) {
+        if (k < first || k >= last) continue;
+        if (!by_surface) weight[k] = 1;
+        else if (share > 0) weight[k] += share;
+        else weight[k] = std::max(weight[k], kReachedWithoutArea);
+      }
     }
-  }
+  };
+  std::vector<std::thread> helpers;
+  for (int b = 1; b < bands; ++b) helpers.emplace_back(add_band, b);
+  add_band(0);
+  for (std::thread& h : helpers) h.join();
   double total = 0;
   std::size_t covered = 0, reached = 0;
   for (float w : weight) {

@@ -39,8 +39,9 @@ std::vector<std::uint8_t> texels_reached(int width, int height, std::span<const 
 // Per texel: how much the picture's error there counts. 0 where the UVs do not reach; where they do,
 // the model surface the texel covers (`by_surface`: each triangle's area spread evenly over its texels,
 // since texels that cover more surface cover more of the screen) or 1 each; scaled so the weights of
-// the reached texels average 1.
+// the reached texels average 1. `threads` (0: one per core) share the rows; the result does not depend
+// on how many.
 std::vector<float> texel_weights(int width, int height, std::span<const float> texcoords, std::span<const float> positions,
-                                 std::span<const std::uint32_t> triangles, bool by_surface);
+                                 std::span<const std::uint32_t> triangles, bool by_surface, int threads = 0);
 
 }  // namespace texmesh

@@ -1,6 +1,7 @@
 // The rate-distortion half of the tiles: texel weights, and the lambda grid built over measured errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -35,6 +36,25 @@ TEST(TexelWeights, FollowTheSurfaceEachTexelCoversAndAverageOne) {
   EXPECT_NEAR(right / left, 3.0, 0.05);
   const std::vector<float> flat = texel_weights(64, 64, m.uv, m.xyz, m.tris, false);
   EXPECT_FLOAT_EQ(flat[std::size_t(8 * 64 + 4)], flat[std::size_t(8 * 64 + 40)]);
+}
+
+TEST(TexelWeights, DoNotDependOnTheNumberOfThreads) {
+  // Many small triangles, some wrapping past the texture's edges, so that bands split them every way.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> uv(-0.3f, 1.3f), offset(-0.02f, 0.02f), xyz(-1, 1);
+  std::vector<float> tc, pos;
+  std::vector<std::uint32_t> tris;
+  for (std::uint32_t t = 0; t < 3000; ++t) {
+    const float u = uv(rng), v = uv(rng);
+    for (int k = 0; k < 3; ++k) {
+      tc.insert(tc.end(), {u + offset(rng), v + offset(rng) * (t % 7 == 0 ? 40 : 1)});
+      pos.insert(pos.end(), {xyz(rng), xyz(rng), xyz(rng)});
+      tris.push_back(3 * t + std::uint32_t(k));
+    }
+  }
+  const std::vector<float> one = texel_weights(256, 256, tc, pos, tris, true, 1);
+  ASSERT_GT(std::count_if(one.begin(), one.end(), [](float w) { return w > 0; }), 10000);
+  for (int threads : {2, 3, 8}) EXPECT_EQ(texel_weights(256, 256, tc, pos, tris, true, threads), one) << threads << " threads";
 }
 
 TEST(TexelWeights, TexelsOfTrianglesWithoutAreaCountALittle) {
