@@ -47,20 +47,22 @@ std::vector<double> umbrella_response(const SurfaceTopology& s) {
   return r;
 }
 
-// W x: every vertex replaced by the mean of its neighbours (an isolated vertex keeps its place).
-void neighbour_mean(const SurfaceTopology& s, const std::vector<float>& x, std::vector<float>& out, int threads) {
+// W x: every vertex replaced by the mean of its neighbours (an isolated vertex keeps its place), each
+// coordinate handed to emit(i, mean) for its index i in x, in parallel over the vertices.
+template <typename Emit>
+void neighbour_mean(const SurfaceTopology& s, const std::vector<float>& x, int threads, Emit&& emit) {
   parallel_for(s.vertexCount(), threads, [&](std::size_t b, std::size_t e) {
     for (std::size_t v = b; v < e; ++v) {
       const std::uint32_t nb = s.offsets[v], ne = s.offsets[v + 1];
       if (nb == ne) {
-        for (int d = 0; d < 3; ++d) out[3 * v + std::size_t(d)] = x[3 * v + std::size_t(d)];
+        for (std::size_t d = 0; d < 3; ++d) emit(3 * v + d, x[3 * v + d]);
         continue;
       }
       float m[3] = {0, 0, 0};
       for (std::uint32_t k = nb; k < ne; ++k)
         for (int d = 0; d < 3; ++d) m[d] += x[3 * std::size_t(s.neighbors[k]) + std::size_t(d)];
       const float inv = 1.0f / float(ne - nb);
-      for (int d = 0; d < 3; ++d) out[3 * v + std::size_t(d)] = m[d] * inv;
+      for (std::size_t d = 0; d < 3; ++d) emit(3 * v + d, m[d] * inv);
     }
   });
 }
@@ -75,18 +77,18 @@ void diffuse(const SurfaceTopology& s, double tau, std::vector<float>& x, int th
   auto c = [&](int k) { return (k == 0 ? 1.0 : 2.0 * (k % 2 ? -1.0 : 1.0)) * kernel[std::size_t(terms + k)]; };
   const std::size_t n = x.size();
   std::vector<float> previous = x, current(n), next(n), result(n);
-  neighbour_mean(s, previous, current, threads);
-  for (std::size_t i = 0; i < n; ++i) {
-    current[i] = -current[i];  // T_1(Y) x with Y = L - I = -W
-    result[i] = float(c(0) * previous[i] + c(1) * current[i]);
-  }
+  const double c0 = c(0), c1 = c(1);
+  neighbour_mean(s, previous, threads, [&](std::size_t i, float mean) {
+    current[i] = -mean;  // T_1(Y) x with Y = L - I = -W
+    result[i] = float(c0 * previous[i] + c1 * current[i]);
+  });
   for (int k = 2; k <= terms; ++k) {
-    neighbour_mean(s, current, next, threads);
     const float ck = float(c(k));
-    for (std::size_t i = 0; i < n; ++i) {
-      next[i] = -2.0f * next[i] - previous[i];  // T_{k+1} = 2 Y T_k - T_{k-1}
+    // The product and the sums in one pass: T_{k+1} = 2 Y T_k - T_{k-1}.
+    neighbour_mean(s, current, threads, [&](std::size_t i, float mean) {
+      next[i] = -2.0f * mean - previous[i];
       result[i] += ck * next[i];
-    }
+    });
     previous.swap(current);
     current.swap(next);
   }
