@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
+#include <thread>
 
 #include <meshoptimizer.h>
 
@@ -91,6 +93,13 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
   ss.threads = options.threads;
   const ScaleSpace space = analyze_scale_space(surface, ss, progress);
 
+  // The error meter needs only the original surface (the finest level is the mesh's own triangles): it is
+  // built on another thread while decimation runs on this one.
+  std::vector<std::uint32_t> original;
+  for (const Primitive& p : mesh.primitives) original.insert(original.end(), p.indices.begin(), p.indices.end());
+  std::optional<SurfaceErrorMeter> meter;
+  std::jthread building_meter([&] { meter.emplace(mesh.positions, original, options.errorSamples, options.threads); });
+
   DecimationOptions dec;
   dec.targets = options.targets;
   dec.maxError = options.maxError;
@@ -126,9 +135,16 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
   for (std::size_t i = 0; i < nv; ++i) out.vertexRank[i] = space.rank[surface.surfaceOf[order[i]]];
 
   const std::size_t levels = decimation.levels.size();
-  const std::vector<std::uint32_t> original = flatten(decimation.levels.front().indices);
   progress.begin("measuring level error", levels);
-  const SurfaceErrorMeter meter(mesh.positions, original, options.errorSamples, options.threads);
+  building_meter.join();
+  // Every coarser level measured at once: each measurement's own serial parts (its tree, its samples)
+  // overlap the others'.
+  std::vector<SurfaceError> errors(levels);
+  {
+    std::vector<std::jthread> measuring;
+    for (std::size_t l = 1; l < levels; ++l)
+      measuring.emplace_back([&, l] { errors[l] = meter->measure(mesh.positions, flatten(decimation.levels[l].indices)); });
+  }
   int scale_floor = 0;
   std::vector<LodLevelInfo> finest_first;
   for (std::size_t l = 0; l < levels; ++l) {
@@ -150,9 +166,8 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
     info.sigma = space.sigmas[std::size_t(info.scale)];
     info.featurePointCount = count_features_at(space, info.scale, alive);
     if (l > 0) {
-      const SurfaceError e = meter.measure(mesh.positions, flatten(d.indices));
-      info.errorMax = e.max;
-      info.errorRms = e.rms;
+      info.errorMax = errors[l].max;
+      info.errorRms = errors[l].rms;
     }
     // Sampled distances are noisy, and a finer level's triangulation can sample farther from the original
     // than a coarser one's: each level reports at least what its finer levels report. The errors are then
