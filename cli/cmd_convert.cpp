@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "convert_module.h"
+#include "huge_pages.h"
 #include "terminal_progress.h"
 #include "texmesh/convert.h"
 #include "texmesh/user_error.h"
@@ -195,6 +196,7 @@ Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
             options->lod.analysis = *analysis == "cylindrical" ? LodOptions::Analysis::Cylindrical : LodOptions::Analysis::Surface;
             options->lod.axis = *axis == "x" ? 0 : (*axis == "y" ? 1 : 2);
             options->lod.targets = parse_level_targets(*levels);
+            restart_with_huge_pages(global.argv);  // the options are good: now the work pays for it
             TerminalProgress progress(global.quiet, global.verbose);
             keep_freed_memory_for_reuse();
             ConvertResult r;

@@ -16,6 +16,7 @@ struct Command {
 struct GlobalOptions {
   bool quiet = false;
   bool verbose = false;  // the time of each step when convert or stream ends
+  char** argv = nullptr;  // as main had them, for a command that starts the program again
 };
 
 Command add_convert_command(CLI::App& app, const GlobalOptions& global);

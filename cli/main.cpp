@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   app.footer("Examples:\n  texmesh-gltf convert scan.obj -o out/\n  texmesh-gltf inspect out/scan.gltf --json\n\n"
              "Exit codes: 0 success, 1 check failed, 2 bad input or usage, 3 internal error, 130 interrupted.");
   GlobalOptions global;
+  global.argv = argv;
   app.add_flag("-q,--quiet", global.quiet, "No progress line and no notices, only errors (e.g. texmesh-gltf -q convert scan.obj -o out)");
   app.add_flag("-v,--verbose", global.verbose, "When convert or stream ends, the wall time of each of its steps on stderr (e.g. texmesh-gltf -v convert scan.obj)");
 
