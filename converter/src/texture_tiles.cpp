@@ -21,7 +21,8 @@ constexpr std::uint8_t kOpaqueAlpha = 250;  // bakers write 254 for "opaque" as 
 
 }  // namespace
 
-Pixels opaque_pixels(const Pixels& in) {
+Pixels opaque_pixels(Pixels in) {
+  if (in.channels == 1 || in.channels == 3) return in;  // nothing to drop: no copy of the texture
   Pixels out;
   out.width = in.width;
   out.height = in.height;
@@ -83,7 +84,7 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
                            Progress& progress) {
   const std::vector<int> ladder = quality_ladder(o);
   progress.begin("decoding " + image.path.filename().string(), 0);
-  const Pixels source = load_pixels(image);
+  Pixels source = load_pixels(image);
   progress.end();
 
   // The finest level's triangles of this texture tell which tiles and texels are in use.
@@ -92,7 +93,7 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
   std::vector<std::uint32_t> triangles;
   for (std::size_t p : primitives) triangles.insert(triangles.end(), finest.indices[p].begin(), finest.indices[p].end());
   check_alpha(source, image, lods.mesh.texcoords, triangles, blended, o.dropAlpha, progress);
-  const Pixels px = opaque_pixels(source);
+  const Pixels px = opaque_pixels(std::move(source));
 
   TextureTiling out;
   TiledTexture& rec = out.record;

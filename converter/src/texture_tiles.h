@@ -26,8 +26,8 @@ struct TextureTiling {
 };
 
 // Grey stays grey, everything else becomes RGB; alpha is dropped (tile_texture checks it first): the
-// pixels the tiles are encoded from.
-Pixels opaque_pixels(const Pixels& in);
+// pixels the tiles are encoded from. Pixels without alpha are returned as they came, not copied.
+Pixels opaque_pixels(Pixels in);
 
 // The ladder the options ask for (10, 15, ..., 100 when they name none); check_convert_options checked it.
 std::vector<int> quality_ladder(const TileOptions& options);

@@ -113,7 +113,8 @@ void JpegDecoder::check(std::span<const std::uint8_t> jpeg, int& width, int& hei
 
 std::vector<std::uint8_t> decode_jpeg(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height, std::uint64_t max_pixels) {
   JpegDecoder decoder;
-  return decoder.decode(jpeg, channels, width, height, max_pixels);
+  decoder.decode(jpeg, channels, width, height, max_pixels);
+  return decoder.take_pixels();
 }
 
 }  // namespace texmesh

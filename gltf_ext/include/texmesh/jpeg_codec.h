@@ -67,6 +67,8 @@ class JpegDecoder {
   // bit is read, but each 8x8 block is reconstructed only as its mean (TurboJPEG's 1/8 scale), which
   // costs a fraction of the full inverse DCT and colour conversion. For checks that keep no pixels.
   void check(std::span<const std::uint8_t> jpeg, int& width, int& height, std::uint64_t max_pixels = std::uint64_t(1) << 28);
+  // The last decode's pixels, handed over (the next decode allocates afresh).
+  std::vector<std::uint8_t> take_pixels() { return std::move(pixels_); }
 
  private:
   void* handle_;
