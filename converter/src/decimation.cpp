@@ -42,12 +42,21 @@ class Decimator {
  public:
   Decimator(const TriangleMesh& mesh, const SurfaceTopology& s, const DecimationOptions& o) : mesh_(mesh), s_(s), o_(o) {
     std::vector<std::array<std::uint32_t, 4>> all;  // (prim, a, b, c) in mesh triangle order
+    all.reserve(mesh.triangleCount());
     for (std::uint32_t p = 0; p < mesh.primitives.size(); ++p)
       for (std::size_t i = 0; i + 2 < mesh.primitives[p].indices.size(); i += 3)
         all.push_back({p, mesh.primitives[p].indices[i], mesh.primitives[p].indices[i + 1], mesh.primitives[p].indices[i + 2]});
     const std::size_t nv = s.vertexCount();
     incident_.resize(nv);
     quadric_.resize(nv);
+    {
+      std::vector<std::uint32_t> incident_count(nv, 0);  // one allocation per list, not one per doubling
+      for (std::uint32_t mt : s.meshTriangle)
+        for (int k = 1; k < 4; ++k) ++incident_count[surface(all[mt][std::size_t(k)])];
+      for (std::size_t v = 0; v < nv; ++v) incident_[v].reserve(incident_count[v]);
+    }
+    tri_.reserve(s.meshTriangle.size());
+    prim_.reserve(s.meshTriangle.size());
     for (std::uint32_t mt : s.meshTriangle) {
       const auto& t = all[mt];
       const auto id = static_cast<std::uint32_t>(tri_.size());
@@ -160,19 +169,23 @@ class Decimator {
     }
     // Boundary edges get a plane through them, perpendicular to their face, weighted heavily: the
     // outline of an open scan is its silhouette and must stay where it is.
-    std::vector<std::uint64_t> edges;
+    // An edge is on the boundary when one triangle side alone has its two ends: sides sorted by edge,
+    // each run of one marked, then the planes added in triangle order as before.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> sides(3 * tri_.size());
     for (std::size_t i = 0; i < tri_.size(); ++i)
       for (int k = 0; k < 3; ++k) {
         const std::uint32_t a = surface(tri_[i][std::size_t(k)]), b = surface(tri_[i][std::size_t((k + 1) % 3)]);
-        edges.push_back((std::uint64_t(std::min(a, b)) << 32) | std::max(a, b));
+        sides[3 * i + std::size_t(k)] = {(std::uint64_t(std::min(a, b)) << 32) | std::max(a, b), std::uint32_t(3 * i + std::size_t(k))};
       }
-    std::vector<std::uint64_t> sorted = edges;
-    std::sort(sorted.begin(), sorted.end());
+    std::sort(sides.begin(), sides.end());
+    std::vector<std::uint8_t> boundary(sides.size(), 0);
+    for (std::size_t j = 0, end = 0; j < sides.size(); j = end) {
+      for (end = j + 1; end < sides.size() && sides[end].first == sides[j].first;) ++end;
+      if (end - j == 1) boundary[sides[j].second] = 1;
+    }
     for (std::size_t i = 0; i < tri_.size(); ++i)
       for (int k = 0; k < 3; ++k) {
-        const std::uint64_t e = edges[3 * i + std::size_t(k)];
-        const auto range = std::equal_range(sorted.begin(), sorted.end(), e);
-        if (range.second - range.first != 1) continue;
+        if (!boundary[3 * i + std::size_t(k)]) continue;
         const Vec3 p0 = position(tri_[i][std::size_t(k)]), p1 = position(tri_[i][std::size_t((k + 1) % 3)]), p2 = position(tri_[i][std::size_t((k + 2) % 3)]);
         const Vec3 edge = sub(p1, p0), face_n = cross(edge, sub(p2, p0));
         Vec3 n = cross(edge, face_n);
@@ -382,6 +395,7 @@ Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, co
   out.levels.push_back(std::move(finest));
   out.levelsUsed.assign(mesh.vertexCount(), 1);
 
+  progress.begin("levels of detail", surface.meshTriangle.size());  // one surface triangle each, as d holds them
   Decimator d(mesh, surface, options);
   const double initial = double(d.initial_triangles());
   std::vector<double> targets = options.targets;
@@ -390,7 +404,6 @@ Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, co
   const double max_bound = options.maxError * diag;
   double bound = 1e-5 * diag;
   std::size_t next = 0;
-  progress.begin("levels of detail", d.initial_triangles());
   while (next < targets.size()) {
     for (std::uint32_t v : priority) {
       if (!d.try_remove(v, bound)) continue;
