@@ -161,47 +161,49 @@ Partial distances(const std::vector<double>& pts, const std::vector<std::uint32_
 
 }  // namespace
 
+// Top-down median splits on the centroids, which travel with their triangle's index so that each
+// node's pass reads them in a row; the boxes then bottom-up, each node's the union of its children's
+// (children come after their parent), leaves' from their corners. The hierarchy's shape only prunes the
+// search: every distance it answers is the exact minimum over the triangles.
 TriangleBvh::TriangleBvh(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles) {
   const std::size_t nt = triangles.size() / 3;
-  std::vector<std::uint32_t> order(nt);
-  std::iota(order.begin(), order.end(), 0u);
-  std::vector<float> centroid(3 * nt);
-  for (std::size_t t = 0; t < nt; ++t)
+  struct Item {
+    float centroid[3];
+    std::uint32_t triangle;
+  };
+  std::vector<Item> items(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    items[t].triangle = std::uint32_t(t);
     for (int d = 0; d < 3; ++d)
-      centroid[3 * t + std::size_t(d)] = (positions[3 * std::size_t(triangles[3 * t]) + std::size_t(d)] +
-                                          positions[3 * std::size_t(triangles[3 * t + 1]) + std::size_t(d)] +
-                                          positions[3 * std::size_t(triangles[3 * t + 2]) + std::size_t(d)]) / 3.0f;
+      items[t].centroid[d] = (positions[3 * std::size_t(triangles[3 * t]) + std::size_t(d)] + positions[3 * std::size_t(triangles[3 * t + 1]) + std::size_t(d)] +
+                              positions[3 * std::size_t(triangles[3 * t + 2]) + std::size_t(d)]) / 3.0f;
+  }
   struct Task {
     std::uint32_t node, first, count;
   };
+  nodes_.reserve(nt / 2 + 1);
   nodes_.push_back({});
   std::vector<Task> stack{{0, 0, static_cast<std::uint32_t>(nt)}};
   while (!stack.empty()) {
     const Task task = stack.back();
     stack.pop_back();
-    Node& n = nodes_[task.node];
-    for (int d = 0; d < 3; ++d) n.lo[d] = INFINITY, n.hi[d] = -INFINITY;
-    for (std::uint32_t i = task.first; i < task.first + task.count; ++i)
-      for (int k = 0; k < 3; ++k)
-        for (int d = 0; d < 3; ++d) {
-          const float x = positions[3 * std::size_t(triangles[3 * std::size_t(order[i]) + std::size_t(k)]) + std::size_t(d)];
-          n.lo[d] = std::min(n.lo[d], x);
-          n.hi[d] = std::max(n.hi[d], x);
-        }
     if (task.count <= 4) {
-      n.first = task.first;
-      n.count = task.count;
+      nodes_[task.node].first = task.first;
+      nodes_[task.node].count = task.count;
       continue;
     }
+    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (std::uint32_t i = task.first; i < task.first + task.count; ++i)
+      for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], items[i].centroid[d]), hi[d] = std::max(hi[d], items[i].centroid[d]);
     int axis = 0;
     for (int d = 1; d < 3; ++d)
-      if (n.hi[d] - n.lo[d] > n.hi[axis] - n.lo[axis]) axis = d;
+      if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
     const std::uint32_t mid = task.first + task.count / 2;
-    std::nth_element(order.begin() + task.first, order.begin() + mid, order.begin() + task.first + task.count,
-                     [&](std::uint32_t a, std::uint32_t b) { return centroid[3 * a + std::size_t(axis)] < centroid[3 * b + std::size_t(axis)]; });
+    std::nth_element(items.begin() + task.first, items.begin() + mid, items.begin() + task.first + task.count,
+                     [axis](const Item& a, const Item& b) { return a.centroid[axis] < b.centroid[axis]; });
     const auto left = static_cast<std::uint32_t>(nodes_.size());
-    n.first = left;
-    n.count = 0;
+    nodes_[task.node].first = left;
+    nodes_[task.node].count = 0;
     nodes_.push_back({});
     nodes_.push_back({});
     stack.push_back({left, task.first, mid - task.first});
@@ -211,7 +213,18 @@ TriangleBvh::TriangleBvh(const std::vector<float>& positions, const std::vector<
   for (std::size_t i = 0; i < nt; ++i)
     for (int k = 0; k < 3; ++k)
       for (int d = 0; d < 3; ++d)
-        corners_[9 * i + 3 * std::size_t(k) + std::size_t(d)] = positions[3 * std::size_t(triangles[3 * std::size_t(order[i]) + std::size_t(k)]) + std::size_t(d)];
+        corners_[9 * i + 3 * std::size_t(k) + std::size_t(d)] = positions[3 * std::size_t(triangles[3 * std::size_t(items[i].triangle) + std::size_t(k)]) + std::size_t(d)];
+  for (std::size_t n = nodes_.size(); n-- > 0;) {
+    Node& node = nodes_[n];
+    for (int d = 0; d < 3; ++d) node.lo[d] = INFINITY, node.hi[d] = -INFINITY;
+    if (node.count > 0 || nodes_.size() == 1) {  // a leaf (the root alone is one, perhaps empty)
+      for (std::size_t c = 9 * std::size_t(node.first); c < 9 * std::size_t(node.first + node.count); c += 3)
+        for (int d = 0; d < 3; ++d) node.lo[d] = std::min(node.lo[d], corners_[c + std::size_t(d)]), node.hi[d] = std::max(node.hi[d], corners_[c + std::size_t(d)]);
+      continue;
+    }
+    for (const Node* child : {&nodes_[node.first], &nodes_[node.first + 1]})
+      for (int d = 0; d < 3; ++d) node.lo[d] = std::min(node.lo[d], child->lo[d]), node.hi[d] = std::max(node.hi[d], child->hi[d]);
+  }
 }
 
 double TriangleBvh::distance(const double p[3], std::uint32_t& nearest) const {
