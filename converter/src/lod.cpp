@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -98,7 +99,14 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
   std::vector<std::uint32_t> original;
   for (const Primitive& p : mesh.primitives) original.insert(original.end(), p.indices.begin(), p.indices.end());
   std::optional<SurfaceErrorMeter> meter;
-  std::jthread building_meter([&] { meter.emplace(mesh.positions, original, options.errorSamples, options.threads); });
+  std::exception_ptr meter_failed;  // out of memory there is this run's error, not a terminate
+  std::jthread building_meter([&] {
+    try {
+      meter.emplace(mesh.positions, original, options.errorSamples, options.threads);
+    } catch (...) {
+      meter_failed = std::current_exception();
+    }
+  });
 
   DecimationOptions dec;
   dec.targets = options.targets;
@@ -137,14 +145,24 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
   const std::size_t levels = decimation.levels.size();
   progress.begin("measuring level error", levels);
   building_meter.join();
+  if (meter_failed) std::rethrow_exception(meter_failed);
   // Every coarser level measured at once: each measurement's own serial parts (its tree, its samples)
   // overlap the others'.
   std::vector<SurfaceError> errors(levels);
+  std::vector<std::exception_ptr> failed(levels);
   {
     std::vector<std::jthread> measuring;
     for (std::size_t l = 1; l < levels; ++l)
-      measuring.emplace_back([&, l] { errors[l] = meter->measure(mesh.positions, flatten(decimation.levels[l].indices)); });
+      measuring.emplace_back([&, l] {
+        try {
+          errors[l] = meter->measure(mesh.positions, flatten(decimation.levels[l].indices));
+        } catch (...) {
+          failed[l] = std::current_exception();
+        }
+      });
   }
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
   int scale_floor = 0;
   std::vector<LodLevelInfo> finest_first;
   for (std::size_t l = 0; l < levels; ++l) {
