@@ -20,10 +20,8 @@ struct TwoTriangles {
   std::vector<std::uint32_t> tris = {0, 1, 2, 3, 4, 5};
 };
 
-TEST(TexelWeights, FollowTheSurfaceEachTexelCoversAndAverageOne) {
-  const TwoTriangles m;
-  const std::vector<float> w = texel_weights(64, 64, m.uv, m.xyz, m.tris, true);
-  const std::vector<std::uint8_t> reached = texels_reached(64, 64, m.uv, m.tris);
+// Weights are positive exactly on the texels the UVs reach, and average 1 there.
+void expect_weights_exactly_where_reached_averaging_one(const std::vector<float>& w, const std::vector<std::uint8_t>& reached) {
   double sum = 0;
   std::size_t count = 0;
   for (std::size_t i = 0; i < w.size(); ++i) {
@@ -31,6 +29,13 @@ TEST(TexelWeights, FollowTheSurfaceEachTexelCoversAndAverageOne) {
     if (reached[i]) sum += w[i], ++count;
   }
   EXPECT_NEAR(sum / double(count), 1.0, 1e-4);
+}
+
+TEST(TexelWeights, FollowTheSurfaceEachTexelCoversAndAverageOne) {
+  const TwoTriangles m;
+  const std::vector<float> w = texel_weights(64, 64, m.uv, m.xyz, m.tris, true);
+  const std::vector<std::uint8_t> reached = texels_reached(64, 64, m.uv, m.tris);
+  expect_weights_exactly_where_reached_averaging_one(w, reached);
   // Deep inside each triangle (texel centres, away from the shared edge).
   const float left = w[std::size_t(8 * 64 + 4)], right = w[std::size_t(8 * 64 + 40)];
   EXPECT_NEAR(right / left, 3.0, 0.05);
@@ -76,13 +81,7 @@ TEST(TexelWeights, TexelsOfTrianglesWithoutAreaCountALittle) {
   ASSERT_TRUE(reached[std::size_t(50 * 64 + 32)]);
   EXPECT_GT(without, 0.0f) << "reached, so it counts";
   EXPECT_NEAR(without / with_area, 1e-3, 1e-4) << "a thousandth of a mean texel with area";
-  double sum = 0;
-  std::size_t count = 0;
-  for (std::size_t i = 0; i < w.size(); ++i) {
-    EXPECT_EQ(w[i] > 0, reached[i] != 0) << "texel " << i;
-    if (reached[i]) sum += w[i], ++count;
-  }
-  EXPECT_NEAR(sum / double(count), 1.0, 1e-4);
+  expect_weights_exactly_where_reached_averaging_one(w, reached);
 }
 
 // Tiles whose error halves every few qualities, with sizes that grow; one tile whose fallback is perfect.
