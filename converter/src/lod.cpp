@@ -11,6 +11,7 @@
 #include <meshoptimizer.h>
 
 #include "decimation.h"
+#include "parallel.h"
 #include "scale_space.h"
 #include "surface_distance.h"
 #include "surface_topology.h"
@@ -149,20 +150,7 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
   // Every coarser level measured at once: each measurement's own serial parts (its tree, its samples)
   // overlap the others'.
   std::vector<SurfaceError> errors(levels);
-  std::vector<std::exception_ptr> failed(levels);
-  {
-    std::vector<std::jthread> measuring;
-    for (std::size_t l = 1; l < levels; ++l)
-      measuring.emplace_back([&, l] {
-        try {
-          errors[l] = meter->measure(mesh.positions, flatten(decimation.levels[l].indices));
-        } catch (...) {
-          failed[l] = std::current_exception();
-        }
-      });
-  }
-  for (const std::exception_ptr& e : failed)
-    if (e) std::rethrow_exception(e);
+  run_side_by_side(levels - 1, [&](std::size_t k) { errors[k + 1] = meter->measure(mesh.positions, flatten(decimation.levels[k + 1].indices)); });
   int scale_floor = 0;
   std::vector<LodLevelInfo> finest_first;
   for (std::size_t l = 0; l < levels; ++l) {

@@ -1,8 +1,10 @@
-// Splits [0, n) into contiguous chunks, one per thread, and runs fn(begin, end) on each.
+// Splits [0, n) into contiguous chunks, one per thread, and runs fn(begin, end) on each; or runs a few
+// jobs side by side.
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
+#include <exception>
 #include <thread>
 #include <vector>
 
@@ -29,6 +31,27 @@ void parallel_for(std::size_t n, int threads, Fn&& fn) {
   }
   fn(std::size_t(0), std::min(n, chunk));
   for (auto& th : pool) th.join();
+}
+
+// Runs job(0) .. job(n - 1) at once, job(0) on the calling thread; returns when all have ended, then
+// rethrows the first job's exception if any threw (out of memory in a thread is the caller's error, not a
+// terminate).
+template <typename Job>
+void run_side_by_side(std::size_t n, Job&& job) {
+  std::vector<std::exception_ptr> failed(n);
+  auto guarded = [&](std::size_t i) {
+    try {
+      job(i);
+    } catch (...) {
+      failed[i] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> others;
+  for (std::size_t i = 1; i < n; ++i) others.emplace_back(guarded, i);
+  if (n > 0) guarded(0);
+  for (std::thread& t : others) t.join();
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
 }
 
 }  // namespace texmesh

@@ -2,10 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <string>
-#include <thread>
 
 #include "parallel.h"
 #include "texmesh/user_error.h"
@@ -137,24 +135,7 @@ std::vector<float> texel_weights(int width, int height, std::span<const float> t
       }
     }
   };
-  std::vector<std::exception_ptr> failed(static_cast<std::size_t>(bands));  // out of memory in a band: this call's error
-  std::vector<std::thread> helpers;
-  for (int b = 1; b < bands; ++b)
-    helpers.emplace_back([&, b] {
-      try {
-        add_band(b);
-      } catch (...) {
-        failed[std::size_t(b)] = std::current_exception();
-      }
-    });
-  try {
-    add_band(0);
-  } catch (...) {
-    failed[0] = std::current_exception();
-  }
-  for (std::thread& h : helpers) h.join();
-  for (const std::exception_ptr& e : failed)
-    if (e) std::rethrow_exception(e);
+  run_side_by_side(std::size_t(bands), [&](std::size_t band) { add_band(int(band)); });
   double total = 0;
   std::size_t covered = 0, reached = 0;
   for (float w : weight) {
