@@ -48,28 +48,6 @@ std::vector<std::uint8_t> flat_tile(const Pixels& px, const TileGrid& g, int x, 
 
 }  // namespace
 
-double weighted_squared_error(const std::uint8_t* decoded, const Pixels& px, const std::vector<float>& weights, int x0, int y0, int w, int h, int pitch) {
-  const std::size_t c = std::size_t(px.channels), stride = std::size_t(pitch > 0 ? pitch : w) * c;
-  double total = 0;
-  for (int y = 0; y < h; ++y) {
-    const std::size_t row = std::size_t(y0 + y) * std::size_t(px.width) + std::size_t(x0);
-    const std::uint8_t* a = &px.data[row * c];
-    const std::uint8_t* b = &decoded[std::size_t(y) * stride];
-    const float* weight = &weights[row];
-    float row_total = 0;  // a row's sum stays well within float's precision; rows add up in double
-    for (std::size_t x = 0; x < std::size_t(w); ++x) {
-      int e = 0;
-      for (std::size_t k = 0; k < c; ++k) {
-        const int d = int(a[x * c + k]) - int(b[x * c + k]);
-        e += d * d;
-      }
-      row_total += weight[x] * float(e);
-    }
-    total += double(row_total);
-  }
-  return total / double(c);
-}
-
 LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
   const Pixels& px = *job.pixels;
   const TileGrid& g = job.grid;

@@ -11,6 +11,7 @@
 #include "texmesh/image_io.h"
 #include "texmesh/progress.h"
 #include "tile_grid.h"
+#include "weighted_error.h"
 
 namespace texmesh {
 
@@ -35,11 +36,5 @@ struct LadderResult {
 };
 
 LadderResult encode_ladder(const LadderJob& job, Progress& progress);
-
-// Sum over the rectangle of weight * mean-over-channels squared difference. `decoded` points at the
-// rectangle's top-left texel, `pitch` texels a row (0: w, tightly packed); `source` and `weights` cover
-// the whole image.
-double weighted_squared_error(const std::uint8_t* decoded, const Pixels& source, const std::vector<float>& weights, int x0, int y0, int w, int h,
-                              int pitch = 0);
 
 }  // namespace texmesh

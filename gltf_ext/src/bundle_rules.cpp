@@ -148,16 +148,20 @@ void check_core(const tinygltf::Model& m, const StreamingExtension& ext, bool le
 
 // The size of a file the bundle names, or UINT64_MAX when it is missing or not a regular file inside the
 // bundle's folder (a link out of it, a FIFO).
-std::uint64_t file_size_or_max(const fs::path& folder, const fs::path& file) {
-  std::error_code ec;
-  if (!confined_file_problem(folder, file).empty()) return UINT64_MAX;
-  const auto size = fs::file_size(file, ec);
-  return ec ? UINT64_MAX : size;
+std::uint64_t file_size_or_max(ConfinedFolder& folder, const fs::path& file) {
+  std::uint64_t size = 0;
+  return folder.problem(file, &size).empty() ? size : UINT64_MAX;
 }
 
 std::vector<std::uint8_t> read_all(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  const std::streamoff length = in ? std::streamoff(in.tellg()) : -1;
+  if (length < 0) return {};
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(length));
+  in.seekg(0);
+  in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
+  return bytes;
 }
 
 // Rule 9: the ladder and each scale's qualities.
@@ -451,11 +455,12 @@ void check_tables(const tinygltf::Model& m, LevelsOnce& levels, std::size_t leve
   }
   if (tables.rd) check_rate_distortion(tex, tables, t, sink);
   // Stored files: tables per quality, every tile file, every pack; sizes as the table says.
+  ConfinedFolder confined(folder);
   for (std::size_t k = 0; k < tex.qualities.size(); ++k) {
     const int quality = tex.qualities[k];
     const std::string tables_uri = expand_uri_template(tex.jpegTablesUri, quality);
     ++sink.result().filesChecked;
-    if (file_size_or_max(folder, folder / tables_uri) == UINT64_MAX) {
+    if (file_size_or_max(confined, folder / tables_uri) == UINT64_MAX) {
       sink.add(10, at + "/jpegTablesUri", "'" + tables_uri + "' does not exist");
       return;
     }
@@ -463,7 +468,7 @@ void check_tables(const tinygltf::Model& m, LevelsOnce& levels, std::size_t leve
     for (std::size_t i = 0; i < tiles; ++i) pack_total += tables.size(k, i, tiles);
     if (!tex.packUri.empty()) {
       const std::string pack = expand_uri_template(tex.packUri, quality);
-      const std::uint64_t size = file_size_or_max(folder, folder / pack);
+      const std::uint64_t size = file_size_or_max(confined, folder / pack);
       ++sink.result().filesChecked;
       if (size != pack_total) {
         sink.add(10, at + "/sizes", size == UINT64_MAX ? "'" + pack + "' does not exist"
@@ -476,7 +481,7 @@ void check_tables(const tinygltf::Model& m, LevelsOnce& levels, std::size_t leve
       for (std::size_t i = 0; i < tiles; ++i) {
         const TileRect r = tile_rect(tex, std::uint32_t(i));
         const std::string uri = expand_uri_template(tex.tileUri, quality, r.column, r.row);
-        const std::uint64_t size = file_size_or_max(folder, folder / uri);
+        const std::uint64_t size = file_size_or_max(confined, folder / uri);
         ++sink.result().filesChecked;
         if (size != tables.size(k, i, tiles)) {
           sink.add(10, at + "/sizes", size == UINT64_MAX ? "'" + uri + "' does not exist"

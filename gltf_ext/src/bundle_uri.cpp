@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cctype>
 
+#include <sys/stat.h>
+
 namespace texmesh {
 
 std::string uri_path(const std::string& uri) {
@@ -34,30 +36,42 @@ std::string relative_uri_problem(const std::string& uri) {
   return {};
 }
 
-std::string confined_file_problem(const std::filesystem::path& folder, const std::filesystem::path& file) {
+std::string confined_file_problem(const std::filesystem::path& folder, const std::filesystem::path& file) { return ConfinedFolder(folder).problem(file); }
+
+std::string ConfinedFolder::problem(const std::filesystem::path& file, std::uint64_t* size) {
   namespace fs = std::filesystem;
-  std::error_code ec;
   // The common case first, without resolving the folder's own path for every file of a bundle: `file` is
-  // spelled below `folder` and no component below it is a link, so it cannot leave.
-  const fs::path below = file.lexically_relative(folder);
+  // spelled below the folder and no component below it is a link, so it cannot leave.
+  const fs::path below = file.lexically_relative(folder_);
   bool plain = !below.empty();
   for (const fs::path& part : below) plain = plain && part != ".." && part != "." && !part.empty();
   if (plain) {
-    fs::path at = folder;
-    for (const fs::path& part : below) {
-      at /= part;
-      const fs::file_status st = fs::symlink_status(at, ec);
-      if (ec || !fs::exists(st)) return "not found";
-      if (fs::is_symlink(st)) break;  // a link below the folder: resolve it the full way below
-      if (at == file) return fs::is_regular_file(st) ? std::string() : "is not a regular file";
+    fs::path at = folder_;
+    for (auto part = below.begin(); part != below.end(); ++part) {
+      at /= *part;
+      const bool leaf = std::next(part) == below.end();
+      if (!leaf && plain_directories_.contains(at.native())) continue;
+      struct ::stat st {};
+      if (::lstat(at.c_str(), &st) != 0) return "not found";
+      if (S_ISLNK(st.st_mode)) break;  // a link below the folder: resolve it the full way below
+      if (leaf) {
+        if (!S_ISREG(st.st_mode)) return "is not a regular file";
+        if (size) *size = std::uint64_t(st.st_size);
+        return {};
+      }
+      if (!S_ISDIR(st.st_mode)) return "not found";  // a file is not a folder
+      plain_directories_.insert(at.native());
     }
   }
+  std::error_code ec;
   const fs::path real = fs::canonical(file, ec);
   if (ec) return "not found";
-  const fs::path root = fs::canonical(folder, ec);
+  const fs::path root = fs::canonical(folder_, ec);
   if (ec) return "the bundle's folder is not found";
   if (std::mismatch(root.begin(), root.end(), real.begin(), real.end()).first != root.end()) return "resolves to " + real.string() + ", outside the bundle's folder";
-  if (!fs::is_regular_file(real, ec)) return "is not a regular file";
+  struct ::stat st {};
+  if (::stat(real.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return "is not a regular file";
+  if (size) *size = std::uint64_t(st.st_size);
   return {};
 }
 

@@ -47,17 +47,31 @@ TEST(BundleUri, ConfinedFilesAreRegularFilesInsideTheFolderWithLinksResolved) {
   fs::create_directory_symlink(root / "bundle" / "sub", root / "bundle" / "alias");  // one that stays
   ASSERT_EQ(::mkfifo((root / "bundle" / "fifo.bin").c_str(), 0600), 0);
   const fs::path bundle = root / "bundle";
-  EXPECT_EQ(confined_file_problem(bundle, bundle / "sub" / "a.bin"), "");
-  EXPECT_EQ(confined_file_problem(bundle, bundle / "in.bin"), "") << "a link that stays inside is fine";
-  EXPECT_NE(confined_file_problem(bundle, bundle / "out.bin").find("outside the bundle's folder"), std::string::npos);
-  EXPECT_NE(confined_file_problem(bundle, bundle / ".." / "outside.bin").find("outside the bundle's folder"), std::string::npos);
-  EXPECT_NE(confined_file_problem(bundle, bundle / "up" / "outside.bin").find("outside the bundle's folder"), std::string::npos);
-  EXPECT_EQ(confined_file_problem(bundle, bundle / "alias" / "a.bin"), "");
-  EXPECT_NE(confined_file_problem(bundle, bundle / "sub" / ".." / ".." / "outside.bin").find("outside the bundle's folder"), std::string::npos);
-  EXPECT_EQ(confined_file_problem(bundle, bundle / "sub" / "a.bin" / "x"), "not found") << "a file is not a folder";
-  EXPECT_EQ(confined_file_problem(bundle, bundle / "fifo.bin"), "is not a regular file");
-  EXPECT_EQ(confined_file_problem(bundle, bundle / "sub"), "is not a regular file");
-  EXPECT_EQ(confined_file_problem(bundle, bundle / "missing.bin"), "not found");
+  // One answer whether each file is checked alone or after others in a ConfinedFolder that has seen
+  // "sub" (the order matters: "sub/a.bin" first puts "sub" among the directories it trusts).
+  ConfinedFolder many(bundle);
+  auto both = [&](const fs::path& file) {
+    const std::string alone = confined_file_problem(bundle, file);
+    EXPECT_EQ(many.problem(file), alone) << file;
+    return alone;
+  };
+  EXPECT_EQ(both(bundle / "sub" / "a.bin"), "");
+  EXPECT_EQ(both(bundle / "in.bin"), "") << "a link that stays inside is fine";
+  EXPECT_NE(both(bundle / "out.bin").find("outside the bundle's folder"), std::string::npos);
+  EXPECT_NE(both(bundle / ".." / "outside.bin").find("outside the bundle's folder"), std::string::npos);
+  EXPECT_NE(both(bundle / "up" / "outside.bin").find("outside the bundle's folder"), std::string::npos);
+  EXPECT_EQ(both(bundle / "alias" / "a.bin"), "");
+  EXPECT_NE(both(bundle / "sub" / ".." / ".." / "outside.bin").find("outside the bundle's folder"), std::string::npos);
+  EXPECT_EQ(both(bundle / "sub" / "a.bin" / "x"), "not found") << "a file is not a folder";
+  EXPECT_EQ(both(bundle / "fifo.bin"), "is not a regular file");
+  EXPECT_EQ(both(bundle / "sub"), "is not a regular file");
+  EXPECT_EQ(both(bundle / "missing.bin"), "not found");
+  EXPECT_EQ(both(bundle / "sub" / "missing.bin"), "not found");
+  std::uint64_t size = 0;
+  EXPECT_EQ(many.problem(bundle / "sub" / "a.bin", &size), "");
+  EXPECT_EQ(size, 1u);
+  EXPECT_EQ(many.problem(bundle / "in.bin", &size), "");
+  EXPECT_EQ(size, 1u) << "the size of what a link inside names";
   fs::remove_all(root);
 }
 

@@ -3,8 +3,10 @@
 // the streaming client's transports.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <unordered_set>
 
 namespace texmesh {
 
@@ -19,5 +21,20 @@ std::string relative_uri_problem(const std::string& uri);
 // regular file inside `folder`; else why not ("not found", "resolves to ..., outside the bundle's folder"
 // through '..' or a link, "is not a regular file": a FIFO or a device would hang or never end a read).
 std::string confined_file_problem(const std::filesystem::path& folder, const std::filesystem::path& file);
+
+// The same check for the many files of one bundle (thousands of tiles in a few folders): each real
+// directory below the folder is looked at once, and a plain file costs one lstat, which also gives its
+// size. For one reader at a time; it trusts that a directory it has seen is not replaced meanwhile.
+class ConfinedFolder {
+ public:
+  explicit ConfinedFolder(std::filesystem::path folder) : folder_(std::move(folder)) {}
+  // As confined_file_problem; when empty and `size` is given, the file's size in bytes.
+  std::string problem(const std::filesystem::path& file, std::uint64_t* size = nullptr);
+  const std::filesystem::path& folder() const { return folder_; }
+
+ private:
+  std::filesystem::path folder_;
+  std::unordered_set<std::string> plain_directories_;  // below folder_, neither links nor reached through one
+};
 
 }  // namespace texmesh
