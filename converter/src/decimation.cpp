@@ -235,8 +235,17 @@ class Decimator {
     if (tv.empty()) return best;
     neighbours(v, tv, nv_);
     by_cost_.clear();
+    double cheapest = kInfinity;
     for (std::uint32_t u : nv_)
-      if (alive_[u]) by_cost_.push_back({std::sqrt(quadric_[v].mean_error(surface_position(u))), u});
+      if (alive_[u]) {
+        by_cost_.push_back({std::sqrt(quadric_[v].mean_error(surface_position(u))), u});
+        cheapest = std::min(cheapest, by_cost_.back().first);
+      }
+    // Most looks find nothing under the bound: the cheapest cost is all they need to keep.
+    if (cheapest > bound) {
+      best.cost = cheapest;
+      return best;
+    }
     std::sort(by_cost_.begin(), by_cost_.end());
     for (const auto& [cost, u] : by_cost_) {
       if (cost > bound) {
