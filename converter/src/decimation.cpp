@@ -56,13 +56,15 @@ class Decimator {
       for (std::size_t v = 0; v < nv; ++v) incident_[v].reserve(incident_count[v]);
     }
     tri_.reserve(s.meshTriangle.size());
+    corners_.reserve(s.meshTriangle.size());
     prim_.reserve(s.meshTriangle.size());
     for (std::uint32_t mt : s.meshTriangle) {
       const auto& t = all[mt];
       const auto id = static_cast<std::uint32_t>(tri_.size());
       tri_.push_back({t[1], t[2], t[3]});
+      corners_.push_back({surface(t[1]), surface(t[2]), surface(t[3])});
       prim_.push_back(t[0]);
-      for (int k = 0; k < 3; ++k) incident_[surface(tri_.back()[std::size_t(k)])].push_back(id);
+      for (std::uint32_t sv : corners_.back()) incident_[sv].push_back(id);
     }
     tri_alive_.assign(tri_.size(), 1);
     alive_tris_ = tri_.size();
@@ -100,6 +102,10 @@ class Decimator {
     cheapest_deferred_ = std::min(cheapest_deferred_, cost_[v]);
     return false;
   }
+
+  // A pass visits the vertices in rank order, far apart in memory: asking for a vertex's cost a few
+  // visits ahead hides most of the wait for it (the flags are bytes, mostly in cache already).
+  void prefetch(std::uint32_t v) const { __builtin_prefetch(&cost_[v]); }
 
   // The least cost among the removals deferred since the last call: the next bound worth a pass.
   double take_cheapest_deferred() {
@@ -212,7 +218,7 @@ class Decimator {
 
   int corner_of(std::uint32_t t, std::uint32_t sv) const {
     for (int k = 0; k < 3; ++k)
-      if (surface(tri_[t][std::size_t(k)]) == sv) return k;
+      if (corners_[t][std::size_t(k)] == sv) return k;
     return -1;
   }
 
@@ -220,10 +226,8 @@ class Decimator {
   void neighbours(std::uint32_t v, const std::vector<std::uint32_t>& tris, std::vector<std::uint32_t>& out) const {
     out.clear();
     for (std::uint32_t t : tris)
-      for (std::uint32_t a : tri_[t]) {
-        const std::uint32_t w = surface(a);
+      for (std::uint32_t w : corners_[t])
         if (w != v && std::find(out.begin(), out.end(), w) == out.end()) out.push_back(w);
-      }
   }
 
   // The cheapest valid removal of v, checking candidates in order of cost and stopping at the first
@@ -286,8 +290,9 @@ class Decimator {
       const std::uint32_t av = tri_[t][std::size_t(k)];
       const auto m = std::find_if(c.remap.begin(), c.remap.end(), [&](const auto& r) { return r.first == av; });
       if (m == c.remap.end()) return false;
-      std::array<std::uint32_t, 3> moved = tri_[t];
+      std::array<std::uint32_t, 3> moved = tri_[t], moved_corners = corners_[t];
       moved[std::size_t(k)] = m->second;
+      moved_corners[std::size_t(k)] = u;
       // The face must not flip or fold over, nor collapse to nothing.
       const Vec3 p0 = position(tri_[t][0]), p1 = position(tri_[t][1]), p2 = position(tri_[t][2]);
       const Vec3 n_old = cross(sub(p1, p0), sub(p2, p0));
@@ -297,8 +302,8 @@ class Decimator {
       const double lo = std::sqrt(dot(n_old, n_old)), ln = std::sqrt(dot(n_new, n_new));
       if (ln <= 1e-12 * lo || dot(n_old, n_new) < o_.minFaceCosine * lo * ln) return false;
       // ...nor face away from the original surface at any of its corners (so turns cannot add up).
-      for (std::uint32_t a : moved) {
-        const float* sn = &s_.normals[3 * std::size_t(surface(a))];
+      for (std::uint32_t a : moved_corners) {
+        const float* sn = &s_.normals[3 * std::size_t(a)];
         if (n_new[0] * sn[0] + n_new[1] * sn[1] + n_new[2] * sn[2] <= 0) return false;
       }
       // The same in the texture: the UV triangle keeps its orientation and some area (a triangle the
@@ -313,10 +318,10 @@ class Decimator {
           if (!(uv_orientations_[a] & side)) return false;
       }
       // No triangle may end up twice (a tetrahedron folding onto itself).
-      std::array<std::uint32_t, 3> y{surface(moved[0]), surface(moved[1]), surface(moved[2])};
+      std::array<std::uint32_t, 3> y = moved_corners;
       std::sort(y.begin(), y.end());
       for (std::uint32_t other : tu) {
-        std::array<std::uint32_t, 3> x{surface(tri_[other][0]), surface(tri_[other][1]), surface(tri_[other][2])};
+        std::array<std::uint32_t, 3> x = corners_[other];
         std::sort(x.begin(), x.end());
         if (x == y) return false;
       }
@@ -325,8 +330,8 @@ class Decimator {
     // the triangles on edge (v, u), or the collapse would pinch the surface into a non-manifold edge.
     opposite_.clear();
     for (std::uint32_t t : shared_)
-      for (std::uint32_t a : tri_[t])
-        if (surface(a) != v && surface(a) != u) opposite_.push_back(surface(a));
+      for (std::uint32_t a : corners_[t])
+        if (a != v && a != u) opposite_.push_back(a);
     neighbours(u, tu, nu_);
     for (std::uint32_t x : nv_)
       if (x != u && std::find(nu_.begin(), nu_.end(), x) != nu_.end() && std::find(opposite_.begin(), opposite_.end(), x) == opposite_.end())
@@ -340,13 +345,13 @@ class Decimator {
     std::vector<std::uint32_t> touched;
     for (std::uint32_t t : incident_[v]) {
       if (!tri_alive_[t]) continue;
-      for (std::uint32_t a : tri_[t]) touched.push_back(surface(a));
+      for (std::uint32_t sv : corners_[t]) touched.push_back(sv);
       if (corner_of(t, u) >= 0) {
         tri_alive_[t] = 0;
         --alive_tris_;
-        for (std::uint32_t a : tri_[t]) {
-          release(a);
-          if (surface(a) != v) unlink(surface(a), t);
+        for (std::size_t j = 0; j < 3; ++j) {
+          release(tri_[t][j]);
+          if (corners_[t][j] != v) unlink(corners_[t][j], t);
         }
         continue;
       }
@@ -354,6 +359,7 @@ class Decimator {
       const std::uint32_t from = tri_[t][std::size_t(k)];
       const auto m = std::find_if(c.remap.begin(), c.remap.end(), [&](const auto& r) { return r.first == from; });
       tri_[t][std::size_t(k)] = m->second;
+      corners_[t][std::size_t(k)] = u;
       ++refcount_[m->second];
       release(from);
       incident_[u].push_back(t);
@@ -374,13 +380,14 @@ class Decimator {
   const SurfaceTopology& s_;
   const DecimationOptions& o_;
   std::vector<std::array<std::uint32_t, 3>> tri_;
+  std::vector<std::array<std::uint32_t, 3>> corners_;  // tri_ as surface vertices: the one-ring walks read these, not surfaceOf
   std::vector<std::uint32_t> prim_;
   std::vector<std::uint8_t> tri_alive_;
   std::size_t alive_tris_ = 0;
   std::vector<std::vector<std::uint32_t>> incident_;
   std::vector<std::uint8_t> alive_, dirty_;
-  std::vector<Quadric> quadric_;
   std::vector<double> cost_;
+  std::vector<Quadric> quadric_;
   std::vector<std::uint32_t> refcount_;
   std::vector<std::uint64_t> last_use_;
   std::vector<std::uint8_t> uv_orientations_;  // per mesh vertex: bit 0 a positive, bit 1 a negative UV triangle in the input
@@ -413,9 +420,11 @@ Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, co
   const double max_bound = options.maxError * diag;
   double bound = 1e-5 * diag;
   std::size_t next = 0;
+  constexpr std::size_t kPrefetchAhead = 16;
   while (next < targets.size()) {
-    for (std::uint32_t v : priority) {
-      if (!d.try_remove(v, bound)) continue;
+    for (std::size_t i = 0; i < priority.size(); ++i) {
+      if (i + kPrefetchAhead < priority.size()) d.prefetch(priority[i + kPrefetchAhead]);
+      if (!d.try_remove(priority[i], bound)) continue;
       if (double(d.alive_triangles()) <= targets[next] * initial) {
         DecimatedLevel level = d.snapshot(targets[next], bound);
         if (level.triangles < out.levels.back().triangles) {
