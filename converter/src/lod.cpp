@@ -43,9 +43,11 @@ int equivalent_scale(const ScaleSpace& space, std::size_t level_surface_vertices
 // triangles first use them. GPUs fetch less, and delta codecs (EXT_meshopt_compression, gzip) find
 // neighbouring data next to each other.
 void order_for_locality(LodSet& lods) {
-  for (std::size_t k = 0; k + 1 < lods.levels.size(); ++k)
+  // The levels are independent: optimised side by side (the finest coarser level alone is half the work).
+  run_side_by_side(lods.levels.size() - 1, [&](std::size_t k) {
     for (auto& indices : lods.levels[k].indices)
       if (!indices.empty()) meshopt_optimizeVertexCache(indices.data(), indices.data(), indices.size(), lods.levels[k].vertexCount);
+  });
   const std::size_t nv = lods.mesh.vertexCount();
   std::vector<std::uint32_t> new_index(nv, 0xFFFFFFFFu);
   std::uint32_t next = 0, block_start = 0;
@@ -186,9 +188,10 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
     finest_first.push_back(std::move(info));
     progress.advance(l + 1);
   }
-  progress.end();
   out.levels.assign(std::make_move_iterator(finest_first.rbegin()), std::make_move_iterator(finest_first.rend()));
+  progress.begin("ordering for the vertex cache", 0);
   order_for_locality(out);
+  progress.end();
   out.mesh.primitives = mesh.primitives;
   for (std::size_t p = 0; p < out.mesh.primitives.size(); ++p) out.mesh.primitives[p].indices = out.levels.back().indices[p];
   return out;
