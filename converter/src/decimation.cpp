@@ -103,9 +103,19 @@ class Decimator {
     return false;
   }
 
-  // A pass visits the vertices in rank order, far apart in memory: asking for a vertex's cost a few
-  // visits ahead hides most of the wait for it (the flags are bytes, mostly in cache already).
-  void prefetch(std::uint32_t v) const { __builtin_prefetch(&cost_[v]); }
+  // A pass visits the vertices in rank order, far apart in memory. Two looks ahead hide most of the
+  // waits: far ahead, a vertex's cost and its list of triangles; nearer, for a vertex the pass will
+  // evaluate, its quadric and its triangles' corners. (A third look, at the corners' positions, gained
+  // nothing measurable.)
+  void prefetch_far(std::uint32_t v) const {
+    __builtin_prefetch(&cost_[v]);
+    __builtin_prefetch(&incident_[v]);
+  }
+  void prefetch_ring(std::uint32_t v, double bound) const {
+    if (!alive_[v] || !(dirty_[v] || cost_[v] <= bound)) return;
+    __builtin_prefetch(&quadric_[v]);
+    for (std::uint32_t t : incident_[v]) __builtin_prefetch(&corners_[t]);
+  }
 
   // The least cost among the removals deferred since the last call: the next bound worth a pass.
   double take_cheapest_deferred() {
@@ -423,7 +433,8 @@ Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, co
   constexpr std::size_t kPrefetchAhead = 16;
   while (next < targets.size()) {
     for (std::size_t i = 0; i < priority.size(); ++i) {
-      if (i + kPrefetchAhead < priority.size()) d.prefetch(priority[i + kPrefetchAhead]);
+      if (i + 2 * kPrefetchAhead < priority.size()) d.prefetch_far(priority[i + 2 * kPrefetchAhead]);
+      if (i + kPrefetchAhead < priority.size()) d.prefetch_ring(priority[i + kPrefetchAhead], bound);
       if (!d.try_remove(priority[i], bound)) continue;
       if (double(d.alive_triangles()) <= targets[next] * initial) {
         DecimatedLevel level = d.snapshot(targets[next], bound);
