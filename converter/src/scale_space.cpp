@@ -76,7 +76,7 @@ void diffuse(const SurfaceTopology& s, double tau, std::vector<float>& x, int th
   const std::vector<double> kernel = gaussian_kernel(std::sqrt(tau), terms);
   auto c = [&](int k) { return (k == 0 ? 1.0 : 2.0 * (k % 2 ? -1.0 : 1.0)) * kernel[std::size_t(terms + k)]; };
   const std::size_t n = x.size();
-  std::vector<float> previous = x, current(n), next(n), result(n);
+  std::vector<float> previous = x, current(n), result(n);
   const double c0 = c(0), c1 = c(1);
   neighbour_mean(s, previous, threads, [&](std::size_t i, float mean) {
     current[i] = -mean;  // T_1(Y) x with Y = L - I = -W
@@ -84,13 +84,13 @@ void diffuse(const SurfaceTopology& s, double tau, std::vector<float>& x, int th
   });
   for (int k = 2; k <= terms; ++k) {
     const float ck = float(c(k));
-    // The product and the sums in one pass: T_{k+1} = 2 Y T_k - T_{k-1}.
+    // The product and the sums in one pass: T_{k+1} = 2 Y T_k - T_{k-1}, written over T_{k-1} (each
+    // entry is read only by its own vertex), so a pass streams three arrays, not four.
     neighbour_mean(s, current, threads, [&](std::size_t i, float mean) {
-      next[i] = -2.0f * mean - previous[i];
-      result[i] += ck * next[i];
+      previous[i] = -2.0f * mean - previous[i];
+      result[i] += ck * previous[i];
     });
     previous.swap(current);
-    current.swap(next);
   }
   x.swap(result);
 }
