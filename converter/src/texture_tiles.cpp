@@ -1,11 +1,13 @@
 #include "texture_tiles.h"
 
 #include <algorithm>
+#include <atomic>
 #include <fstream>
 
 #include "feature_stats.h"
 #include "texmesh/jpeg_codec.h"
 #include "jpeg_ladder.h"
+#include "parallel.h"
 #include "rate_distortion_tables.h"
 #include "texmesh/image_scale.h"
 #include "tile_previews.h"
@@ -201,15 +203,18 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
   progress.begin("rate-distortion tables", 0);
   int fw = 0, fh = 0;
   const std::vector<std::uint8_t> small = decode_jpeg(jpeg, px.channels, fw, fh);
-  const std::vector<std::uint8_t> shown = scale_bilinear(small, fw, fh, px.channels, px.width, px.height);
+  // The fallback as the client shows it, scaled up one used tile at a time (an unused tile needs no
+  // figure), the tiles shared between the cores.
   std::vector<double> fallback(std::size_t(grid.count()), 0.0);
-  for (int y = 0; y < grid.rows; ++y)
-    for (int x = 0; x < grid.columns; ++x) {
-      const std::size_t t = std::size_t(y * grid.columns + x);
+  std::atomic<std::size_t> next_tile{0};
+  run_side_by_side(std::size_t(hardware_threads(o.threads)), [&](std::size_t) {
+    for (std::size_t t; (t = next_tile++) < fallback.size();) {
       if (!out.tables.used[t]) continue;
-      const std::uint8_t* at = &shown[(std::size_t(grid.y0(y)) * std::size_t(px.width) + std::size_t(grid.x0(x))) * std::size_t(px.channels)];
-      fallback[t] = weighted_squared_error(at, px, weights, grid.x0(x), grid.y0(y), grid.w(x), grid.h(y), px.width);
+      const int x = int(t % std::size_t(grid.columns)), y = int(t / std::size_t(grid.columns));
+      const std::vector<std::uint8_t> shown = scale_bilinear_rect(small, fw, fh, px.channels, px.width, px.height, grid.x0(x), grid.y0(y), grid.w(x), grid.h(y));
+      fallback[t] = weighted_squared_error(shown.data(), px, weights, grid.x0(x), grid.y0(y), grid.w(x), grid.h(y));
     }
+  });
   out.tables.rd = rate_distortion_tables(out.tables.sizes, ladder_result.distortions, fallback, out.tables.used, ladder.size(), o.lambdaCount);
   RateDistortion rd;
   rd.weighting = o.surfaceWeights ? "surface" : "texel";
