@@ -21,6 +21,13 @@ void StepTimes::end(Clock::time_point now) {
   open_ = 0;
 }
 
+void StepTimes::beside(std::string_view step, double seconds) {
+  auto it = std::find_if(beside_.begin(), beside_.end(), [&](const Step& s) { return s.name == step; });
+  if (it == beside_.end()) it = beside_.insert(beside_.end(), Step{std::string(step), 0, 0});
+  ++it->runs;
+  it->seconds += seconds;
+}
+
 std::string StepTimes::table(double total_seconds, Clock::time_point now) {
   end(now);
   std::vector<std::pair<std::string, double>> rows;
@@ -30,9 +37,12 @@ std::string StepTimes::table(double total_seconds, Clock::time_point now) {
     in_steps += s.seconds;
   }
   rows.emplace_back("outside the steps", std::max(0.0, total_seconds - in_steps));
+  std::vector<std::pair<std::string, double>> beside_rows;
+  for (const Step& s : beside_) beside_rows.emplace_back("  " + (s.runs > 1 ? s.name + " (" + std::to_string(s.runs) + "x)" : s.name), s.seconds);
   const std::string total = "total, since the process started";
   std::size_t width = total.size();
-  for (const auto& r : rows) width = std::max(width, r.first.size());
+  for (const auto* list : {&rows, &beside_rows})
+    for (const auto& r : *list) width = std::max(width, r.first.size());
   std::string out;
   char line[512];
   for (const auto& [name, seconds] : rows) {
@@ -41,7 +51,13 @@ std::string StepTimes::table(double total_seconds, Clock::time_point now) {
     out += line;
   }
   std::snprintf(line, sizeof line, "  %-*s %7.3f s\n", int(width), total.c_str(), total_seconds);
-  return out + line;
+  out += line;
+  if (!beside_rows.empty()) out += "  beside the steps above, on another thread:\n";
+  for (const auto& [name, seconds] : beside_rows) {
+    std::snprintf(line, sizeof line, "  %-*s %7.3f s\n", int(width), name.c_str(), seconds);
+    out += line;
+  }
+  return out;
 }
 
 }  // namespace texmesh::cli

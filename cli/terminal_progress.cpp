@@ -69,6 +69,10 @@ void TerminalProgress::notice(std::string_view message) {
   draw(true);
 }
 
+void TerminalProgress::step_beside(std::string_view step, double seconds) {
+  if (step_times_) times_.beside(step, seconds);
+}
+
 void TerminalProgress::draw(bool force) {
   if (!show_) return;
   const auto now = std::chrono::steady_clock::now();

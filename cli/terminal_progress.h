@@ -20,6 +20,7 @@ class TerminalProgress final : public Progress {
   void advance(std::uint64_t done) override;
   void end() override;
   void notice(std::string_view message) override;
+  void step_beside(std::string_view step, double seconds) override;
 
  private:
   void draw(bool force);

@@ -28,6 +28,25 @@ TEST(StepTimes, SumsStepsByNameAndShowsTheTimeOutsideThem) {
   EXPECT_LT(table.find("encoding tiles"), table.find("checking"));
 }
 
+TEST(StepTimes, StepsBesideTheOthersAreListedApartAndNotInTheTotal) {
+  StepTimes times;
+  const auto t0 = StepTimes::Clock::time_point{};
+  times.begin("levels of detail", t0);
+  times.end(t0 + 600ms);
+  times.beside("encoding tiles", 0.5);
+  times.beside("encoding tiles", 0.25);
+  times.beside("texel weights", 0.1);
+  const std::string table = times.table(1.0, t0 + 1s);
+  EXPECT_NE(table.find("outside the steps                  0.400 s  40.0%"), std::string::npos) << table << "beside steps are not subtracted";
+  const std::size_t total = table.find("total, since the process started   1.000 s"), heading = table.find("beside the steps above, on another thread:");
+  ASSERT_NE(total, std::string::npos) << table;
+  ASSERT_NE(heading, std::string::npos) << table;
+  EXPECT_LT(total, heading);
+  EXPECT_NE(table.find("    encoding tiles (2x)              0.750 s\n", heading), std::string::npos) << table;
+  EXPECT_NE(table.find("    texel weights                    0.100 s\n", heading), std::string::npos) << table;
+  EXPECT_EQ(StepTimes{}.table(1.0, t0).find("beside"), std::string::npos) << "no heading without such steps";
+}
+
 TEST(StepTimes, AnEndWithoutABeginChangesNothing) {
   StepTimes times;
   const auto t0 = StepTimes::Clock::time_point{};

@@ -9,6 +9,10 @@
 #include "core_model.h"
 #include "level_writer.h"
 #include "material_maps.h"
+#include "background_job.h"
+#include "parallel.h"
+#include "recorded_progress.h"
+#include "worker_limit.h"
 #include "texmesh/bundle_validation.h"
 #include "texmesh/extension.h"
 #include "scan_paths.h"
@@ -33,6 +37,22 @@ namespace {
 std::vector<std::uint8_t> read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Which primitives show each texture, and whether any of their materials blends.
+struct TextureUse {
+  std::vector<std::size_t> primitives;
+  bool blended = false;
+};
+std::vector<TextureUse> texture_uses(const Scan& scan) {
+  std::vector<TextureUse> uses(scan.textures.size());
+  for (std::size_t p = 0; p < scan.mesh.primitives.size(); ++p) {
+    const Material& m = scan.materials[scan.mesh.primitives[p].material];
+    if (m.baseColorTexture < 0 || std::size_t(m.baseColorTexture) >= uses.size()) continue;
+    uses[std::size_t(m.baseColorTexture)].primitives.push_back(p);
+    uses[std::size_t(m.baseColorTexture)].blended = uses[std::size_t(m.baseColorTexture)].blended || m.baseColorFactor[3] < 1.0f;
+  }
+  return uses;
 }
 
 // Image file stems from the source names, made unique within the bundle.
@@ -167,7 +187,44 @@ ConvertResult write_bundle(StagedDirectory& staged, const Scan& scan, const Conv
                          std::to_string(kMaxTiledTextures) + " textures and " + std::to_string(kMaxBundleTexels) + " texels");
   for (const TextureImage& t : scan.textures) (void)plan_tile_grid(t.width, t.height, options.tiles.grid);  // a grid too fine for a texture
 
-  LodSet lods = build_lods(scan.mesh, options.lod, progress);
+  // The texture work that needs no levels (decoding, the ladder, the fallback) runs beside the level
+  // chain from where its decimation keeps one core busy: the ladder on one core until the levels are
+  // done, then on all. (Started beside the scale space it only slows that down, both being bound by
+  // memory; given every core at once it slows decimation by a third.)
+  const std::vector<TextureUse> uses = texture_uses(scan);
+  const std::vector<std::string> stems = image_stems(scan);
+  std::vector<TextureDraft> drafts(scan.textures.size());
+  const int cores = hardware_threads(options.tiles.threads);
+  WorkerLimit ladder_workers(1);
+  auto draft_textures = [&](Progress& to, WorkerLimit* limit) {
+    for (std::size_t t = 0; t < scan.textures.size(); ++t)
+      drafts[t] = draft_texture(scan.textures[t], scan.mesh, uses[t].primitives, uses[t].blended, options.tiles, staged.path(), stems[t],
+                                "tiles/" + std::to_string(t), to, limit);
+  };
+  RecordedProgress beside;
+  BackgroundJob drafting;  // declared before the levels: on an error it is stopped and joined last
+  LodSet lods;
+  try {
+    lods = build_lods(scan.mesh, options.lod, progress, [&] {
+      if (!scan.textures.empty() && cores > 1) drafting.start([&] { draft_textures(beside, &ladder_workers); });
+    });
+    if (drafting.started()) {
+      ladder_workers.set(cores);
+      progress.begin("waiting for the texture work beside the levels", 0);
+      drafting.wait(progress);  // the user's Ctrl-C still stops it within a tenth of a second
+      progress.end();
+    }
+  } catch (...) {
+    beside.ask_to_stop();
+    ladder_workers.set(cores);  // a worker waiting for its turn sees the stop
+    throw;
+  }
+  if (drafting.started()) {
+    beside.hand_over(progress);
+    drafting.rethrow_failure();
+  } else {
+    draft_textures(progress, nullptr);
+  }
   if (options.meshopt) match_meshopt_rotation(lods);
   std::size_t fallback = static_cast<std::size_t>(std::max(0, options.fallbackLevel));
   if (fallback >= lods.levels.size()) {
@@ -190,18 +247,8 @@ ConvertResult write_bundle(StagedDirectory& staged, const Scan& scan, const Conv
   // Texture tiles, their tables and the core's reduced JPEG, texture by texture.
   std::vector<ExportedImage> images;
   std::vector<TextureTiling> tilings;
-  const std::vector<std::string> stems = image_stems(scan);
   for (std::size_t t = 0; t < scan.textures.size(); ++t) {
-    std::vector<std::size_t> primitives;
-    bool blended = false;
-    for (std::size_t p = 0; p < scan.mesh.primitives.size(); ++p) {
-      const Material& m = scan.materials[scan.mesh.primitives[p].material];
-      if (m.baseColorTexture != int(t)) continue;
-      primitives.push_back(p);
-      blended = blended || m.baseColorFactor[3] < 1.0f;
-    }
-    tilings.push_back(
-        tile_texture(scan.textures[t], lods, primitives, blended, options.tiles, staged.path(), stems[t], "tiles/" + std::to_string(t), progress));
+    tilings.push_back(finish_texture(std::move(drafts[t]), lods, uses[t].primitives, options.tiles, staged.path(), stems[t], progress));
     ExportedImage image{tilings.back().fallbackFile, "image/jpeg", {}};
     if (options.glb) {  // the image goes inside the GLB, not beside it
       const fs::path file = staged.path() / image.fileName;

@@ -97,7 +97,10 @@ LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
       JpegEncoder encoder;
       JpegDecoder decoder;
       std::vector<std::vector<std::uint8_t>> row_bytes(qualities);
-      for (int y = next_row++; y < g.rows && !stop; y = next_row++) {
+      for (;;) {
+        const WorkerTurn turn(job.limit);  // taken before the row, so that a waiting worker holds none back
+        const int y = next_row++;
+        if (y >= g.rows || stop) break;
         for (auto& r : row_bytes) r.clear();
         for (int x = 0; x < g.columns && !stop; ++x) {
           const std::size_t t = std::size_t(y * g.columns + x);

@@ -12,6 +12,7 @@
 #include "texmesh/progress.h"
 #include "tile_grid.h"
 #include "weighted_error.h"
+#include "worker_limit.h"
 
 namespace texmesh {
 
@@ -26,6 +27,7 @@ struct LadderJob {
   bool separateFiles = true;
   bool packs = true;
   int threads = 0;
+  WorkerLimit* limit = nullptr;  // when set, a worker encodes a row of tiles only while it holds a turn
 };
 
 struct LadderResult {

@@ -82,7 +82,7 @@ void order_for_locality(LodSet& lods) {
 
 }  // namespace
 
-LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress& progress) {
+LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress& progress, const std::function<void()>& decimation_begins) {
   progress.begin("surface topology", 0);
   const SurfaceTopology surface = build_surface_topology(mesh);
   progress.end();
@@ -114,6 +114,7 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
   DecimationOptions dec;
   dec.targets = options.targets;
   dec.maxError = options.maxError;
+  if (decimation_begins) decimation_begins();
   const Decimation decimation = decimate(mesh, surface, removal_priority(space), dec, progress);
 
   // Rank order: vertices used by more levels first; within a level's block, the later a vertex stopped

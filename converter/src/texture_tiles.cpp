@@ -72,6 +72,43 @@ void write_bytes(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
   if (!out) throw UserError(path.string() + ": cannot write");
 }
 
+LadderJob ladder_job(const TextureDraft& d, const TileOptions& o, const fs::path& bundle, WorkerLimit* limit) {
+  LadderJob job;
+  job.pixels = &d.pixels;
+  job.grid = d.grid;
+  job.qualities = d.record.qualities;
+  job.used = d.used;
+  job.folder = bundle;
+  job.tileUri = d.record.tileUri;
+  job.tablesUri = d.record.jpegTablesUri;
+  job.packUri = d.record.packUri;
+  job.separateFiles = o.separateFiles;
+  job.packs = o.packs;
+  job.threads = o.threads;
+  job.weights = &d.weights;
+  job.limit = limit;
+  return job;
+}
+
+// Each used tile's distortion at the fallback a client starts from: the fallback as the client shows
+// it, scaled up one used tile at a time (an unused tile needs no figure), the tiles shared between cores.
+std::vector<double> fallback_distortions(const TextureDraft& d, const TileOptions& o) {
+  const TileGrid& grid = d.grid;
+  const Pixels& px = d.pixels;
+  std::vector<double> fallback(std::size_t(grid.count()), 0.0);
+  std::atomic<std::size_t> next_tile{0};
+  run_side_by_side(std::size_t(hardware_threads(o.threads)), [&](std::size_t) {
+    for (std::size_t t; (t = next_tile++) < fallback.size();) {
+      if (!d.used[t]) continue;
+      const int x = int(t % std::size_t(grid.columns)), y = int(t / std::size_t(grid.columns));
+      const std::vector<std::uint8_t> shown =
+          scale_bilinear_rect(d.fallbackShown, d.fallbackWidth, d.fallbackHeight, px.channels, px.width, px.height, grid.x0(x), grid.y0(y), grid.w(x), grid.h(y));
+      fallback[t] = weighted_squared_error(shown.data(), px, d.weights, grid.x0(x), grid.y0(y), grid.w(x), grid.h(y));
+    }
+  });
+  return fallback;
+}
+
 }  // namespace
 
 std::vector<int> quality_ladder(const TileOptions& o) {
@@ -81,38 +118,77 @@ std::vector<int> quality_ladder(const TileOptions& o) {
   return ladder;
 }
 
-TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const std::vector<std::size_t>& primitives, bool blended,
-                           const TileOptions& o, const fs::path& bundle, const std::string& stem, const std::string& tiles_folder,
-                           Progress& progress) {
+TextureDraft draft_texture(const TextureImage& image, const TriangleMesh& mesh, const std::vector<std::size_t>& primitives, bool blended,
+                           const TileOptions& o, const fs::path& bundle, const std::string& stem, const std::string& tiles_folder, Progress& progress,
+                           WorkerLimit* ladder_workers) {
   const std::vector<int> ladder = quality_ladder(o);
   progress.begin("decoding " + image.path.filename().string(), 0);
   Pixels source = load_pixels(image);
   progress.end();
 
-  // The finest level's triangles of this texture tell which tiles and texels are in use.
+  // The finest level (the scan's own triangles) tells which tiles and texels are in use.
   progress.begin("used tiles", 0);
-  const LodLevelInfo& finest = lods.levels.back();
   std::vector<std::uint32_t> triangles;
-  for (std::size_t p : primitives) triangles.insert(triangles.end(), finest.indices[p].begin(), finest.indices[p].end());
-  check_alpha(source, image, lods.mesh.texcoords, triangles, blended, o.dropAlpha, progress);
-  const Pixels px = opaque_pixels(std::move(source));
-
-  TextureTiling out;
-  TiledTexture& rec = out.record;
-  const TileGrid grid = plan_tile_grid(px.width, px.height, o.grid);
+  for (std::size_t p : primitives) triangles.insert(triangles.end(), mesh.primitives[p].indices.begin(), mesh.primitives[p].indices.end());
+  check_alpha(source, image, mesh.texcoords, triangles, blended, o.dropAlpha, progress);
+  TextureDraft d;
+  d.pixels = opaque_pixels(std::move(source));
+  const Pixels& px = d.pixels;
+  d.grid = plan_tile_grid(px.width, px.height, o.grid);
+  TiledTexture& rec = d.record;
   rec.width = std::uint32_t(px.width);
   rec.height = std::uint32_t(px.height);
-  rec.tileWidth = std::uint32_t(grid.tileWidth);
-  rec.tileHeight = std::uint32_t(grid.tileHeight);
-  rec.columns = std::uint32_t(grid.columns);
-  rec.rows = std::uint32_t(grid.rows);
+  rec.tileWidth = std::uint32_t(d.grid.tileWidth);
+  rec.tileHeight = std::uint32_t(d.grid.tileHeight);
+  rec.columns = std::uint32_t(d.grid.columns);
+  rec.rows = std::uint32_t(d.grid.rows);
   rec.qualities = ladder;
   if (o.separateFiles) rec.tileUri = tiles_folder + "/q{q}/{x}_{y}.jpg";
   rec.jpegTablesUri = tiles_folder + "/q{q}/tables.jpg";
   if (o.packs) rec.packUri = tiles_folder + "/q{q}.pack";
+  d.used = tiles_reached(rec, mesh.texcoords, triangles);
+  progress.end();
+
+  progress.begin("texel weights", 0);
+  d.weights = texel_weights(px.width, px.height, mesh.texcoords, mesh.positions, triangles, o.surfaceWeights, o.threads);
+  progress.end();
+  d.ladder = encode_ladder(ladder_job(d, o, bundle, ladder_workers), progress);
+
+  // The core's texture: the whole image, reduced, as one ordinary JPEG.
+  progress.begin("fallback texture", 100);
+  const Pixels reduced = resize_to_fit(px, o.fallbackSize, [&](int done, int rows) {
+    if (done == rows || done % 256 == 0) progress.advance(std::uint64_t(done) * 100 / std::uint64_t(rows));
+  });
+  JpegEncoder encoder;
+  const std::vector<std::uint8_t> jpeg =
+      encoder.encode({reduced.data.data(), reduced.width, reduced.height, reduced.width * reduced.channels, reduced.channels}, o.fallbackQuality);
+  d.fallbackFile = stem + ".jpg";
+  write_bytes(bundle / d.fallbackFile, jpeg);
+  d.fallbackShown = decode_jpeg(jpeg, px.channels, d.fallbackWidth, d.fallbackHeight);
+  progress.end();
+  progress.begin("fallback distortions", 0);
+  d.fallbackDistortions = fallback_distortions(d, o);
+  progress.end();
+  return d;
+}
+
+TextureTiling finish_texture(TextureDraft d, const LodSet& lods, const std::vector<std::size_t>& primitives, const TileOptions& o,
+                             const fs::path& bundle, const std::string& stem, Progress& progress) {
+  const std::vector<int>& ladder = d.record.qualities;
+  const Pixels& px = d.pixels;
+  const TileGrid& grid = d.grid;
+  TextureTiling out;
+  out.record = d.record;
+  TiledTexture& rec = out.record;
+  out.fallbackFile = d.fallbackFile;
+  out.fallbackWidth = d.fallbackWidth;
+  out.fallbackHeight = d.fallbackHeight;
   // A tile is used when a triangle of any level reaches it (spec, usedTiles): a coarse triangle can span
-  // a gutter its finer triangles leave, and a client showing that level needs the tile.
-  out.tables.used = tiles_reached(rec, lods.mesh.texcoords, triangles);
+  // a gutter its finer triangles leave, and a client showing that level needs the tile. The draft
+  // encoded the tiles the finest level reaches; when a coarser one reaches more, the ladder and the
+  // fallback's figures are made again for the larger set.
+  progress.begin("used tiles (coarser levels)", 0);
+  out.tables.used = d.used;
   for (std::size_t l = 0; l + 1 < lods.levels.size(); ++l) {
     std::vector<std::uint32_t> coarse;
     for (std::size_t p : primitives) coarse.insert(coarse.end(), lods.levels[l].indices[p].begin(), lods.levels[l].indices[p].end());
@@ -120,26 +196,15 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
     for (std::size_t t = 0; t < reached.size(); ++t) out.tables.used[t] |= reached[t];
   }
   progress.end();
-
-  LadderJob job;
-  job.pixels = &px;
-  job.grid = grid;
-  job.qualities = ladder;
-  job.used = out.tables.used;
-  job.folder = bundle;
-  job.tileUri = rec.tileUri;
-  job.tablesUri = rec.jpegTablesUri;
-  job.packUri = rec.packUri;
-  job.separateFiles = o.separateFiles;
-  job.packs = o.packs;
-  job.threads = o.threads;
-  progress.begin("texel weights", 0);
-  const std::vector<float> weights = texel_weights(px.width, px.height, lods.mesh.texcoords, lods.mesh.positions, triangles, o.surfaceWeights, o.threads);
-  progress.end();
-  job.weights = &weights;
-  LadderResult ladder_result = encode_ladder(job, progress);
-  out.tables.sizes = std::move(ladder_result.sizes);
-
+  if (out.tables.used != d.used) {
+    progress.notice(stem + ": coarser levels reach " + std::to_string(std::count(out.tables.used.begin(), out.tables.used.end(), 1) -
+                                                                      std::count(d.used.begin(), d.used.end(), 1)) +
+                    " tile(s) the finest does not; encoding the ladder again");
+    d.used = out.tables.used;
+    d.ladder = encode_ladder(ladder_job(d, o, bundle, nullptr), progress);
+    d.fallbackDistortions = fallback_distortions(d, o);
+  }
+  out.tables.sizes = std::move(d.ladder.sizes);
   // Per level: which vertices of this texture it has, their statistics, and the Gamma table.
   progress.begin("quality tables (eq. 5)", lods.levels.size());
   const QualityRule base{o.quality, o.qualityLow, o.qualityHigh, o.deltaQ < 0 ? double(o.qualityHigh - o.qualityLow) : o.deltaQ};
@@ -185,40 +250,12 @@ TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const 
   }
   progress.end();
 
-  // The core's texture: the whole image, reduced, as one ordinary JPEG.
-  progress.begin("fallback texture", 100);
-  const Pixels reduced = resize_to_fit(px, o.fallbackSize, [&](int done, int rows) {
-    if (done == rows || done % 256 == 0) progress.advance(std::uint64_t(done) * 100 / std::uint64_t(rows));
-  });
-  JpegEncoder encoder;
-  const std::vector<std::uint8_t> jpeg =
-      encoder.encode({reduced.data.data(), reduced.width, reduced.height, reduced.width * reduced.channels, reduced.channels}, o.fallbackQuality);
-  out.fallbackFile = stem + ".jpg";
-  out.fallbackWidth = reduced.width;
-  out.fallbackHeight = reduced.height;
-  write_bytes(bundle / out.fallbackFile, jpeg);
-  progress.end();
-
   // What each tile costs the picture at each quality, and at the fallback a client starts from.
   progress.begin("rate-distortion tables", 0);
-  int fw = 0, fh = 0;
-  const std::vector<std::uint8_t> small = decode_jpeg(jpeg, px.channels, fw, fh);
-  // The fallback as the client shows it, scaled up one used tile at a time (an unused tile needs no
-  // figure), the tiles shared between the cores.
-  std::vector<double> fallback(std::size_t(grid.count()), 0.0);
-  std::atomic<std::size_t> next_tile{0};
-  run_side_by_side(std::size_t(hardware_threads(o.threads)), [&](std::size_t) {
-    for (std::size_t t; (t = next_tile++) < fallback.size();) {
-      if (!out.tables.used[t]) continue;
-      const int x = int(t % std::size_t(grid.columns)), y = int(t / std::size_t(grid.columns));
-      const std::vector<std::uint8_t> shown = scale_bilinear_rect(small, fw, fh, px.channels, px.width, px.height, grid.x0(x), grid.y0(y), grid.w(x), grid.h(y));
-      fallback[t] = weighted_squared_error(shown.data(), px, weights, grid.x0(x), grid.y0(y), grid.w(x), grid.h(y));
-    }
-  });
-  out.tables.rd = rate_distortion_tables(out.tables.sizes, ladder_result.distortions, fallback, out.tables.used, ladder.size(), o.lambdaCount);
+  out.tables.rd = rate_distortion_tables(out.tables.sizes, d.ladder.distortions, d.fallbackDistortions, out.tables.used, ladder.size(), o.lambdaCount);
   RateDistortion rd;
   rd.weighting = o.surfaceWeights ? "surface" : "texel";
-  for (float w : weights) rd.coveredTexels += w > 0;
+  for (float w : d.weights) rd.coveredTexels += w > 0;
   rd.lambda.count = std::uint32_t(out.tables.rd->lambdas.size());
   rec.rateDistortion = rd;
   progress.end();

@@ -14,6 +14,7 @@
 #include "texmesh/scan.h"
 #include "texmesh/tile_options.h"
 #include "texmesh/tile_tables.h"
+#include "jpeg_ladder.h"
 #include "tile_grid.h"
 
 namespace texmesh {
@@ -25,18 +26,42 @@ struct TextureTiling {
   int fallbackWidth = 0, fallbackHeight = 0;
 };
 
-// Grey stays grey, everything else becomes RGB; alpha is dropped (tile_texture checks it first): the
+// Grey stays grey, everything else becomes RGB; alpha is dropped (draft_texture checks it first): the
 // pixels the tiles are encoded from. Pixels without alpha are returned as they came, not copied.
 Pixels opaque_pixels(Pixels in);
 
 // The ladder the options ask for (10, 15, ..., 100 when they name none); check_convert_options checked it.
 std::vector<int> quality_ladder(const TileOptions& options);
 
-// `primitives`: indices into lods.mesh.primitives of the primitives whose material uses `image`;
-// `blended`: some of those materials blend (alpha matters). `tiles_folder` is relative to `bundle`
-// (e.g. "tiles/0"); `stem` names the fallback file.
-TextureTiling tile_texture(const TextureImage& image, const LodSet& lods, const std::vector<std::size_t>& primitives, bool blended,
+// What a texture's tiling needs of the scan alone, not of its levels: decoded, its used tiles as the
+// finest level (the scan's own triangles) reaches them, the texel weights, the whole ladder on disk with
+// its sizes and distortions, and the fallback JPEG with each used tile's distortion at it. The converter
+// makes it beside the level chain.
+struct TextureDraft {
+  Pixels pixels;  // opaque: grey or RGB
+  TileGrid grid;
+  TiledTexture record;  // the grid and the URI templates; scales and tables come with finish_texture
+  std::vector<std::uint8_t> used;
+  std::vector<float> weights;
+  LadderResult ladder;
+  std::string fallbackFile;  // inside the bundle folder
+  int fallbackWidth = 0, fallbackHeight = 0;
+  std::vector<std::uint8_t> fallbackShown;  // the fallback JPEG decoded, fallbackWidth x fallbackHeight
+  std::vector<double> fallbackDistortions;  // per tile, 0 for unused ones
+};
+
+// `primitives`: indices into mesh.primitives of the primitives whose material uses `image`; `blended`:
+// some of those materials blend (alpha matters). `tiles_folder` is relative to `bundle` (e.g. "tiles/0");
+// `stem` names the fallback file. `ladder_workers`, when given, limits how many of the ladder's workers
+// encode at once.
+TextureDraft draft_texture(const TextureImage& image, const TriangleMesh& mesh, const std::vector<std::size_t>& primitives, bool blended,
                            const TileOptions& options, const std::filesystem::path& bundle, const std::string& stem,
-                           const std::string& tiles_folder, Progress& progress);
+                           const std::string& tiles_folder, Progress& progress, WorkerLimit* ladder_workers = nullptr);
+
+// The rest, once the levels exist: the tiles coarser levels reach too (the ladder made again if they
+// add any), per level the feature statistics and Gamma tables, and the rate-distortion tables.
+// `lods` is the level chain of the mesh the draft was made from.
+TextureTiling finish_texture(TextureDraft draft, const LodSet& lods, const std::vector<std::size_t>& primitives, const TileOptions& options,
+                             const std::filesystem::path& bundle, const std::string& stem, Progress& progress);
 
 }  // namespace texmesh

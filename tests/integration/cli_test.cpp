@@ -242,14 +242,25 @@ TEST(Cli, VerboseConvertTellsWhereItsTimeWent) {
   EXPECT_GT(table, r.err.find("texmesh-gltf: wrote ")) << "the table comes after the summary";
   // Every stage of the chain, once, in the order it ran, with seconds and a share of the whole.
   std::size_t at = table;
-  for (const char* step : {"loading the converter", "parsing", "scale space", "levels of detail", "measuring level error", "encoding tiles",
-                           "writing glTF", "checking the written bundle", "outside the steps", "total, since the process started"}) {
+  for (const char* step : {"loading the converter", "parsing", "scale space", "levels of detail", "measuring level error", "writing glTF",
+                           "checking the written bundle", "outside the steps", "total, since the process started"}) {
     const std::size_t line = r.err.find(std::string("\n  ") + step + " ", at);
     ASSERT_NE(line, std::string::npos) << step << "\n" << r.err;
     at = line + 1;
   }
+  // With more than one core the texture's own stages run beside the level chain, and are listed apart
+  // after the total (their time overlaps the steps'); with one they are steps like the others.
+  const std::size_t total_line = at, beside = r.err.find("\n  beside the steps above, on another thread:\n", table);
+  const std::size_t encoding = r.err.find(" encoding tiles ", table);
+  ASSERT_NE(encoding, std::string::npos) << r.err;
+  if (beside != std::string::npos) {
+    EXPECT_GT(beside, total_line) << r.err;
+    EXPECT_GT(encoding, beside) << r.err;
+  } else {
+    EXPECT_LT(encoding, total_line) << r.err;
+  }
   double total = 0, sum = 0;
-  std::istringstream lines(r.err.substr(table));
+  std::istringstream lines(r.err.substr(table, (beside == std::string::npos ? r.err.size() : beside) - table));
   for (std::string line; std::getline(lines, line);) {
     const std::size_t s = line.rfind(" s");
     if (line.rfind("  ", 0) != 0 || s == std::string::npos) continue;
@@ -305,6 +316,28 @@ TEST(Cli, KilledOrInterruptedRunLeavesNoPartialOutput) {
   const auto r = run({kCli, "-q", "convert", scan, "-o", target.string(), "--force"});
   EXPECT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(entries(out.path()), 1u);
+}
+
+// The texture's work runs on threads of its own beside the levels (decimation, error measurement) and
+// after them: a Ctrl-C at any of those moments stops all of it, promptly, and leaves nothing behind.
+TEST(Cli, InterruptedRunStopsTheTextureWorkBesideTheLevels) {
+  TEXMESH_REQUIRE_SHARED_DATA();
+  TempDir out;
+  const std::string scan = (test::shared_data() / "meshes/smithsonian_usnm_1145291/usnm_1145291.obj").string();
+  const fs::path target = out.path() / "bundle";
+  for (int ms : {250, 400, 550, 700, 850}) {
+    test::Process p({kCli, "convert", scan, "-o", target.string()});
+    std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+    const auto signalled = std::chrono::steady_clock::now();
+    p.signal(SIGINT);
+    const auto r = p.wait();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+    if (r.exitCode == 0) continue;  // finished before the signal
+    EXPECT_EQ(r.exitCode, 130) << "at " << ms << " ms\n" << r.err;
+    EXPECT_LT(seconds, 2.0) << "at " << ms << " ms: the threads beside the levels must stop too";
+    EXPECT_FALSE(fs::exists(target));
+    EXPECT_EQ(entries(out.path()), 0u) << "at " << ms << " ms: no staging folder is left behind";
+  }
 }
 
 TEST(Cli, InspectPrintsTextAndJson) {

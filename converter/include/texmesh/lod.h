@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "texmesh/progress.h"
@@ -46,6 +47,8 @@ struct LodSet {
 // error bound keeps out of reach still gets a level at the closest count reached, unless that is above
 // 0.8x the last level saved (a near copy costs a client an index buffer for nothing). The scale space and the
 // error measurement use `options.threads` cores. Throws Cancelled when `progress` says stop.
-LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress& progress);
+// `decimation_begins`, when given, is called on this thread as decimation starts: from there to the
+// error measurement one core works and the others are free for the caller's own work.
+LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress& progress, const std::function<void()>& decimation_begins = {});
 
 }  // namespace texmesh

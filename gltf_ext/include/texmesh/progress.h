@@ -18,6 +18,12 @@ class Progress {
   virtual void end() = 0;
   // A one-line notice for the user (a dropped alpha channel, an ignored statement).
   virtual void notice(std::string_view message) = 0;
+  // A step that ran on another thread, beside this one's steps, and took `seconds` (for a table of
+  // times; by default nothing is shown).
+  virtual void step_beside(std::string_view step, double seconds) {
+    (void)step;
+    (void)seconds;
+  }
 };
 
 // Reports nothing; notices are dropped. For embedding and tests.
