@@ -33,6 +33,16 @@ void write_file(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
   if (!ok) throw UserError(path.string() + ": cannot write tile");
 }
 
+std::vector<std::uint8_t> read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const std::streamoff length = in ? std::streamoff(in.tellg()) : -1;
+  if (length < 0) throw UserError(path.string() + ": cannot read");
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(length));
+  in.seekg(0);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()))) throw UserError(path.string() + ": cannot read");
+  return bytes;
+}
+
 // A tile-sized block in the tile's mean colour: what an unused tile is stored as.
 std::vector<std::uint8_t> flat_tile(const Pixels& px, const TileGrid& g, int x, int y) {
   const int c = px.channels, w = g.w(x), h = g.h(y);
@@ -44,6 +54,40 @@ std::vector<std::uint8_t> flat_tile(const Pixels& px, const TileGrid& g, int x, 
   std::vector<std::uint8_t> block(std::size_t(w) * std::size_t(h) * std::size_t(c));
   for (std::size_t i = 0; i < block.size(); ++i) block[i] = static_cast<std::uint8_t>(sum[i % std::size_t(c)] / (double(w) * h) + 0.5);
   return block;
+}
+
+// The tile at (x, y) as the encoder reads it: the texture's texels when used, else a flat block.
+JpegImage tile_image(const LadderJob& job, const std::vector<std::uint8_t>& flat, int x, int y) {
+  const Pixels& px = *job.pixels;
+  const TileGrid& g = job.grid;
+  JpegImage image;
+  image.width = g.w(x);
+  image.height = g.h(y);
+  image.channels = px.channels;
+  if (job.used[std::size_t(y * g.columns + x)]) {
+    image.pixels = px.data.data() + (std::size_t(g.y0(y)) * std::size_t(px.width) + std::size_t(g.x0(x))) * std::size_t(px.channels);
+    image.pitch = px.width * px.channels;
+  } else {
+    image.pixels = flat.data();
+    image.pitch = image.width * px.channels;
+  }
+  return image;
+}
+
+// One tile at one quality, split from its tables; `distortion` (when not null, for a used tile) what it
+// costs the picture: the tile as a client decodes it, against the source.
+JpegParts encode_tile(JpegEncoder& encoder, JpegDecoder& decoder, const LadderJob& job, const JpegImage& image, int x, int y, int q, double* distortion) {
+  const std::vector<std::uint8_t> jpeg = encoder.encode(image, q);
+  if (distortion) {
+    int dw = 0, dh = 0;
+    const std::vector<std::uint8_t>& decoded = decoder.decode(jpeg, job.pixels->channels, dw, dh);
+    *distortion = weighted_squared_error(decoded.data(), *job.pixels, *job.weights, job.grid.x0(x), job.grid.y0(y), dw, dh);
+  }
+  return split_jpeg_tables(jpeg);
+}
+
+fs::path place(const LadderJob& job, const std::string& uri_template, int q, int x, int y) {
+  return job.folder / expand_uri_template(uri_template, q, std::uint32_t(x), std::uint32_t(y));
 }
 
 }  // namespace
@@ -61,9 +105,7 @@ LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
     for (int x = 0; x < g.columns; ++x)
       if (!job.used[std::size_t(y * g.columns + x)]) flat[std::size_t(y * g.columns + x)] = flat_tile(px, g, x, y);
   // Every file goes where the bundle's URI templates say a client will look for it.
-  auto place = [&](const std::string& uri_template, int q, int x, int y) {
-    return job.folder / expand_uri_template(uri_template, q, std::uint32_t(x), std::uint32_t(y));
-  };
+  auto place = [&](const std::string& uri_template, int q, int x, int y) { return texmesh::place(job, uri_template, q, x, y); };
   for (int q : job.qualities) {
     fs::create_directories(place(job.tablesUri, q, 0, 0).parent_path());
     if (job.separateFiles) fs::create_directories(place(job.tileUri, q, 0, 0).parent_path());
@@ -104,27 +146,11 @@ LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
         for (auto& r : row_bytes) r.clear();
         for (int x = 0; x < g.columns && !stop; ++x) {
           const std::size_t t = std::size_t(y * g.columns + x);
-          JpegImage image;
-          image.width = g.w(x);
-          image.height = g.h(y);
-          image.channels = px.channels;
-          if (job.used[t]) {
-            image.pixels = px.data.data() + (std::size_t(g.y0(y)) * std::size_t(px.width) + std::size_t(g.x0(x))) * std::size_t(px.channels);
-            image.pitch = px.width * px.channels;
-          } else {
-            image.pixels = flat[t].data();
-            image.pitch = image.width * px.channels;
-          }
+          const JpegImage image = tile_image(job, flat[t], x, y);
           for (std::size_t qi = 0; qi < qualities; ++qi) {
             const int q = job.qualities[qi];
-            const std::vector<std::uint8_t> jpeg = encoder.encode(image, q);
-            // What this quality costs the picture: the tile as a client decodes it, against the source.
-            if (job.weights && job.used[t]) {
-              int dw = 0, dh = 0;
-              const std::vector<std::uint8_t>& decoded = decoder.decode(jpeg, px.channels, dw, dh);
-              result.distortions[qi * tiles + t] = weighted_squared_error(decoded.data(), px, *job.weights, g.x0(x), g.y0(y), dw, dh);
-            }
-            const JpegParts parts = split_jpeg_tables(jpeg);
+            const JpegParts parts =
+                encode_tile(encoder, decoder, job, image, x, y, q, job.weights && job.used[t] ? &result.distortions[qi * tiles + t] : nullptr);
             {
               std::lock_guard<std::mutex> guard(packs[qi].lock);
               if (packs[qi].tables.empty()) {
@@ -195,6 +221,45 @@ LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
     if (job.packs && !p.out) throw UserError("cannot write a tile pack");
   progress.end();
   return result;
+}
+
+void encode_more_tiles(const LadderJob& job, const std::vector<std::size_t>& now_used, LadderResult& result, Progress& progress) {
+  const TileGrid& g = job.grid;
+  const std::size_t tiles = std::size_t(g.count());
+  progress.begin("encoding tiles (coarser levels)", now_used.size() * job.qualities.size());
+  JpegEncoder encoder;
+  JpegDecoder decoder;
+  const std::vector<std::uint32_t> old_sizes = result.sizes;
+  std::uint64_t done = 0;
+  for (std::size_t qi = 0; qi < job.qualities.size(); ++qi) {
+    const int q = job.qualities[qi];
+    const std::vector<std::uint8_t> tables = read_file(place(job, job.tablesUri, q, 0, 0));
+    std::vector<std::vector<std::uint8_t>> fresh(tiles);
+    for (std::size_t t : now_used) {
+      const int x = int(t % std::size_t(g.columns)), y = int(t / std::size_t(g.columns));
+      JpegParts parts = encode_tile(encoder, decoder, job, tile_image(job, {}, x, y), x, y, q, job.weights ? &result.distortions[qi * tiles + t] : nullptr);
+      if (parts.tables != tables) throw UserError("encoding tiles: tiles of quality " + std::to_string(q) + " do not share their JPEG tables");
+      if (job.separateFiles) write_file(place(job, job.tileUri, q, x, y), parts.tile);
+      result.sizes[qi * tiles + t] = static_cast<std::uint32_t>(parts.tile.size());
+      fresh[t] = std::move(parts.tile);
+      progress.advance(++done);
+    }
+    if (!job.packs) continue;
+    // The pack again, the new tiles in their places, every other tile's bytes as they were.
+    const fs::path pack_file = place(job, job.packUri, q, 0, 0);
+    const std::vector<std::uint8_t> old_pack = read_file(pack_file);
+    std::vector<std::uint8_t> pack;
+    std::size_t offset = 0;
+    for (std::size_t t = 0; t < tiles; ++t) {
+      const std::size_t length = old_sizes[qi * tiles + t];
+      if (offset + length > old_pack.size()) throw UserError(pack_file.string() + ": shorter than its tiles");
+      if (!fresh[t].empty()) pack.insert(pack.end(), fresh[t].begin(), fresh[t].end());
+      else pack.insert(pack.end(), old_pack.begin() + std::ptrdiff_t(offset), old_pack.begin() + std::ptrdiff_t(offset + length));
+      offset += length;
+    }
+    write_file(pack_file, pack);
+  }
+  progress.end();
 }
 
 }  // namespace texmesh

@@ -39,4 +39,9 @@ struct LadderResult {
 
 LadderResult encode_ladder(const LadderJob& job, Progress& progress);
 
+// Tiles `now_used` were encoded by encode_ladder as unused (flat) and are used after all (job.used says
+// so now): each encoded from the texture at every quality, its distortions measured, its files and its
+// bytes in every pack replaced, `result` updated; every other tile stays as it is.
+void encode_more_tiles(const LadderJob& job, const std::vector<std::size_t>& now_used, LadderResult& result, Progress& progress);
+
 }  // namespace texmesh

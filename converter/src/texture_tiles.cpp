@@ -185,8 +185,7 @@ TextureTiling finish_texture(TextureDraft d, const LodSet& lods, const std::vect
   out.fallbackHeight = d.fallbackHeight;
   // A tile is used when a triangle of any level reaches it (spec, usedTiles): a coarse triangle can span
   // a gutter its finer triangles leave, and a client showing that level needs the tile. The draft
-  // encoded the tiles the finest level reaches; when a coarser one reaches more, the ladder and the
-  // fallback's figures are made again for the larger set.
+  // encoded the tiles the finest level reaches; the few a coarser one adds are encoded now.
   progress.begin("used tiles (coarser levels)", 0);
   out.tables.used = d.used;
   for (std::size_t l = 0; l + 1 < lods.levels.size(); ++l) {
@@ -196,12 +195,12 @@ TextureTiling finish_texture(TextureDraft d, const LodSet& lods, const std::vect
     for (std::size_t t = 0; t < reached.size(); ++t) out.tables.used[t] |= reached[t];
   }
   progress.end();
-  if (out.tables.used != d.used) {
-    progress.notice(stem + ": coarser levels reach " + std::to_string(std::count(out.tables.used.begin(), out.tables.used.end(), 1) -
-                                                                      std::count(d.used.begin(), d.used.end(), 1)) +
-                    " tile(s) the finest does not; encoding the ladder again");
+  std::vector<std::size_t> now_used;
+  for (std::size_t t = 0; t < out.tables.used.size(); ++t)
+    if (out.tables.used[t] && !d.used[t]) now_used.push_back(t);
+  if (!now_used.empty()) {
     d.used = out.tables.used;
-    d.ladder = encode_ladder(ladder_job(d, o, bundle, nullptr), progress);
+    encode_more_tiles(ladder_job(d, o, bundle, nullptr), now_used, d.ladder, progress);
     d.fallbackDistortions = fallback_distortions(d, o);
   }
   out.tables.sizes = std::move(d.ladder.sizes);

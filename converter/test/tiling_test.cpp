@@ -1,10 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
 #include <limits>
 #include <numeric>
 
 #include "feature_stats.h"
+#include "jpeg_ladder.h"
 #include "texmesh/jpeg_codec.h"
 #include "texmesh/tile_tables.h"
 #include "texmesh/user_error.h"
@@ -165,6 +169,56 @@ TEST(TileTables, LittleEndianRoundTrip) {
 }
 
 // Its checks (ascending, 1..100, both bounds on it) are check_convert_options' (ConvertOptions tests).
+// A tile a coarser level reaches, found after the ladder was encoded without it: encoding it then gives
+// the bundle the ladder would have had with it from the start, byte for byte, figure for figure.
+TEST(Ladder, TilesFoundUsedLaterEndAsIfUsedFromTheStart) {
+  namespace fs = std::filesystem;
+  Pixels px;
+  px.width = 96;
+  px.height = 64;
+  px.channels = 3;
+  px.data.resize(96 * 64 * 3);
+  std::mt19937 random(7);
+  for (std::size_t i = 0; i < px.data.size(); ++i) px.data[i] = std::uint8_t((i / 3 % 96) * 2 + random() % 40);
+  const std::vector<float> weights(96 * 64, 1.0f);
+  const fs::path root = fs::temp_directory_path() / ("texmesh_ladder_" + std::to_string(random()));
+  auto job_in = [&](const fs::path& folder, std::vector<std::uint8_t> used) {
+    LadderJob job;
+    job.pixels = &px;
+    TileGridRequest request;
+    request.tileSize = 32;
+    job.grid = plan_tile_grid(96, 64, request);
+    job.qualities = {20, 60, 95};
+    job.used = std::move(used);
+    job.folder = folder;
+    job.tileUri = "t/q{q}/{x}_{y}.jpg";
+    job.tablesUri = "t/q{q}/tables.jpg";
+    job.packUri = "t/q{q}.pack";
+    job.weights = &weights;
+    return job;
+  };
+  SilentProgress quiet;
+  const std::vector<std::uint8_t> all = {1, 1, 0, 1, 1, 1}, fewer = {1, 0, 0, 1, 1, 0};  // 3x2 tiles
+  const LadderResult whole = encode_ladder(job_in(root / "whole", all), quiet);
+  LadderResult later = encode_ladder(job_in(root / "later", fewer), quiet);
+  encode_more_tiles(job_in(root / "later", all), {1, 5}, later, quiet);
+  EXPECT_EQ(later.sizes, whole.sizes);
+  EXPECT_EQ(later.distortions, whole.distortions);
+  auto bytes = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::vector<char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  std::size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(root / "whole")) {
+    if (!e.is_regular_file()) continue;
+    ++files;
+    const fs::path other = root / "later" / e.path().lexically_relative(root / "whole");
+    EXPECT_EQ(bytes(e.path()), bytes(other)) << other;
+  }
+  EXPECT_EQ(files, 3u * (6 + 2)) << "per quality: six tiles, the tables and the pack";
+  fs::remove_all(root);
+}
+
 TEST(QualityLadder, DefaultsToTenToAHundredInFives) {
   TileOptions o;
   const auto ladder = quality_ladder(o);
