@@ -217,6 +217,28 @@ TEST_P(TilesOfScan, TheCoreTextureIsAReducedJpeg) {
   EXPECT_NEAR(double(w) / h, double(tex_.width) / tex_.height, 0.01);
 }
 
+// With more than one core the texture's work runs beside the level chain (and the tiles a coarser level
+// adds are encoded afterwards); with one it runs after it. Both give the same bundle, byte for byte.
+TEST_P(TilesOfScan, OneThreadWritesTheSameBundle) {
+  ConvertOptions options;
+  options.input = test::shared_data() / "meshes" / GetParam();
+  options.outputDir = dir_.path() / "one_thread";
+  options.lod.threads = 1;
+  options.tiles.threads = 1;
+  SilentProgress progress;
+  const ConvertResult one = convert(options, progress);
+  const fs::path many = core_.parent_path();
+  std::size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(many)) {
+    if (!e.is_regular_file()) continue;
+    ++files;
+    const fs::path other = options.outputDir / e.path().lexically_relative(many);
+    ASSERT_TRUE(fs::exists(other)) << other;
+    EXPECT_EQ(test::file_bytes(e.path()), test::file_bytes(other)) << other;
+  }
+  EXPECT_EQ(files, one.files.size());
+}
+
 INSTANTIATE_TEST_SUITE_P(Scans, TilesOfScan, testing::Values("spot/spot.obj", "danish_statue_maria/Maria.obj"), [](const auto& param_info) {
   return fs::path(param_info.param).stem().string();
 });
