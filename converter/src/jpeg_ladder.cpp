@@ -86,6 +86,7 @@ JpegParts encode_tile(JpegEncoder& encoder, JpegDecoder& decoder, const LadderJo
   return split_jpeg_tables(jpeg);
 }
 
+// Every file goes where the bundle's URI templates say a client will look for it.
 fs::path place(const LadderJob& job, const std::string& uri_template, int q, int x, int y) {
   return job.folder / expand_uri_template(uri_template, q, std::uint32_t(x), std::uint32_t(y));
 }
@@ -104,12 +105,10 @@ LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
   for (int y = 0; y < g.rows; ++y)
     for (int x = 0; x < g.columns; ++x)
       if (!job.used[std::size_t(y * g.columns + x)]) flat[std::size_t(y * g.columns + x)] = flat_tile(px, g, x, y);
-  // Every file goes where the bundle's URI templates say a client will look for it.
-  auto place = [&](const std::string& uri_template, int q, int x, int y) { return texmesh::place(job, uri_template, q, x, y); };
   for (int q : job.qualities) {
-    fs::create_directories(place(job.tablesUri, q, 0, 0).parent_path());
-    if (job.separateFiles) fs::create_directories(place(job.tileUri, q, 0, 0).parent_path());
-    if (job.packs) fs::create_directories(place(job.packUri, q, 0, 0).parent_path());
+    fs::create_directories(place(job, job.tablesUri, q, 0, 0).parent_path());
+    if (job.separateFiles) fs::create_directories(place(job, job.tileUri, q, 0, 0).parent_path());
+    if (job.packs) fs::create_directories(place(job, job.packUri, q, 0, 0).parent_path());
   }
 
   // A work item is one row of tiles at every quality: a tile's texels stay in cache while all its
@@ -126,7 +125,7 @@ LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
   for (std::size_t qi = 0; qi < qualities; ++qi) {
     packs[qi].rows.resize(std::size_t(g.rows));
     packs[qi].ready.assign(std::size_t(g.rows), false);
-    if (job.packs) packs[qi].out.open(place(job.packUri, job.qualities[qi], 0, 0), std::ios::binary);
+    if (job.packs) packs[qi].out.open(place(job, job.packUri, job.qualities[qi], 0, 0), std::ios::binary);
   }
   std::atomic<int> next_row{0};
   std::atomic<std::size_t> tiles_done{0};
@@ -155,12 +154,12 @@ LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
               std::lock_guard<std::mutex> guard(packs[qi].lock);
               if (packs[qi].tables.empty()) {
                 packs[qi].tables = parts.tables;
-                write_file(place(job.tablesUri, q, 0, 0), parts.tables);
+                write_file(place(job, job.tablesUri, q, 0, 0), parts.tables);
               } else if (packs[qi].tables != parts.tables) {
                 throw std::runtime_error("tiles of quality " + std::to_string(q) + " do not share their JPEG tables");
               }
             }
-            if (job.separateFiles) write_file(place(job.tileUri, q, x, y), parts.tile);
+            if (job.separateFiles) write_file(place(job, job.tileUri, q, x, y), parts.tile);
             sizes[qi * tiles + t] = static_cast<std::uint32_t>(parts.tile.size());
             if (job.packs) row_bytes[qi].insert(row_bytes[qi].end(), parts.tile.begin(), parts.tile.end());
             ++tiles_done;
