@@ -6,12 +6,22 @@
 
 namespace texmesh::cli {
 
+namespace {
+
+// The step of that name, added at the end the first time it runs.
+template <typename Step>
+std::size_t step_named(std::vector<Step>& steps, std::string_view name) {
+  auto it = std::find_if(steps.begin(), steps.end(), [&](const Step& s) { return s.name == name; });
+  if (it == steps.end()) it = steps.insert(steps.end(), Step{std::string(name), 0, 0});
+  ++it->runs;
+  return std::size_t(it - steps.begin());
+}
+
+}  // namespace
+
 void StepTimes::begin(std::string_view step, Clock::time_point now) {
   end(now);
-  auto it = std::find_if(steps_.begin(), steps_.end(), [&](const Step& s) { return s.name == step; });
-  if (it == steps_.end()) it = steps_.insert(steps_.end(), Step{std::string(step), 0, 0});
-  ++it->runs;
-  open_ = std::size_t(it - steps_.begin()) + 1;
+  open_ = step_named(steps_, step) + 1;
   started_ = now;
 }
 
@@ -21,12 +31,7 @@ void StepTimes::end(Clock::time_point now) {
   open_ = 0;
 }
 
-void StepTimes::beside(std::string_view step, double seconds) {
-  auto it = std::find_if(beside_.begin(), beside_.end(), [&](const Step& s) { return s.name == step; });
-  if (it == beside_.end()) it = beside_.insert(beside_.end(), Step{std::string(step), 0, 0});
-  ++it->runs;
-  it->seconds += seconds;
-}
+void StepTimes::beside(std::string_view step, double seconds) { beside_[step_named(beside_, step)].seconds += seconds; }
 
 std::string StepTimes::table(double total_seconds, Clock::time_point now) {
   end(now);

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iterator>
 
 #include "core_model.h"
+#include "file_bytes.h"
 #include "level_writer.h"
 #include "material_maps.h"
 #include "background_job.h"
@@ -33,11 +33,6 @@
 namespace texmesh {
 namespace fs = std::filesystem;
 namespace {
-
-std::vector<std::uint8_t> read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 // Which primitives show each texture, and whether any of their materials blends.
 struct TextureUse {
@@ -252,7 +247,7 @@ ConvertResult write_bundle(StagedDirectory& staged, const Scan& scan, const Conv
     ExportedImage image{tilings.back().fallbackFile, "image/jpeg", {}};
     if (options.glb) {  // the image goes inside the GLB, not beside it
       const fs::path file = staged.path() / image.fileName;
-      image.embedded = read_bytes(file);
+      image.embedded = read_whole_file(file);
       fs::remove(file);
     }
     images.push_back(std::move(image));

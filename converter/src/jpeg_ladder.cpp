@@ -11,6 +11,7 @@
 #include <mutex>
 #include <thread>
 
+#include "file_bytes.h"
 #include "parallel.h"
 #include "texmesh/jpeg_codec.h"
 #include "texmesh/tile_addressing.h"
@@ -31,16 +32,6 @@ void write_file(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
   }
   if (fd >= 0 && ::close(fd) != 0) ok = false;
   if (!ok) throw UserError(path.string() + ": cannot write tile");
-}
-
-std::vector<std::uint8_t> read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  const std::streamoff length = in ? std::streamoff(in.tellg()) : -1;
-  if (length < 0) throw UserError(path.string() + ": cannot read");
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(length));
-  in.seekg(0);
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()))) throw UserError(path.string() + ": cannot read");
-  return bytes;
 }
 
 // A tile-sized block in the tile's mean colour: what an unused tile is stored as.
@@ -232,7 +223,7 @@ void encode_more_tiles(const LadderJob& job, const std::vector<std::size_t>& now
   std::uint64_t done = 0;
   for (std::size_t qi = 0; qi < job.qualities.size(); ++qi) {
     const int q = job.qualities[qi];
-    const std::vector<std::uint8_t> tables = read_file(place(job, job.tablesUri, q, 0, 0));
+    const std::vector<std::uint8_t> tables = read_whole_file(place(job, job.tablesUri, q, 0, 0));
     std::vector<std::vector<std::uint8_t>> fresh(tiles);
     for (std::size_t t : now_used) {
       const int x = int(t % std::size_t(g.columns)), y = int(t / std::size_t(g.columns));
@@ -246,7 +237,7 @@ void encode_more_tiles(const LadderJob& job, const std::vector<std::size_t>& now
     if (!job.packs) continue;
     // The pack again, the new tiles in their places, every other tile's bytes as they were.
     const fs::path pack_file = place(job, job.packUri, q, 0, 0);
-    const std::vector<std::uint8_t> old_pack = read_file(pack_file);
+    const std::vector<std::uint8_t> old_pack = read_whole_file(pack_file);
     std::vector<std::uint8_t> pack;
     std::size_t offset = 0;
     for (std::size_t t = 0; t < tiles; ++t) {

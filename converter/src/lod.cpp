@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <numeric>
 #include <optional>
-#include <thread>
 
 #include <meshoptimizer.h>
 
+#include "background_job.h"
 #include "decimation.h"
 #include "parallel.h"
 #include "scale_space.h"
@@ -102,14 +101,8 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
   std::vector<std::uint32_t> original;
   for (const Primitive& p : mesh.primitives) original.insert(original.end(), p.indices.begin(), p.indices.end());
   std::optional<SurfaceErrorMeter> meter;
-  std::exception_ptr meter_failed;  // out of memory there is this run's error, not a terminate
-  std::jthread building_meter([&] {
-    try {
-      meter.emplace(mesh.positions, original, options.errorSamples, options.threads);
-    } catch (...) {
-      meter_failed = std::current_exception();
-    }
-  });
+  BackgroundJob building_meter;  // out of memory there is this run's error, handed back, not a terminate
+  building_meter.start([&] { meter.emplace(mesh.positions, original, options.errorSamples, options.threads); });
 
   DecimationOptions dec;
   dec.targets = options.targets;
@@ -148,8 +141,8 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
 
   const std::size_t levels = decimation.levels.size();
   progress.begin("measuring level error", levels);
-  building_meter.join();
-  if (meter_failed) std::rethrow_exception(meter_failed);
+  building_meter.wait(progress);
+  building_meter.rethrow_failure();
   // Every coarser level measured at once: each measurement's own serial parts (its tree, its samples)
   // overlap the others'.
   std::vector<SurfaceError> errors(levels);
