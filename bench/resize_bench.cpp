@@ -1,4 +1,4 @@
-// The core texture's reduction (issue 14, item 3): texmesh's box filter against OpenImageIO's default
+// The core texture's reduction (issue 14, item 3): texmesh's reduction (whole factors a box, others a widened cubic) against OpenImageIO's default
 // (Lanczos, what convert used before) and against one TurboJPEG decode of the source, interleaved in one
 // process; and what each reduction costs the picture as the client shows it (scaled back up bilinearly,
 // PSNR against the source).
@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int side = std::atoi(argv[1]);
-  std::printf("| image | source | box (ms) | Lanczos (ms) | TurboJPEG decode (ms) | box / decode | Lanczos / decode | shown PSNR box / Lanczos (dB) | peak RSS box / Lanczos (MB) |\n");
+  std::printf("| image | source | texmesh (ms) | Lanczos (ms) | TurboJPEG decode (ms) | texmesh / decode | Lanczos / decode | shown PSNR texmesh / Lanczos (dB) | peak RSS texmesh / Lanczos (MB) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (int i = 2; i < argc; ++i) {
     Pixels source = load_pixels(probe_image(argv[i], argv[i], 0));

@@ -27,6 +27,7 @@ add_library(texmesh_converter_core STATIC
   src/image_io.cpp
   src/png_file.cpp
   src/area_reduce.cpp
+  src/cubic_reduce.cpp
   src/mesh_builder.cpp
   src/mtl_parser.cpp
   src/obj_parser.cpp
@@ -44,7 +45,7 @@ add_library(texmesh_converter_core STATIC
 texmesh_target_defaults(texmesh_converter_core)
 # The distortion of every tile at every quality: the one loop the compiler should vectorise (at -O2 GCC's
 # cost model leaves it scalar; -O3 makes it about twice as fast).
-set_source_files_properties(src/weighted_error.cpp PROPERTIES COMPILE_OPTIONS -O3)
+set_source_files_properties(src/weighted_error.cpp src/cubic_reduce.cpp src/area_reduce.cpp PROPERTIES COMPILE_OPTIONS -O3)
 target_include_directories(texmesh_converter_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE src)
 set_target_properties(texmesh_converter_core PROPERTIES EXPORT_NAME converter_core)

@@ -27,6 +27,7 @@ texmesh_integration_test(cli_tests SOURCES integration/cli_test.cpp LIBS texmesh
 texmesh_integration_test(tiles_tests SOURCES integration/tiles_test.cpp LIBS texmesh::converter libjpeg-turbo::turbojpeg)
 texmesh_integration_test(bad_images_tests SOURCES integration/bad_images_test.cpp LIBS texmesh::converter libjpeg-turbo::turbojpeg PkgConfig::OIIO)
 texmesh_integration_test(image_readers_tests SOURCES integration/image_readers_test.cpp LIBS texmesh::converter PNG::PNG PkgConfig::OIIO)
+texmesh_integration_test(reduction_quality_tests SOURCES integration/reduction_quality_test.cpp LIBS texmesh::converter PkgConfig::OIIO)
 texmesh_integration_test(stream_session_tests SOURCES integration/stream_session_test.cpp LIBS texmesh::converter texmesh::streamer SCAN_BUNDLES)
 texmesh_integration_test(lod_bundle_tests SOURCES integration/lod_bundle_test.cpp LIBS texmesh::converter draco::draco)
 texmesh_integration_test(material_maps_tests SOURCES integration/material_maps_test.cpp LIBS texmesh::converter texmesh::streamer SCAN_BUNDLES)
