@@ -38,8 +38,8 @@ Pixels load_pixels(const TextureImage& image);
 // Writes 8-bit pixels as PNG (1 to 4 channels). Throws UserError naming the file when it cannot be written.
 void write_png(const std::filesystem::path& path, const Pixels& pixels);
 
-// A box-filtered reduction so the longer side is at most `max_side` (a copy when it already is): each
-// output texel the mean of the source area it covers (converter/src/area_reduce.cpp).
+// A reduction so the longer side is at most `max_side` (a copy when it already is): by whole factors the
+// mean of each block, by any other a cubic widened by the factor (converter/src/area_reduce.cpp).
 // `progress` hears the output rows done, band by band (and may throw to stop).
 Pixels resize_to_fit(const Pixels& pixels, int max_side, const std::function<void(int rows_done, int rows)>& progress = {});
 
