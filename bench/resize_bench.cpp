@@ -1,7 +1,7 @@
-// The core texture's reduction (issue 14, item 3): texmesh's reduction (whole factors a box, others a widened cubic) against OpenImageIO's default
-// (Lanczos, what convert used before) and against one TurboJPEG decode of the source, interleaved in one
-// process; and what each reduction costs the picture as the client shows it (scaled back up bilinearly,
-// PSNR against the source).
+// The core texture's reduction (issue 14, item 3): texmesh's (whole factors a box, others a widened cubic)
+// against OpenImageIO's default (Lanczos-3, what convert used before) and against one TurboJPEG decode of
+// the source, interleaved in one process; and what each reduction costs the picture as the client shows it
+// (scaled back up bilinearly, PSNR against the source).
 //   bench_resize SIDE IMAGE...   reduce each image so its longer side is SIDE (convert's default: 1024)
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>

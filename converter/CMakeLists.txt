@@ -43,8 +43,8 @@ add_library(texmesh_converter_core STATIC
   src/weighted_error.cpp
 )
 texmesh_target_defaults(texmesh_converter_core)
-# The distortion of every tile at every quality: the one loop the compiler should vectorise (at -O2 GCC's
-# cost model leaves it scalar; -O3 makes it about twice as fast).
+# Loops the compiler should vectorise, which GCC's -O2 cost model leaves scalar (-O3 makes each about twice
+# as fast): the distortion of every tile at every quality, and the texture's reductions.
 set_source_files_properties(src/weighted_error.cpp src/cubic_reduce.cpp src/area_reduce.cpp PROPERTIES COMPILE_OPTIONS -O3)
 target_include_directories(texmesh_converter_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE src)
