@@ -19,6 +19,32 @@
 #endif
 
 namespace texmesh {
+namespace detail {
+
+void add_two_rows_any(std::int32_t* sums, const std::uint8_t* a, const std::uint8_t* b, std::int16_t wa, std::int16_t wb, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) sums[i] += wa * std::int32_t(a[i]) + wb * std::int32_t(b[i]);
+}
+
+#if defined(__x86_64__)
+// Multiply-add in pairs (vpmaddwd: sixteen products an instruction, a's and b's texels side by side): the
+// whole reduction 10-15% faster than with the auto-vectorised loop. (The same across the strip gained nothing.)
+__attribute__((target("avx2"))) void add_two_rows_avx2(std::int32_t* sums, const std::uint8_t* a, const std::uint8_t* b, std::int16_t wa, std::int16_t wb,
+                                                       std::size_t n) {
+  const __m256i weights = _mm256_set1_epi32(int(std::uint32_t(std::uint16_t(wa)) | (std::uint32_t(std::uint16_t(wb)) << 16)));
+  std::size_t i = 0;
+  for (; i + 16 <= n; i += 16) {
+    const __m128i va = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + i)), vb = _mm_loadu_si128(reinterpret_cast<const __m128i*>(b + i));
+    __m256i* out = reinterpret_cast<__m256i*>(sums + i);
+    _mm256_storeu_si256(out, _mm256_add_epi32(_mm256_loadu_si256(out), _mm256_madd_epi16(_mm256_cvtepu8_epi16(_mm_unpacklo_epi8(va, vb)), weights)));
+    _mm256_storeu_si256(out + 1,
+                        _mm256_add_epi32(_mm256_loadu_si256(out + 1), _mm256_madd_epi16(_mm256_cvtepu8_epi16(_mm_unpackhi_epi8(va, vb)), weights)));
+  }
+  add_two_rows_any(sums + i, a + i, b + i, wa, wb, n - i);
+}
+#endif
+
+}  // namespace detail
+
 namespace {
 
 constexpr int kStrip = 16;         // output rows made together
@@ -79,37 +105,14 @@ Taps cubic_taps(int source, int target) {
   return taps;
 }
 
-// sums[i] += wa * a[i] + wb * b[i] for i < n: the filter down the columns, two source rows at a time.
-void add_two_rows_any(std::int32_t* sums, const std::uint8_t* a, const std::uint8_t* b, std::int16_t wa, std::int16_t wb, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) sums[i] += wa * std::int32_t(a[i]) + wb * std::int32_t(b[i]);
-}
-
-#if defined(__x86_64__)
-// Multiply-add in pairs (vpmaddwd: sixteen products an instruction, a's and b's texels side by side): the
-// whole reduction 10-15% faster than with the auto-vectorised loop. (The same across the strip gained nothing.)
-__attribute__((target("avx2"))) void add_two_rows_avx2(std::int32_t* sums, const std::uint8_t* a, const std::uint8_t* b, std::int16_t wa, std::int16_t wb,
-                                                       std::size_t n) {
-  const __m256i weights = _mm256_set1_epi32(int(std::uint32_t(std::uint16_t(wa)) | (std::uint32_t(std::uint16_t(wb)) << 16)));
-  std::size_t i = 0;
-  for (; i + 16 <= n; i += 16) {
-    const __m128i va = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + i)), vb = _mm_loadu_si128(reinterpret_cast<const __m128i*>(b + i));
-    __m256i* out = reinterpret_cast<__m256i*>(sums + i);
-    _mm256_storeu_si256(out, _mm256_add_epi32(_mm256_loadu_si256(out), _mm256_madd_epi16(_mm256_cvtepu8_epi16(_mm_unpacklo_epi8(va, vb)), weights)));
-    _mm256_storeu_si256(out + 1,
-                        _mm256_add_epi32(_mm256_loadu_si256(out + 1), _mm256_madd_epi16(_mm256_cvtepu8_epi16(_mm_unpackhi_epi8(va, vb)), weights)));
-  }
-  add_two_rows_any(sums + i, a + i, b + i, wa, wb, n - i);
-}
-#endif
-
 using AddTwoRows = void (*)(std::int32_t*, const std::uint8_t*, const std::uint8_t*, std::int16_t, std::int16_t, std::size_t);
 
 AddTwoRows add_two_rows_for_this_cpu() {
 #if defined(__x86_64__)
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx2")) return add_two_rows_avx2;
+  if (__builtin_cpu_supports("avx2")) return detail::add_two_rows_avx2;
 #endif
-  return add_two_rows_any;
+  return detail::add_two_rows_any;
 }
 
 std::uint8_t to_byte(std::int32_t sum) {

@@ -2,6 +2,9 @@
 // against Lanczos-3: tests/integration/reduction_quality_test.cpp).
 #include <gtest/gtest.h>
 
+#include <random>
+
+#include "cubic_reduce.h"
 #include "texmesh/image_io.h"
 
 namespace texmesh {
@@ -59,6 +62,29 @@ TEST(AreaReduce, KeepsTheMeanAndTheAspectAndReportsEveryRow) {
   EXPECT_NEAR(double(cubic) / double(fractional.data.size()), double(total) / double(in.data.size()), 1.0);
   // Already small enough: unchanged.
   EXPECT_EQ(resize_to_fit(in, 1000).data, in.data);
+}
+
+TEST(AreaReduce, TheVectorisedFilterDownTheColumnsAddsWhatThePortableLoopAdds) {
+#if defined(__x86_64__)
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2, so the reduction uses only the portable loop";
+  std::mt19937 random(7);
+  std::uniform_int_distribution<int> byte(0, 255), weight(-4000, 16384);
+  // Lengths below, at and around the 16-texel step, and a row's worth with a tail.
+  for (std::size_t n : {0, 1, 15, 16, 17, 31, 100, 3077}) {
+    std::vector<std::uint8_t> a(n), b(n);
+    std::vector<std::int32_t> start(n);
+    for (std::size_t i = 0; i < n; ++i) a[i] = std::uint8_t(byte(random)), b[i] = std::uint8_t(byte(random)), start[i] = weight(random) * 100;
+    for (int trial = 0; trial < 4; ++trial) {
+      const auto wa = std::int16_t(weight(random)), wb = std::int16_t(trial == 3 ? 0 : weight(random));
+      std::vector<std::int32_t> portable = start, vectorised = start;
+      detail::add_two_rows_any(portable.data(), a.data(), b.data(), wa, wb, n);
+      detail::add_two_rows_avx2(vectorised.data(), a.data(), b.data(), wa, wb, n);
+      ASSERT_EQ(vectorised, portable) << n << " texels, weights " << wa << " and " << wb;
+    }
+  }
+#else
+  GTEST_SKIP() << "the vectorised filter is for x86-64 only";
+#endif
 }
 
 }  // namespace
