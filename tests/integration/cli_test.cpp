@@ -325,8 +325,13 @@ TEST(Cli, InterruptedRunStopsTheTextureWorkBesideTheLevels) {
   TempDir out;
   const std::string scan = (test::shared_data() / "meshes/smithsonian_usnm_1145291/usnm_1145291.obj").string();
   const fs::path target = out.path() / "bundle";
-  for (int ms : {250, 400, 550, 700, 850}) {
+  for (int ms : {200, 350, 500, 650, 800}) {
     test::Process p({kCli, "convert", scan, "-o", target.string()});
+    // Timed from when the run is under way (its staging folder exists): before that the process may still
+    // be starting (it restarts itself with huge pages, and a restarted image has no handler until main),
+    // which a slow build such as the sanitizers' stretches past a fixed delay from the spawn.
+    const fs::path staging = out.path() / (".bundle.texmesh-staging-" + std::to_string(p.pid()));
+    for (int i = 0; i < 5000 && !fs::exists(staging); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     std::this_thread::sleep_for(std::chrono::milliseconds(ms));
     const auto signalled = std::chrono::steady_clock::now();
     p.signal(SIGINT);
