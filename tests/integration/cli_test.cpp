@@ -40,6 +40,16 @@ std::size_t entries(const fs::path& dir) {
   return n;
 }
 
+// Waits (up to 5 s) until a convert writing `target` is under way: its staging folder exists beside the
+// target. Before that the process may still be starting (it restarts itself with huge pages, and a
+// restarted image has no Ctrl-C handler until main), which a slow build such as the sanitizers'
+// stretches past any fixed delay from the spawn. Returns the staging folder.
+fs::path wait_until_under_way(const test::Process& p, const fs::path& target) {
+  const fs::path staging = target.parent_path() / ("." + target.filename().string() + ".texmesh-staging-" + std::to_string(p.pid()));
+  for (int i = 0; i < 5000 && !fs::exists(staging); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  return staging;
+}
+
 TEST(Cli, HelpForEverySubcommandHasExamples) {
   for (const char* sub : {"convert", "inspect"}) {
     const auto r = run({kCli, sub, "--help"});
@@ -299,9 +309,7 @@ TEST(Cli, KilledOrInterruptedRunLeavesNoPartialOutput) {
   const fs::path target = out.path() / "bundle";
   for (int sig : {SIGKILL, SIGINT, SIGTERM}) {
     test::Process p({kCli, "convert", scan, "-o", target.string()});
-    // Signal once the run is under way: its staging folder exists beside the target.
-    const fs::path staging = out.path() / (".bundle.texmesh-staging-" + std::to_string(p.pid()));
-    for (int i = 0; i < 1000 && !fs::exists(staging); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    const fs::path staging = wait_until_under_way(p, target);
     p.signal(sig);
     const auto r = p.wait();
     if (r.exitCode == 0) continue;  // finished before the signal: nothing to check on this machine
@@ -327,11 +335,7 @@ TEST(Cli, InterruptedRunStopsTheTextureWorkBesideTheLevels) {
   const fs::path target = out.path() / "bundle";
   for (int ms : {200, 350, 500, 650, 800}) {
     test::Process p({kCli, "convert", scan, "-o", target.string()});
-    // Timed from when the run is under way (its staging folder exists): before that the process may still
-    // be starting (it restarts itself with huge pages, and a restarted image has no handler until main),
-    // which a slow build such as the sanitizers' stretches past a fixed delay from the spawn.
-    const fs::path staging = out.path() / (".bundle.texmesh-staging-" + std::to_string(p.pid()));
-    for (int i = 0; i < 5000 && !fs::exists(staging); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    wait_until_under_way(p, target);  // timed from there, not from the spawn
     std::this_thread::sleep_for(std::chrono::milliseconds(ms));
     const auto signalled = std::chrono::steady_clock::now();
     p.signal(SIGINT);
