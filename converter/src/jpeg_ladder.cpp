@@ -65,10 +65,11 @@ JpegImage tile_image(const LadderJob& job, const std::vector<std::uint8_t>& flat
   return image;
 }
 
-// One tile at one quality, split from its tables; `distortion` (when not null, for a used tile) what it
-// costs the picture: the tile as a client decodes it, against the source.
-JpegParts encode_tile(JpegEncoder& encoder, JpegDecoder& decoder, const LadderJob& job, const JpegImage& image, int x, int y, int q, double* distortion) {
-  const std::vector<std::uint8_t> jpeg = encoder.encode(image, q);
+// The tile whose planes the encoder holds (load_planes) at one quality, split from its tables;
+// `distortion` (when not null, for a used tile) what it costs the picture: the tile as a client decodes
+// it, against the source.
+JpegParts encode_tile(JpegEncoder& encoder, JpegDecoder& decoder, const LadderJob& job, int x, int y, int q, double* distortion) {
+  const std::span<const std::uint8_t> jpeg = encoder.encode_planes(q);
   if (distortion) {
     int dw = 0, dh = 0;
     const std::vector<std::uint8_t>& decoded = decoder.decode(jpeg, job.pixels->channels, dw, dh);
@@ -136,11 +137,11 @@ LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
         for (auto& r : row_bytes) r.clear();
         for (int x = 0; x < g.columns && !stop; ++x) {
           const std::size_t t = std::size_t(y * g.columns + x);
-          const JpegImage image = tile_image(job, flat[t], x, y);
+          encoder.load_planes(tile_image(job, flat[t], x, y));
           for (std::size_t qi = 0; qi < qualities; ++qi) {
             const int q = job.qualities[qi];
             const JpegParts parts =
-                encode_tile(encoder, decoder, job, image, x, y, q, job.weights && job.used[t] ? &result.distortions[qi * tiles + t] : nullptr);
+                encode_tile(encoder, decoder, job, x, y, q, job.weights && job.used[t] ? &result.distortions[qi * tiles + t] : nullptr);
             {
               std::lock_guard<std::mutex> guard(packs[qi].lock);
               if (packs[qi].tables.empty()) {
@@ -227,7 +228,8 @@ void encode_more_tiles(const LadderJob& job, const std::vector<std::size_t>& now
     std::vector<std::vector<std::uint8_t>> fresh(tiles);
     for (std::size_t t : now_used) {
       const int x = int(t % std::size_t(g.columns)), y = int(t / std::size_t(g.columns));
-      JpegParts parts = encode_tile(encoder, decoder, job, tile_image(job, {}, x, y), x, y, q, job.weights ? &result.distortions[qi * tiles + t] : nullptr);
+      encoder.load_planes(tile_image(job, {}, x, y));
+      JpegParts parts = encode_tile(encoder, decoder, job, x, y, q, job.weights ? &result.distortions[qi * tiles + t] : nullptr);
       if (parts.tables != tables) throw UserError("encoding tiles: tiles of quality " + std::to_string(q) + " do not share their JPEG tables");
       if (job.separateFiles) write_file(place(job, job.tileUri, q, x, y), parts.tile);
       result.sizes[qi * tiles + t] = static_cast<std::uint32_t>(parts.tile.size());

@@ -18,21 +18,58 @@ JpegEncoder::~JpegEncoder() {
   tjDestroy(static_cast<tjhandle>(handle_));
 }
 
+namespace {
+
+int subsampling_of(const JpegImage& image, Chroma chroma) {
+  return image.channels == 1 ? TJSAMP_GRAY : (chroma == Chroma::Full ? TJSAMP_444 : TJSAMP_420);
+}
+
+}  // namespace
+
+void JpegEncoder::reserve_output(int width, int height, int subsampling) {
+  const unsigned long bound = tjBufSize(width, height, subsampling);
+  if (bound <= capacity_) return;
+  tjFree(buffer_);
+  buffer_ = tjAlloc(static_cast<int>(bound));
+  capacity_ = buffer_ ? bound : 0;
+  if (!buffer_) throw std::runtime_error("TurboJPEG: out of memory");
+}
+
 std::vector<std::uint8_t> JpegEncoder::encode(const JpegImage& image, int quality, Chroma chroma) {
   const int format = image.channels == 1 ? TJPF_GRAY : TJPF_RGB;
-  const int subsampling = image.channels == 1 ? TJSAMP_GRAY : (chroma == Chroma::Full ? TJSAMP_444 : TJSAMP_420);
-  const unsigned long bound = tjBufSize(image.width, image.height, subsampling);
-  if (bound > capacity_) {
-    tjFree(buffer_);
-    buffer_ = tjAlloc(static_cast<int>(bound));
-    if (!buffer_) throw std::runtime_error("TurboJPEG: out of memory");
-    capacity_ = bound;
-  }
+  const int subsampling = subsampling_of(image, chroma);
+  reserve_output(image.width, image.height, subsampling);
   unsigned long size = capacity_;
   if (tjCompress2(static_cast<tjhandle>(handle_), image.pixels, image.width, image.pitch, image.height, format, &buffer_, &size, subsampling,
                   quality, TJFLAG_ACCURATEDCT | TJFLAG_NOREALLOC) != 0)
     throw std::runtime_error(std::string("TurboJPEG: ") + tjGetErrorStr2(static_cast<tjhandle>(handle_)));
   return {buffer_, buffer_ + size};
+}
+
+void JpegEncoder::load_planes(const JpegImage& image, Chroma chroma) {
+  const int format = image.channels == 1 ? TJPF_GRAY : TJPF_RGB;
+  const int subsampling = subsampling_of(image, chroma);
+  const unsigned long bytes = tjBufSizeYUV2(image.width, 1, image.height, subsampling);
+  if (bytes == static_cast<unsigned long>(-1)) throw std::runtime_error(std::string("TurboJPEG: ") + tjGetErrorStr2(static_cast<tjhandle>(handle_)));
+  planes_.resize(bytes);
+  planes_subsampling_ = -1;  // nothing loaded until the conversion succeeds
+  // The same colour conversion and chroma downsampling tjCompress2 runs inside (libjpeg's own code).
+  if (tjEncodeYUV3(static_cast<tjhandle>(handle_), image.pixels, image.width, image.pitch, image.height, format, planes_.data(), 1, subsampling,
+                   TJFLAG_ACCURATEDCT) != 0)
+    throw std::runtime_error(std::string("TurboJPEG: ") + tjGetErrorStr2(static_cast<tjhandle>(handle_)));
+  planes_width_ = image.width;
+  planes_height_ = image.height;
+  planes_subsampling_ = subsampling;
+}
+
+std::span<const std::uint8_t> JpegEncoder::encode_planes(int quality) {
+  if (planes_subsampling_ < 0) throw std::logic_error("JpegEncoder::encode_planes before load_planes");
+  reserve_output(planes_width_, planes_height_, planes_subsampling_);
+  unsigned long size = capacity_;
+  if (tjCompressFromYUV(static_cast<tjhandle>(handle_), planes_.data(), planes_width_, 1, planes_height_, planes_subsampling_, &buffer_, &size, quality,
+                        TJFLAG_ACCURATEDCT | TJFLAG_NOREALLOC) != 0)
+    throw std::runtime_error(std::string("TurboJPEG: ") + tjGetErrorStr2(static_cast<tjhandle>(handle_)));
+  return {buffer_, size};
 }
 
 JpegParts split_jpeg_tables(std::span<const std::uint8_t> j) {

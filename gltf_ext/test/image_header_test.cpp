@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -92,6 +93,61 @@ TEST(JpegDecoder, CheckFailsWhereDecodeFails) {
     EXPECT_THROW(decoder.check(damaged, w, h), std::runtime_error) << channels << " channels, damaged";
     EXPECT_THROW(decoder.check(jpeg, w, h, 136 * 71), std::runtime_error) << "more texels than the caller allows";
   }
+}
+
+double psnr_against(const std::vector<std::uint8_t>& decoded, const JpegImage& source) {
+  double sum = 0;
+  for (int y = 0; y < source.height; ++y)
+    for (int x = 0; x < source.width * source.channels; ++x) {
+      const double d = double(decoded[std::size_t(y * source.width * source.channels + x)]) - source.pixels[std::size_t(y) * std::size_t(source.pitch) + std::size_t(x)];
+      sum += d * d;
+    }
+  return 10 * std::log10(255.0 * 255.0 * source.width * source.height * source.channels / std::max(sum, 1e-9));
+}
+
+// The ladder's encoder converts a tile to YCbCr once and codes it at every quality. Each stream is the
+// one tjCompress2 writes from the pixels, byte for byte, whenever the chroma planes need no padding
+// (grey, 4:4:4, or 4:2:0 with sides a multiple of 16), whatever the pitch (a tile inside a wider
+// texture); a 4:2:0 tile with ragged sides (a texture's last column or row of tiles) has its chroma padded
+// from the reduced plane instead of from the texels, which changes bits beyond the image and nothing a
+// viewer sees: the same tables, a size within 1%, and a quality no more than 0.05 dB lower (in practice
+// within 0.01 dB either way).
+TEST(JpegEncoder, EncodingLoadedPlanesWritesTheStreamEncodeWrites) {
+  const int texture_width = 211, texture_height = 150;
+  std::vector<std::uint8_t> texture(std::size_t(texture_width) * texture_height * 3);
+  for (std::size_t i = 0; i < texture.size(); ++i)
+    texture[i] = std::uint8_t(((i / 3) % 211) + 40 * ((i * 2654435761u) >> 29) + 17 * (i % 3) + 30 * std::sin(double(i / 3 / 211) / 9.0));
+  JpegEncoder once, planes;
+  std::size_t identical = 0, ragged = 0;
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{128, 128}, {16, 48}, {37, 23}, {1, 1}, {200, 9}, {211, 150}})
+    for (int channels : {1, 3})
+      for (Chroma chroma : {Chroma::Subsampled, Chroma::Full}) {
+        const int pitch = channels == 3 ? texture_width * 3 : texture_width;
+        const JpegImage image{texture.data() + (texture_height - h) / 2 * pitch, w, h, pitch, channels};
+        const bool padded = channels == 3 && chroma == Chroma::Subsampled && (w % 16 || h % 16);
+        planes.load_planes(image, chroma);
+        for (int q : {5, 37, 80, 100}) {
+          const std::vector<std::uint8_t> expected = once.encode(image, q, chroma);
+          const std::span<const std::uint8_t> got = planes.encode_planes(q);
+          const std::string what = std::to_string(w) + "x" + std::to_string(h) + ", " + std::to_string(channels) + " channel(s), " +
+                                   (chroma == Chroma::Full ? "4:4:4" : "4:2:0") + ", quality " + std::to_string(q);
+          if (!padded) {
+            EXPECT_TRUE(std::equal(got.begin(), got.end(), expected.begin(), expected.end())) << what << ": " << got.size() << " bytes against " << expected.size();
+            ++identical;
+            continue;
+          }
+          const std::vector<std::uint8_t> ours(got.begin(), got.end());
+          EXPECT_EQ(split_jpeg_tables(ours).tables, split_jpeg_tables(expected).tables) << what;
+          int dw = 0, dh = 0;
+          const double a = psnr_against(decode_jpeg(ours, channels, dw, dh), image), b = psnr_against(decode_jpeg(expected, channels, dw, dh), image);
+          EXPECT_GT(a, b - 0.05) << what << ": " << a << " dB against " << b;
+          EXPECT_NEAR(double(ours.size()), double(expected.size()), 0.01 * double(expected.size())) << what;
+          ++ragged;
+        }
+      }
+  EXPECT_EQ(identical, 4u * (12 + 6 + 2));
+  EXPECT_EQ(ragged, 4u * 4);
+  EXPECT_THROW(JpegEncoder().encode_planes(80), std::logic_error);
 }
 
 }  // namespace

@@ -30,10 +30,22 @@ class JpegEncoder {
   // Baseline JPEG (grey stays grey), standard Huffman tables.
   std::vector<std::uint8_t> encode(const JpegImage& image, int quality, Chroma chroma = Chroma::Subsampled);
 
+  // For one image at many qualities: load_planes converts it once to the JPEG's colour planes (YCbCr,
+  // chroma subsampled as asked), and each encode_planes only transforms, quantises and codes them,
+  // a quarter less work than encode. The stream stays valid until the encoder's next call. It is
+  // byte-identical to encode()'s unless 4:2:0 chroma needs padding (sides not multiples of 16), where
+  // the padding beyond the image comes from the reduced plane: same tables and quality, other bits.
+  void load_planes(const JpegImage& image, Chroma chroma = Chroma::Subsampled);
+  std::span<const std::uint8_t> encode_planes(int quality);
+
  private:
+  void reserve_output(int width, int height, int subsampling);
+
   void* handle_;
   unsigned char* buffer_ = nullptr;  // reused across calls: one allocation per encoder, not per tile
   unsigned long capacity_ = 0;
+  std::vector<std::uint8_t> planes_;  // the loaded image's Y, Cb, Cr planes, one after the other
+  int planes_width_ = 0, planes_height_ = 0, planes_subsampling_ = -1;
 };
 
 struct JpegParts {
