@@ -152,7 +152,6 @@ TextureDraft draft_texture(const TextureImage& image, const TriangleMesh& mesh, 
   progress.begin("texel weights", 0);
   d.weights = texel_weights(px.width, px.height, mesh.texcoords, mesh.positions, triangles, o.surfaceWeights, o.threads);
   progress.end();
-  d.ladder = encode_ladder(ladder_job(d, o, bundle, ladder_workers), progress);
 
   // The core's texture: the whole image, reduced, as one ordinary JPEG.
   progress.begin("fallback texture", 100);
@@ -169,6 +168,9 @@ TextureDraft draft_texture(const TextureImage& image, const TriangleMesh& mesh, 
   progress.begin("fallback distortions", 0);
   d.fallbackDistortions = fallback_distortions(d, o);
   progress.end();
+  // The ladder last: beside the levels it has one core until they are done and every core after, and
+  // the longest parallel work is best at the end, where nothing else is left to share the cores with.
+  d.ladder = encode_ladder(ladder_job(d, o, bundle, ladder_workers), progress);
   return d;
 }
 
