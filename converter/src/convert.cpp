@@ -292,7 +292,12 @@ ConvertResult write_bundle(StagedDirectory& staged, const Scan& scan, const Conv
   progress.begin("checking the written bundle", 0);
   verify_bundle(core_file, lods, fallback, options.draco);
   // Every rule of the spec, tiles decoded: a bundle that breaks one is a bug here, never moved into place.
+  // A tile read back byte for byte as the ladder decoded it is not decoded again.
   ValidationOptions every_rule{true, [&](std::size_t tiles) { progress.advance(tiles); }};
+  for (const TextureTiling& tiling : tilings)
+    for (std::uint64_t f : tiling.decodedStreams)
+      if (f) every_rule.decodedBefore.push_back(f);
+  std::sort(every_rule.decodedBefore.begin(), every_rule.decodedBefore.end());
   const ValidationResult checked = validate_bundle(core_file, every_rule);
   if (!checked.violations.empty()) {
     const Violation& v = checked.violations.front();

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "file_bytes.h"
@@ -65,17 +66,29 @@ JpegImage tile_image(const LadderJob& job, const std::vector<std::uint8_t>& flat
   return image;
 }
 
-// The tile whose planes the encoder holds (load_planes) at one quality, split from its tables;
-// `distortion` (when not null, for a used tile) what it costs the picture: the tile as a client decodes
-// it, against the source.
-JpegParts encode_tile(JpegEncoder& encoder, JpegDecoder& decoder, const LadderJob& job, int x, int y, int q, double* distortion) {
-  const std::span<const std::uint8_t> jpeg = encoder.encode_planes(q);
-  if (distortion) {
+// The tile whose planes the encoder holds (load_planes) at one quality, split from its tables. With
+// `measured` (for a used tile), what the quality costs the picture: the tile decoded as a client
+// splices it, its distortion against the source and the fingerprint of the stream decoded.
+struct Measured {
+  double* distortion;
+  std::uint64_t* fingerprint;
+};
+JpegParts encode_tile(JpegEncoder& encoder, JpegDecoder& decoder, const LadderJob& job, int x, int y, int q, std::optional<Measured> measured) {
+  JpegParts parts = split_jpeg_tables(encoder.encode_planes(q));
+  if (measured) {
+    const std::vector<std::uint8_t> stream = splice_jpeg_tables(parts.tables, parts.tile);
     int dw = 0, dh = 0;
-    const std::vector<std::uint8_t>& decoded = decoder.decode(jpeg, job.pixels->channels, dw, dh);
-    *distortion = weighted_squared_error(decoded.data(), *job.pixels, *job.weights, job.grid.x0(x), job.grid.y0(y), dw, dh);
+    const std::vector<std::uint8_t>& decoded = decoder.decode(stream, job.pixels->channels, dw, dh);
+    *measured->distortion = weighted_squared_error(decoded.data(), *job.pixels, *job.weights, job.grid.x0(x), job.grid.y0(y), dw, dh);
+    *measured->fingerprint = stream_fingerprint(stream);
   }
-  return split_jpeg_tables(jpeg);
+  return parts;
+}
+
+// The slots of tile t at quality index qi when it is measured: used, and the job has weights.
+std::optional<Measured> measured_slots(const LadderJob& job, LadderResult& result, std::size_t qi, std::size_t t, std::size_t tiles) {
+  if (!job.weights || !job.used[t]) return std::nullopt;
+  return Measured{&result.distortions[qi * tiles + t], &result.decodedStreams[qi * tiles + t]};
 }
 
 // Every file goes where the bundle's URI templates say a client will look for it.
@@ -92,7 +105,10 @@ LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
   LadderResult result;
   std::vector<std::uint32_t>& sizes = result.sizes;
   sizes.assign(qualities * tiles, 0);
-  if (job.weights) result.distortions.assign(qualities * tiles, 0.0);
+  if (job.weights) {
+    result.distortions.assign(qualities * tiles, 0.0);
+    result.decodedStreams.assign(qualities * tiles, 0);
+  }
   std::vector<std::vector<std::uint8_t>> flat(tiles);
   for (int y = 0; y < g.rows; ++y)
     for (int x = 0; x < g.columns; ++x)
@@ -140,8 +156,7 @@ LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
           encoder.load_planes(tile_image(job, flat[t], x, y));
           for (std::size_t qi = 0; qi < qualities; ++qi) {
             const int q = job.qualities[qi];
-            const JpegParts parts =
-                encode_tile(encoder, decoder, job, x, y, q, job.weights && job.used[t] ? &result.distortions[qi * tiles + t] : nullptr);
+            const JpegParts parts = encode_tile(encoder, decoder, job, x, y, q, measured_slots(job, result, qi, t, tiles));
             {
               std::lock_guard<std::mutex> guard(packs[qi].lock);
               if (packs[qi].tables.empty()) {
@@ -229,7 +244,7 @@ void encode_more_tiles(const LadderJob& job, const std::vector<std::size_t>& now
     for (std::size_t t : now_used) {
       const int x = int(t % std::size_t(g.columns)), y = int(t / std::size_t(g.columns));
       encoder.load_planes(tile_image(job, {}, x, y));
-      JpegParts parts = encode_tile(encoder, decoder, job, x, y, q, job.weights ? &result.distortions[qi * tiles + t] : nullptr);
+      JpegParts parts = encode_tile(encoder, decoder, job, x, y, q, measured_slots(job, result, qi, t, tiles));
       if (parts.tables != tables) throw UserError("encoding tiles: tiles of quality " + std::to_string(q) + " do not share their JPEG tables");
       if (job.separateFiles) write_file(place(job, job.tileUri, q, x, y), parts.tile);
       result.sizes[qi * tiles + t] = static_cast<std::uint32_t>(parts.tile.size());

@@ -35,6 +35,9 @@ struct LadderResult {
   // [quality index * tiles + tile]: the weighted squared error of the decoded tile against the source,
   // summed over its texels (mean over channels); 0 for unused tiles, empty without weights.
   std::vector<double> distortions;
+  // [quality index * tiles + tile]: stream_fingerprint of the stream those distortions were measured on
+  // (the tile spliced with its tables, decoded whole); 0 where none was.
+  std::vector<std::uint64_t> decodedStreams;
 };
 
 LadderResult encode_ladder(const LadderJob& job, Progress& progress);

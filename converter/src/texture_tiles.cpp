@@ -206,6 +206,7 @@ TextureTiling finish_texture(TextureDraft d, const LodSet& lods, const std::vect
     d.fallbackDistortions = fallback_distortions(d, o);
   }
   out.tables.sizes = std::move(d.ladder.sizes);
+  out.decodedStreams = std::move(d.ladder.decodedStreams);
   // Per level: which vertices of this texture it has, their statistics, and the Gamma table.
   progress.begin("quality tables (eq. 5)", lods.levels.size());
   const QualityRule base{o.quality, o.qualityLow, o.qualityHigh, o.deltaQ < 0 ? double(o.qualityHigh - o.qualityLow) : o.deltaQ};

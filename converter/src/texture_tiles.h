@@ -24,6 +24,7 @@ struct TextureTiling {
   TileTables tables;
   std::string fallbackFile;  // inside the bundle folder
   int fallbackWidth = 0, fallbackHeight = 0;
+  std::vector<std::uint64_t> decodedStreams;  // the ladder's (LadderResult), for the self-check
 };
 
 // Grey stays grey, everything else becomes RGB; alpha is dropped (draft_texture checks it first): the

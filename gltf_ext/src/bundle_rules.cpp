@@ -250,7 +250,7 @@ struct TileDecodeProblem {
 // tile (in index order) that fails, if any. Spread over the cores when there are enough tiles to pay for
 // the threads (the converter's self-check waits on this).
 std::optional<TileDecodeProblem> first_undecodable_tile(const TiledTexture& tex, const std::vector<std::uint8_t>& jpeg_tables,
-                                                        const std::vector<std::vector<std::uint8_t>>& tiles) {
+                                                        const std::vector<std::vector<std::uint8_t>>& tiles, const std::vector<std::uint64_t>& decoded_before) {
   std::vector<std::string> problems(tiles.size());
   std::atomic<std::size_t> next{0};
   auto work = [&] {
@@ -259,7 +259,11 @@ std::optional<TileDecodeProblem> first_undecodable_tile(const TiledTexture& tex,
       const TileRect r = tile_rect(tex, std::uint32_t(i));
       try {
         int w = 0, h = 0;
-        decoder.check(splice_jpeg_tables(jpeg_tables, tiles[i]), w, h, std::uint64_t(r.width) * r.height);
+        const std::vector<std::uint8_t> stream = splice_jpeg_tables(jpeg_tables, tiles[i]);
+        if (std::binary_search(decoded_before.begin(), decoded_before.end(), stream_fingerprint(stream)))
+          decoder.read_size(stream, w, h, std::uint64_t(r.width) * r.height);
+        else
+          decoder.check(stream, w, h, std::uint64_t(r.width) * r.height);
         if (std::uint32_t(w) != r.width || std::uint32_t(h) != r.height)
           problems[i] = "decodes to " + std::to_string(w) + "x" + std::to_string(h) + ", not " + std::to_string(r.width) + "x" + std::to_string(r.height);
       } catch (const std::exception& e) {
@@ -506,7 +510,7 @@ void check_tables(const tinygltf::Model& m, LevelsOnce& levels, std::size_t leve
                                    : std::vector<std::uint8_t>(pack.begin() + std::ptrdiff_t(offset), pack.begin() + std::ptrdiff_t(offset + length));
       offset += length;
     }
-    const std::optional<TileDecodeProblem> bad = first_undecodable_tile(tex, jpeg_tables, tile_bytes);
+    const std::optional<TileDecodeProblem> bad = first_undecodable_tile(tex, jpeg_tables, tile_bytes, options.decodedBefore);
     sink.result().tilesDecoded += bad ? bad->tile + 1 : tiles;
     if (options.checkpoint) options.checkpoint(sink.result().tilesDecoded);
     if (bad) {

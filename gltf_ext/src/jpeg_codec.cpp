@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "texmesh/image_header.h"
 
@@ -141,11 +142,20 @@ const std::vector<std::uint8_t>& JpegDecoder::decode(std::span<const std::uint8_
   return pixels_;
 }
 
+void JpegDecoder::read_size(std::span<const std::uint8_t> jpeg, int& width, int& height, std::uint64_t max_pixels) {
+  read_checked_header(handle_, jpeg, width, height, max_pixels);
+}
+
 void JpegDecoder::check(std::span<const std::uint8_t> jpeg, int& width, int& height, std::uint64_t max_pixels) {
   read_checked_header(handle_, jpeg, width, height, max_pixels);
   const int w = (width + 7) / 8, h = (height + 7) / 8;  // TurboJPEG picks its 1/8 scale for this size
   pixels_.resize(std::size_t(w) * std::size_t(h) * 3);
   decompress(handle_, jpeg, pixels_.data(), w, h, 3);
+}
+
+std::uint64_t stream_fingerprint(std::span<const std::uint8_t> bytes) {
+  const std::uint64_t hash = std::hash<std::string_view>{}(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  return hash ^ (std::uint64_t(bytes.size()) * 0x9E3779B97F4A7C15ull);
 }
 
 std::vector<std::uint8_t> decode_jpeg(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height, std::uint64_t max_pixels) {

@@ -3,15 +3,18 @@
 #include <gtest/gtest.h>
 #include <turbojpeg.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
 
 #include "../../converter/test/test_files.h"
+#include "texmesh/bundle_validation.h"
 #include "texmesh/convert.h"
 #include "texmesh/extension.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/image_io.h"
+#include "texmesh/jpeg_codec.h"
 #include "texmesh/level_reader.h"
 #include "texmesh/obj_reader.h"
 #include "texmesh/tile_tables.h"
@@ -237,6 +240,51 @@ TEST_P(TilesOfScan, OneThreadWritesTheSameBundle) {
     EXPECT_EQ(test::file_bytes(e.path()), test::file_bytes(other)) << other;
   }
   EXPECT_EQ(files, one.files.size());
+}
+
+// The converter's self-check skips decoding a tile its ladder decoded, recognised by the fingerprint of
+// the spliced stream read back. A tile damaged on disk (its size unchanged, so only decoding can tell) is
+// another stream, so it is decoded and caught, though its intact stream was decoded before.
+TEST_P(TilesOfScan, ATileDamagedAfterItWasDecodedIsDecodedAgainAndCaught) {
+  const fs::path dir = core_.parent_path();
+  const std::size_t tiles = tex_.tileCount();
+  ValidationOptions deep;
+  deep.deep = true;
+  for (std::size_t qi = 0; qi < tex_.qualities.size(); ++qi) {
+    const int q = tex_.qualities[qi];
+    const auto tables = test::file_bytes(dir / expand(tex_.jpegTablesUri, q, 0, 0));
+    for (std::uint32_t y = 0; y < tex_.rows; ++y)
+      for (std::uint32_t x = 0; x < tex_.columns; ++x)
+        deep.decodedBefore.push_back(stream_fingerprint(splice(tables, test::file_bytes(dir / expand(tex_.tileUri, q, int(x), int(y))))));
+  }
+  std::sort(deep.decodedBefore.begin(), deep.decodedBefore.end());
+  ValidationResult checked = validate_bundle(core_, deep);
+  EXPECT_TRUE(checked.violations.empty()) << checked.violations.front().message;
+  EXPECT_EQ(checked.tilesDecoded, tiles * tex_.qualities.size());
+
+  // The largest used tile at the top quality, its scan data overwritten in the pack the validator reads.
+  const std::size_t qi = tex_.qualities.size() - 1;
+  std::size_t damaged = 0, offset = 0, damaged_offset = 0;
+  for (std::size_t t = 0; t < tiles; ++t) {
+    if (tables_.used[t] && tables_.size(qi, t, tiles) > tables_.size(qi, damaged, tiles)) damaged = t, damaged_offset = offset;
+    offset += tables_.size(qi, t, tiles);
+  }
+  const fs::path pack = dir / expand(tex_.packUri, tex_.qualities[qi], 0, 0);
+  std::vector<std::uint8_t> bytes = test::file_bytes(pack);
+  const std::size_t length = tables_.size(qi, damaged, tiles);
+  std::fill(bytes.begin() + std::ptrdiff_t(damaged_offset + length / 2), bytes.begin() + std::ptrdiff_t(damaged_offset + length - 2), std::uint8_t(0xFF));
+  std::ofstream(pack, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  checked = validate_bundle(core_, deep);
+  ASSERT_EQ(checked.violations.size(), 1u);
+  EXPECT_EQ(checked.violations[0].rule, 12);
+  const std::string where = "tile (" + std::to_string(damaged % tex_.columns) + ", " + std::to_string(damaged / tex_.columns) + ")";
+  EXPECT_NE(checked.violations[0].message.find(where), std::string::npos) << checked.violations[0].message;
+
+  // Told that the damaged stream too was decoded before, the check takes the caller's word for it.
+  const std::vector<std::uint8_t> tile(bytes.begin() + std::ptrdiff_t(damaged_offset), bytes.begin() + std::ptrdiff_t(damaged_offset + length));
+  deep.decodedBefore.push_back(stream_fingerprint(splice(test::file_bytes(dir / expand(tex_.jpegTablesUri, tex_.qualities[qi], 0, 0)), tile)));
+  std::sort(deep.decodedBefore.begin(), deep.decodedBefore.end());
+  EXPECT_TRUE(validate_bundle(core_, deep).violations.empty());
 }
 
 INSTANTIATE_TEST_SUITE_P(Scans, TilesOfScan, testing::Values("spot/spot.obj", "danish_statue_maria/Maria.obj"), [](const auto& param_info) {

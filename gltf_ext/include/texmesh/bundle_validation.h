@@ -21,12 +21,17 @@ struct ValidationOptions {
   // Called on the calling thread after each quality's tiles are decoded, with the count of tiles decoded
   // so far: for progress, and a place to stop (it may throw).
   std::function<void(std::size_t tiles_decoded)> checkpoint;
+  // With `deep`: stream_fingerprint of tiles spliced with their quality's tables, in ascending order,
+  // that the caller decoded whole itself. A tile read back as one of those streams has its header's
+  // size checked, not its data decoded a second time (the converter's self-check: its ladder decoded
+  // every used tile, exactly as a client splices it, to measure its distortion).
+  std::vector<std::uint64_t> decodedBefore = {};
 };
 
 struct ValidationResult {
   std::vector<Violation> violations;
   std::size_t filesChecked = 0;  // files of the bundle whose size or content was checked
-  std::size_t tilesDecoded = 0;  // with `deep`
+  std::size_t tilesDecoded = 0;  // with `deep`: tiles decoded, here or (decodedBefore) by the caller
 };
 
 // Throws UserError when the file cannot be read as glTF at all (missing, unreadable, not JSON, a broken

@@ -60,6 +60,10 @@ JpegParts split_jpeg_tables(std::span<const std::uint8_t> jpeg);
 // shorter than its markers); a mismatched pair fails in decode_jpeg.
 std::vector<std::uint8_t> splice_jpeg_tables(std::span<const std::uint8_t> tables, std::span<const std::uint8_t> tile);
 
+// Which stream a decoder read, to tell later that bytes read back are the same ones (ValidationOptions'
+// decodedBefore): a 64-bit hash of the bytes mixed with their length. Not a defence against forgery.
+std::uint64_t stream_fingerprint(std::span<const std::uint8_t> bytes);
+
 // Decodes to 8-bit pixels (`channels` 1 or 3). Throws std::runtime_error on a corrupt stream, and before
 // allocating anything when the header claims more than `max_pixels` texels.
 std::vector<std::uint8_t> decode_jpeg(std::span<const std::uint8_t> jpeg, int channels, int& width, int& height,
@@ -79,6 +83,8 @@ class JpegDecoder {
   // bit is read, but each 8x8 block is reconstructed only as its mean (TurboJPEG's 1/8 scale), which
   // costs a fraction of the full inverse DCT and colour conversion. For checks that keep no pixels.
   void check(std::span<const std::uint8_t> jpeg, int& width, int& height, std::uint64_t max_pixels = std::uint64_t(1) << 28);
+  // Only the header's size, checked as decode checks it (throws the same errors for a bad header).
+  void read_size(std::span<const std::uint8_t> jpeg, int& width, int& height, std::uint64_t max_pixels = std::uint64_t(1) << 28);
   // The last decode's pixels, handed over (the next decode allocates afresh).
   std::vector<std::uint8_t> take_pixels() { return std::move(pixels_); }
 
