@@ -47,51 +47,55 @@ std::vector<double> umbrella_response(const SurfaceTopology& s) {
   return r;
 }
 
-// W x: every vertex replaced by the mean of its neighbours (an isolated vertex keeps its place), each
-// coordinate handed to emit(i, mean) for its index i in x, in parallel over the vertices.
+// (W x)_v, the mean of v's neighbours in x (an isolated vertex keeps its place), each coordinate handed
+// to emit(i, mean) for its index i in x, for the vertices [b, e).
 template <typename Emit>
-void neighbour_mean(const SurfaceTopology& s, const std::vector<float>& x, int threads, Emit&& emit) {
-  parallel_for(s.vertexCount(), threads, [&](std::size_t b, std::size_t e) {
-    for (std::size_t v = b; v < e; ++v) {
-      const std::uint32_t nb = s.offsets[v], ne = s.offsets[v + 1];
-      if (nb == ne) {
-        for (std::size_t d = 0; d < 3; ++d) emit(3 * v + d, x[3 * v + d]);
-        continue;
-      }
-      float m[3] = {0, 0, 0};
-      for (std::uint32_t k = nb; k < ne; ++k)
-        for (int d = 0; d < 3; ++d) m[d] += x[3 * std::size_t(s.neighbors[k]) + std::size_t(d)];
-      const float inv = 1.0f / float(ne - nb);
-      for (std::size_t d = 0; d < 3; ++d) emit(3 * v + d, m[d] * inv);
+void neighbour_mean(const SurfaceTopology& s, const float* x, std::size_t b, std::size_t e, Emit&& emit) {
+  for (std::size_t v = b; v < e; ++v) {
+    const std::uint32_t nb = s.offsets[v], ne = s.offsets[v + 1];
+    if (nb == ne) {
+      for (std::size_t d = 0; d < 3; ++d) emit(3 * v + d, x[3 * v + d]);
+      continue;
     }
-  });
+    float m[3] = {0, 0, 0};
+    for (std::uint32_t k = nb; k < ne; ++k)
+      for (int d = 0; d < 3; ++d) m[d] += x[3 * std::size_t(s.neighbors[k]) + std::size_t(d)];
+    const float inv = 1.0f / float(ne - nb);
+    for (std::size_t d = 0; d < 3; ++d) emit(3 * v + d, m[d] * inv);
+  }
 }
 
 // x <- exp(-tau L) x, heat diffusion for time tau with the random-walk Laplacian L = I - W, as a
 // Chebyshev expansion on L's spectrum [0, 2]: exp(-tau (1 + y)) = sum_k c_k T_k(y) with
 // c_0 = T(0; tau), c_k = 2 (-1)^k T(k; tau), T the discrete Gaussian kernel (modified Bessel functions).
-// It needs about 4 sqrt(tau) products with W where explicit steps would need 2 tau.
+// It needs about 4 sqrt(tau) products with W where explicit steps would need 2 tau. Each thread keeps
+// its share of the vertices through every term, the threads meeting between terms (a term reads the
+// neighbours' previous one).
 void diffuse(const SurfaceTopology& s, double tau, std::vector<float>& x, int threads) {
   const int terms = static_cast<int>(std::ceil(4 * std::sqrt(tau))) + 10;
   const std::vector<double> kernel = gaussian_kernel(std::sqrt(tau), terms);
   auto c = [&](int k) { return (k == 0 ? 1.0 : 2.0 * (k % 2 ? -1.0 : 1.0)) * kernel[std::size_t(terms + k)]; };
   const std::size_t n = x.size();
-  std::vector<float> previous = x, current(n), result(n);
+  std::vector<float> first = x, second(n), result(n);
   const double c0 = c(0), c1 = c(1);
-  neighbour_mean(s, previous, threads, [&](std::size_t i, float mean) {
-    current[i] = -mean;  // T_1(Y) x with Y = L - I = -W
-    result[i] = float(c0 * previous[i] + c1 * current[i]);
-  });
-  for (int k = 2; k <= terms; ++k) {
-    const float ck = float(c(k));
-    // The product and the sums in one pass: T_{k+1} = 2 Y T_k - T_{k-1}, written over T_{k-1} (each
-    // entry is read only by its own vertex), so a pass streams three arrays, not four.
-    neighbour_mean(s, current, threads, [&](std::size_t i, float mean) {
-      previous[i] = -2.0f * mean - previous[i];
-      result[i] += ck * previous[i];
+  parallel_passes(s.vertexCount(), threads, [&](std::size_t b, std::size_t e, auto&& sync) {
+    float *previous = first.data(), *current = second.data();
+    neighbour_mean(s, previous, b, e, [&](std::size_t i, float mean) {
+      current[i] = -mean;  // T_1(Y) x with Y = L - I = -W
+      result[i] = float(c0 * previous[i] + c1 * current[i]);
     });
-    previous.swap(current);
-  }
+    for (int k = 2; k <= terms; ++k) {
+      sync();
+      const float ck = float(c(k));
+      // The product and the sums in one pass: T_{k+1} = 2 Y T_k - T_{k-1}, written over T_{k-1} (each
+      // entry is read only by its own vertex), so a pass streams three arrays, not four.
+      neighbour_mean(s, current, b, e, [&](std::size_t i, float mean) {
+        previous[i] = -2.0f * mean - previous[i];
+        result[i] += ck * previous[i];
+      });
+      std::swap(previous, current);
+    }
+  });
   x.swap(result);
 }
 
