@@ -297,7 +297,6 @@ ConvertResult write_bundle(StagedDirectory& staged, const Scan& scan, const Conv
   for (const TextureTiling& tiling : tilings)
     for (std::uint64_t f : tiling.decodedStreams)
       if (f) every_rule.decodedBefore.push_back(f);
-  std::sort(every_rule.decodedBefore.begin(), every_rule.decodedBefore.end());
   const ValidationResult checked = validate_bundle(core_file, every_rule);
   if (!checked.violations.empty()) {
     const Violation& v = checked.violations.front();

@@ -273,7 +273,13 @@ ValidationResult validate_bundle_bytes(const std::vector<std::uint8_t>& bytes, c
     return result;
   }
   check_level_rules(model, typed, sink);
-  check_texture_rules(model, typed, folder, options, sink);
+  if (std::is_sorted(options.decodedBefore.begin(), options.decodedBefore.end())) {
+    check_texture_rules(model, typed, folder, options, sink);
+  } else {  // the tile checks look fingerprints up by binary search
+    ValidationOptions sorted = options;
+    std::sort(sorted.decodedBefore.begin(), sorted.decodedBefore.end());
+    check_texture_rules(model, typed, folder, sorted, sink);
+  }
   // Rule 12, level copies: every EXT_meshopt_compression copy decodes to its view's bytes.
   if (options.deep)
     for (std::size_t v = 0; v < model.bufferViews.size(); ++v)

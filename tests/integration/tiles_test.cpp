@@ -253,11 +253,11 @@ TEST_P(TilesOfScan, ATileDamagedAfterItWasDecodedIsDecodedAgainAndCaught) {
   for (std::size_t qi = 0; qi < tex_.qualities.size(); ++qi) {
     const int q = tex_.qualities[qi];
     const auto tables = test::file_bytes(dir / expand(tex_.jpegTablesUri, q, 0, 0));
+    // In tile order, not sorted: any order will do.
     for (std::uint32_t y = 0; y < tex_.rows; ++y)
       for (std::uint32_t x = 0; x < tex_.columns; ++x)
         deep.decodedBefore.push_back(stream_fingerprint(splice(tables, test::file_bytes(dir / expand(tex_.tileUri, q, int(x), int(y))))));
   }
-  std::sort(deep.decodedBefore.begin(), deep.decodedBefore.end());
   ValidationResult checked = validate_bundle(core_, deep);
   EXPECT_TRUE(checked.violations.empty()) << checked.violations.front().message;
   EXPECT_EQ(checked.tilesDecoded, tiles * tex_.qualities.size());
@@ -283,7 +283,6 @@ TEST_P(TilesOfScan, ATileDamagedAfterItWasDecodedIsDecodedAgainAndCaught) {
   // Told that the damaged stream too was decoded before, the check takes the caller's word for it.
   const std::vector<std::uint8_t> tile(bytes.begin() + std::ptrdiff_t(damaged_offset), bytes.begin() + std::ptrdiff_t(damaged_offset + length));
   deep.decodedBefore.push_back(stream_fingerprint(splice(test::file_bytes(dir / expand(tex_.jpegTablesUri, tex_.qualities[qi], 0, 0)), tile)));
-  std::sort(deep.decodedBefore.begin(), deep.decodedBefore.end());
   EXPECT_TRUE(validate_bundle(core_, deep).violations.empty());
 }
 

@@ -21,8 +21,8 @@ struct ValidationOptions {
   // Called on the calling thread after each quality's tiles are decoded, with the count of tiles decoded
   // so far: for progress, and a place to stop (it may throw).
   std::function<void(std::size_t tiles_decoded)> checkpoint;
-  // With `deep`: stream_fingerprint of tiles spliced with their quality's tables, in ascending order,
-  // that the caller decoded whole itself. A tile read back as one of those streams has its header's
+  // With `deep`: stream_fingerprint of tiles spliced with their quality's tables (in any order) that
+  // the caller decoded whole itself. A tile read back as one of those streams has its header's
   // size checked, not its data decoded a second time (the converter's self-check: its ladder decoded
   // every used tile, exactly as a client splices it, to measure its distortion).
   std::vector<std::uint64_t> decodedBefore = {};
