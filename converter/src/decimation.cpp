@@ -410,7 +410,7 @@ class Decimator {
 }  // namespace
 
 Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, const std::vector<std::uint32_t>& priority,
-                    const DecimationOptions& options, Progress& progress) {
+                    const DecimationOptions& options, Progress& progress, const std::function<void(std::size_t, const DecimatedLevel&)>& level_saved) {
   Decimation out;
   DecimatedLevel finest;
   finest.target = 1;
@@ -441,6 +441,7 @@ Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, co
         if (level.triangles < out.levels.back().triangles) {
           d.mark_used(out.levelsUsed, static_cast<std::uint32_t>(out.levels.size() + 1));
           out.levels.push_back(std::move(level));
+          if (level_saved) level_saved(out.levels.size() - 1, out.levels.back());
         }
         if (++next == targets.size()) break;
       }
@@ -457,6 +458,7 @@ Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, co
   if (next < targets.size() && double(d.alive_triangles()) <= 0.8 * double(out.levels.back().triangles)) {
     d.mark_used(out.levelsUsed, static_cast<std::uint32_t>(out.levels.size() + 1));
     out.levels.push_back(d.snapshot(targets[next], bound));
+    if (level_saved) level_saved(out.levels.size() - 1, out.levels.back());
   }
   progress.end();
   out.lastUse = d.last_use();

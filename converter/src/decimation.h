@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "surface_topology.h"
@@ -41,8 +42,10 @@ struct Decimation {
   std::vector<std::uint64_t> lastUse;
 };
 
-// `priority` lists surface vertices, least important first (removal_priority()).
+// `priority` lists surface vertices, least important first (removal_priority()). `level_saved`, when
+// given, is called with each coarser level's index in Decimation::levels and the level as it is saved.
 Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, const std::vector<std::uint32_t>& priority,
-                    const DecimationOptions& options, Progress& progress);
+                    const DecimationOptions& options, Progress& progress,
+                    const std::function<void(std::size_t, const DecimatedLevel&)>& level_saved = {});
 
 }  // namespace texmesh

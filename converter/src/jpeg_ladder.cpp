@@ -66,13 +66,15 @@ JpegImage tile_image(const LadderJob& job, const std::vector<std::uint8_t>& flat
   return image;
 }
 
-// The tile whose planes the encoder holds (load_planes) at one quality, split from its tables. With
-// `measured` (for a used tile), what the quality costs the picture: the tile decoded as a client
-// splices it, its distortion against the source and the fingerprint of the stream decoded.
+// Where a measured tile's figures go: its distortion and the fingerprint of the stream it was measured on.
 struct Measured {
   double* distortion;
   std::uint64_t* fingerprint;
 };
+
+// The tile whose planes the encoder holds (load_planes) at one quality, split from its tables. With
+// `measured` (for a used tile), what the quality costs the picture: the tile decoded as a client
+// splices it, against the source.
 JpegParts encode_tile(JpegEncoder& encoder, JpegDecoder& decoder, const LadderJob& job, int x, int y, int q, std::optional<Measured> measured) {
   JpegParts parts = split_jpeg_tables(encoder.encode_planes(q));
   if (measured) {

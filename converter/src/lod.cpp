@@ -4,12 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <optional>
 
 #include <meshoptimizer.h>
 
-#include "background_job.h"
 #include "decimation.h"
+#include "level_error_queue.h"
 #include "parallel.h"
 #include "scale_space.h"
 #include "surface_distance.h"
@@ -97,18 +96,17 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
   const ScaleSpace space = analyze_scale_space(surface, ss, progress);
 
   // The error meter needs only the original surface (the finest level is the mesh's own triangles): it is
-  // built on another thread while decimation runs on this one.
+  // built on another thread while decimation runs on this one, and measures each level as it is saved.
   std::vector<std::uint32_t> original;
   for (const Primitive& p : mesh.primitives) original.insert(original.end(), p.indices.begin(), p.indices.end());
-  std::optional<SurfaceErrorMeter> meter;
-  BackgroundJob building_meter;  // out of memory there is this run's error, handed back, not a terminate
-  building_meter.start([&] { meter.emplace(mesh.positions, original, options.errorSamples, options.threads); });
+  LevelErrorQueue level_errors(mesh.positions, std::move(original), options.errorSamples, options.threads);
 
   DecimationOptions dec;
   dec.targets = options.targets;
   dec.maxError = options.maxError;
   if (decimation_begins) decimation_begins();
-  const Decimation decimation = decimate(mesh, surface, removal_priority(space), dec, progress);
+  const Decimation decimation = decimate(mesh, surface, removal_priority(space), dec, progress,
+                                         [&](std::size_t level, const DecimatedLevel& saved) { level_errors.add(level, flatten(saved.indices)); });
 
   // Rank order: vertices used by more levels first; within a level's block, the later a vertex stopped
   // being used, the earlier it comes.
@@ -141,12 +139,7 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
 
   const std::size_t levels = decimation.levels.size();
   progress.begin("measuring level error", levels);
-  building_meter.wait(progress);
-  building_meter.rethrow_failure();
-  // Every coarser level measured at once: each measurement's own serial parts (its tree, its samples)
-  // overlap the others'.
-  std::vector<SurfaceError> errors(levels);
-  run_side_by_side(levels - 1, [&](std::size_t k) { errors[k + 1] = meter->measure(mesh.positions, flatten(decimation.levels[k + 1].indices)); });
+  const std::vector<SurfaceError> errors = level_errors.finish(levels, progress);
   int scale_floor = 0;
   std::vector<LodLevelInfo> finest_first;
   for (std::size_t l = 0; l < levels; ++l) {

@@ -282,11 +282,12 @@ SurfaceErrorMeter::SurfaceErrorMeter(const std::vector<float>& positions, const 
   original_order_ = spatial_order(samples_on_original_);
 }
 
-SurfaceError SurfaceErrorMeter::measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles) const {
+SurfaceError SurfaceErrorMeter::measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, int threads) const {
+  const int t = threads > 0 ? threads : threads_;
   const TriangleBvh other(positions, triangles);
-  const Partial to_other = distances(samples_on_original_, original_order_, other, threads_);
+  const Partial to_other = distances(samples_on_original_, original_order_, other, t);
   const std::vector<double> on_other = area_samples(positions, triangles, samples_, 0x3C6EF372u);
-  const Partial to_original = distances(on_other, spatial_order(on_other), original_, threads_);
+  const Partial to_original = distances(on_other, spatial_order(on_other), original_, t);
   SurfaceError e;
   e.max = std::max(to_other.max, to_original.max);
   const std::size_t n = to_other.n + to_original.n;

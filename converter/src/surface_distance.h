@@ -43,7 +43,8 @@ class SurfaceErrorMeter {
  public:
   SurfaceErrorMeter(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, std::size_t samples,
                     int threads = 0);
-  SurfaceError measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles) const;
+  // `threads` 0: the meter's own count. The figures are the same whatever the count.
+  SurfaceError measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, int threads = 0) const;
 
  private:
   TriangleBvh original_;

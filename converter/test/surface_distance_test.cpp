@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include "level_error_queue.h"
+
 namespace texmesh {
 namespace {
 
@@ -70,6 +72,49 @@ TEST(SurfaceErrorMeter, ZeroAgainstItselfAndTheShiftAgainstACopyMovedOffTheSurfa
   EXPECT_FALSE(std::isnan(e.rms));
   EXPECT_LE(e.max, 0.0101);
   EXPECT_GT(e.rms, 0.005) << "most of the surface is nearly flat, so most samples are about 0.01 off";
+}
+
+// Coarser "levels" of the grid: every k-th triangle dropped, so each is a different surface.
+std::vector<std::uint32_t> thinned(const Surface& s, std::size_t every) {
+  std::vector<std::uint32_t> out;
+  for (std::size_t t = 0; t + 2 < s.triangles.size(); t += 3)
+    if ((t / 3) % every) out.insert(out.end(), s.triangles.begin() + std::ptrdiff_t(t), s.triangles.begin() + std::ptrdiff_t(t + 3));
+  return out;
+}
+
+// The figures a level gets do not depend on when it reached the queue: measured beside decimation with
+// one thread, or left for finish with every core, each is what the meter measures on its own, to the bit.
+TEST(LevelErrorQueue, EveryLevelGetsWhatTheMeterMeasuresWhenItArrived) {
+  const Surface s = wavy_grid_with_degenerates(40);
+  const SurfaceErrorMeter meter(s.positions, s.triangles, 3000, 2);
+  const std::vector<std::vector<std::uint32_t>> levels = {thinned(s, 2), thinned(s, 3), thinned(s, 5)};
+  SilentProgress progress;
+  LevelErrorQueue queue(s.positions, s.triangles, 3000, 2);
+  queue.add(1, levels[0]);
+  queue.add(2, levels[1]);
+  queue.add(3, levels[2]);  // some measured by the queue's thread, the rest by finish
+  const std::vector<SurfaceError> errors = queue.finish(4, progress);
+  ASSERT_EQ(errors.size(), 4u);
+  EXPECT_EQ(errors[0].max, 0.0);
+  EXPECT_EQ(errors[0].rms, 0.0);
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const SurfaceError alone = meter.measure(s.positions, levels[k]);
+    EXPECT_GT(alone.rms, 0.0);
+    EXPECT_EQ(errors[k + 1].max, alone.max) << "level " << k + 1;
+    EXPECT_EQ(errors[k + 1].rms, alone.rms) << "level " << k + 1;
+    EXPECT_EQ(meter.measure(s.positions, levels[k], 1).rms, alone.rms) << "one thread sums as many do";
+  }
+}
+
+// A run that stops during decimation (an error, a Ctrl-C) leaves the queue with levels waiting: it must
+// end without measuring them all or waiting forever.
+TEST(LevelErrorQueue, EndsWithLevelsStillWaiting) {
+  const Surface s = wavy_grid_with_degenerates(40);
+  for (int i = 0; i < 3; ++i) {
+    LevelErrorQueue queue(s.positions, s.triangles, 3000, 2);
+    for (std::size_t k = 1; k <= 4; ++k) queue.add(k, thinned(s, k + 1));
+  }
+  LevelErrorQueue never_given_a_level(s.positions, s.triangles, 3000, 2);
 }
 
 }  // namespace

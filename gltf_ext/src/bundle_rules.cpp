@@ -247,8 +247,9 @@ struct TileDecodeProblem {
 };
 
 // Rule 12's decode of one quality's tiles, spliced with its tables, each at its rectangle's size: the first
-// tile (in index order) that fails, if any. Spread over the cores when there are enough tiles to pay for
-// the threads (the converter's self-check waits on this).
+// tile (in index order) that fails, if any. A tile whose spliced stream the caller decoded before (its
+// fingerprint in the sorted `decoded_before`) has only its header read. Spread over the cores when there
+// are enough tiles to pay for the threads (the converter's self-check waits on this).
 std::optional<TileDecodeProblem> first_undecodable_tile(const TiledTexture& tex, const std::vector<std::uint8_t>& jpeg_tables,
                                                         const std::vector<std::vector<std::uint8_t>>& tiles, const std::vector<std::uint64_t>& decoded_before) {
   std::vector<std::string> problems(tiles.size());
