@@ -71,6 +71,8 @@ class Decimator {
     alive_.assign(nv, 1);
     cost_.assign(nv, kInfinity);
     dirty_.assign(nv, 1);
+    cheapest_.assign(nv, kInfinity);
+    cheapest_to_.assign(nv, kNone);
     refcount_.assign(mesh.vertexCount(), 0);
     for (const auto& t : tri_)
       for (std::uint32_t a : t) ++refcount_[a];
@@ -114,6 +116,7 @@ class Decimator {
   void prefetch_ring(std::uint32_t v, double bound) const {
     if (!alive_[v] || !(dirty_[v] || cost_[v] <= bound)) return;
     __builtin_prefetch(&quadric_[v]);
+    __builtin_prefetch(&quadric_[v].weight);  // 88 bytes: mostly across two cache lines
     for (std::uint32_t t : incident_[v]) __builtin_prefetch(&corners_[t]);
   }
 
@@ -185,23 +188,17 @@ class Decimator {
     }
     // Boundary edges get a plane through them, perpendicular to their face, weighted heavily: the
     // outline of an open scan is its silhouette and must stay where it is.
-    // An edge is on the boundary when one triangle side alone has its two ends: sides sorted by edge,
-    // each run of one marked, then the planes added in triangle order as before.
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> sides(3 * tri_.size());
+    // An edge is on the boundary when one triangle alone has its two ends (the surface has no triangle
+    // with two corners at one place, so a triangle has each edge once); the planes are added in triangle
+    // order.
+    auto on_boundary = [&](std::uint32_t a, std::uint32_t b) {
+      int triangles = 0;
+      for (std::uint32_t t : incident_[a]) triangles += corner_of(t, b) >= 0;
+      return triangles == 1;
+    };
     for (std::size_t i = 0; i < tri_.size(); ++i)
       for (int k = 0; k < 3; ++k) {
-        const std::uint32_t a = surface(tri_[i][std::size_t(k)]), b = surface(tri_[i][std::size_t((k + 1) % 3)]);
-        sides[3 * i + std::size_t(k)] = {(std::uint64_t(std::min(a, b)) << 32) | std::max(a, b), std::uint32_t(3 * i + std::size_t(k))};
-      }
-    std::sort(sides.begin(), sides.end());
-    std::vector<std::uint8_t> boundary(sides.size(), 0);
-    for (std::size_t j = 0, end = 0; j < sides.size(); j = end) {
-      for (end = j + 1; end < sides.size() && sides[end].first == sides[j].first;) ++end;
-      if (end - j == 1) boundary[sides[j].second] = 1;
-    }
-    for (std::size_t i = 0; i < tri_.size(); ++i)
-      for (int k = 0; k < 3; ++k) {
-        if (!boundary[3 * i + std::size_t(k)]) continue;
+        if (!on_boundary(corners_[i][std::size_t(k)], corners_[i][std::size_t((k + 1) % 3)])) continue;
         const Vec3 p0 = position(tri_[i][std::size_t(k)]), p1 = position(tri_[i][std::size_t((k + 1) % 3)]), p2 = position(tri_[i][std::size_t((k + 2) % 3)]);
         const Vec3 edge = sub(p1, p0), face_n = cross(edge, sub(p2, p0));
         Vec3 n = cross(edge, face_n);
@@ -245,6 +242,8 @@ class Decimator {
   // for later passes, kept until v's neighbourhood changes).
   Candidate evaluate(std::uint32_t v, double bound) {
     Candidate best;
+    cheapest_[v] = kInfinity;
+    cheapest_to_[v] = kNone;
     const auto& tv = live_incident(v);
     if (tv.empty()) return best;
     neighbours(v, tv, nv_);
@@ -253,8 +252,9 @@ class Decimator {
     for (std::uint32_t u : nv_)
       if (alive_[u]) {
         by_cost_.push_back({std::sqrt(quadric_[v].mean_error(surface_position(u))), u});
-        cheapest = std::min(cheapest, by_cost_.back().first);
+        if (by_cost_.back().first < cheapest) cheapest = by_cost_.back().first, cheapest_to_[v] = u;
       }
+    cheapest_[v] = cheapest;
     // Most looks find nothing under the bound: the cheapest cost is all they need to keep.
     if (cheapest > bound) {
       best.cost = cheapest;
@@ -352,11 +352,14 @@ class Decimator {
   void collapse(std::uint32_t v, const Candidate& c) {
     const std::uint32_t u = c.target;
     ++clock_;
-    std::vector<std::uint32_t> touched;
+    // The vertices whose ring changes, each with whether a triangle that stays has it beside u.
+    std::vector<std::uint64_t>& touched = touched_;
+    touched.clear();
     for (std::uint32_t t : incident_[v]) {
       if (!tri_alive_[t]) continue;
-      for (std::uint32_t sv : corners_[t]) touched.push_back(sv);
-      if (corner_of(t, u) >= 0) {
+      const bool stays = corner_of(t, u) < 0;
+      for (std::uint32_t sv : corners_[t]) touched.push_back(std::uint64_t(sv) << 1 | std::uint64_t(stays));
+      if (!stays) {
         tri_alive_[t] = 0;
         --alive_tris_;
         for (std::size_t j = 0; j < 3; ++j) {
@@ -378,8 +381,34 @@ class Decimator {
     incident_[v].shrink_to_fit();
     quadric_[u] += quadric_[v];
     alive_[v] = 0;
+    dirty_[u] = 1;  // its quadric changed: every cost it has is new
     // Only the vertices whose one-ring changed need a new look; elsewhere a cached cost is still a lower bound.
-    for (std::uint32_t w : touched) dirty_[w] = 1;
+    std::sort(touched.begin(), touched.end());
+    for (std::size_t j = 0; j < touched.size(); ++j) {
+      const auto w = std::uint32_t(touched[j] >> 1);
+      if (j + 1 < touched.size() && std::uint32_t(touched[j + 1] >> 1) == w) continue;  // its last entry has the flag if any does
+      if (w != v && w != u) ring_changed(w, u, v, touched[j] & 1);
+    }
+  }
+
+  // w's one-ring lost v and may have gained u (or, at a boundary, lost u too); nothing else about w
+  // changed. Its cheapest cost over every neighbour, valid or not, is what a new look would find before
+  // the bound stops it, so it is worked out here from the cheapest before, and w needs a full look only
+  // when its cheapest neighbour is gone. (The same figure, to the bit, as looking again: most looks at a
+  // vertex whose ring changed found nothing under the bound.)
+  void ring_changed(std::uint32_t w, std::uint32_t u, std::uint32_t v, bool beside_u) {
+    if (dirty_[w]) return;  // already waiting for a full look
+    bool has_u = beside_u;
+    for (std::size_t j = 0; !has_u && j < incident_[w].size(); ++j) has_u = corner_of(incident_[w][j], u) >= 0;
+    if (cheapest_to_[w] == v || (cheapest_to_[w] == u && !has_u)) {
+      dirty_[w] = 1;
+      return;
+    }
+    if (has_u) {
+      const double c = std::sqrt(quadric_[w].mean_error(surface_position(u)));
+      if (c < cheapest_[w]) cheapest_[w] = c, cheapest_to_[w] = u;
+    }
+    cost_[w] = cheapest_[w];
   }
 
   void release(std::uint32_t a) {
@@ -397,6 +426,8 @@ class Decimator {
   std::vector<std::vector<std::uint32_t>> incident_;
   std::vector<std::uint8_t> alive_, dirty_;
   std::vector<double> cost_;
+  std::vector<double> cheapest_;            // per vertex: the least cost over its whole one-ring, valid or not
+  std::vector<std::uint32_t> cheapest_to_;  // the neighbour it is to
   std::vector<Quadric> quadric_;
   std::vector<std::uint32_t> refcount_;
   std::vector<std::uint64_t> last_use_;
@@ -404,6 +435,7 @@ class Decimator {
   std::uint64_t clock_ = 0;
   double cheapest_deferred_ = kInfinity;
   std::vector<std::uint32_t> nv_, nu_, shared_, opposite_;  // scratch
+  std::vector<std::uint64_t> touched_;
   std::vector<std::pair<double, std::uint32_t>> by_cost_;
 };
 
