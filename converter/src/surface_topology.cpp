@@ -1,10 +1,10 @@
 #include "surface_topology.h"
 
+#include "radix_sort.h"
+
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstring>
-#include <numeric>
 
 namespace texmesh {
 namespace {
@@ -22,20 +22,23 @@ SurfaceTopology build_surface_topology(const TriangleMesh& mesh) {
   SurfaceTopology t;
   const std::size_t n = mesh.vertexCount();
 
-  // Weld by exact position: sort vertex ids by their coordinates' bits.
-  std::vector<std::uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  auto key = [&](std::uint32_t v) {
-    return std::array<std::uint32_t, 3>{float_bits(mesh.positions[3 * v]), float_bits(mesh.positions[3 * v + 1]),
-                                        float_bits(mesh.positions[3 * v + 2])};
+  // Weld by exact position: sort vertex ids by their coordinates' bits, x first.
+  struct Keyed {
+    std::uint32_t x, y, z, id;
   };
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+  std::vector<Keyed> keyed(n);
+  for (std::size_t v = 0; v < n; ++v)
+    keyed[v] = {float_bits(mesh.positions[3 * v]), float_bits(mesh.positions[3 * v + 1]), float_bits(mesh.positions[3 * v + 2]),
+                static_cast<std::uint32_t>(v)};
+  radix_sort(keyed, 32, [](const Keyed& k) { return k.z; });
+  radix_sort(keyed, 32, [](const Keyed& k) { return k.y; });
+  radix_sort(keyed, 32, [](const Keyed& k) { return k.x; });
   t.surfaceOf.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    if (i == 0 || key(order[i]) != key(order[i - 1])) {
-      for (int k = 0; k < 3; ++k) t.positions.push_back(mesh.positions[3 * order[i] + std::size_t(k)]);
-    }
-    t.surfaceOf[order[i]] = static_cast<std::uint32_t>(t.positions.size() / 3 - 1);
+    const Keyed& k = keyed[i];
+    if (i == 0 || k.x != keyed[i - 1].x || k.y != keyed[i - 1].y || k.z != keyed[i - 1].z)
+      for (std::size_t d = 0; d < 3; ++d) t.positions.push_back(mesh.positions[3 * std::size_t(k.id) + d]);
+    t.surfaceOf[k.id] = static_cast<std::uint32_t>(t.positions.size() / 3 - 1);
   }
   const std::size_t nv = t.vertexCount();
 
@@ -56,7 +59,8 @@ SurfaceTopology build_surface_topology(const TriangleMesh& mesh) {
       const std::uint32_t a = t.triangles[i + std::size_t(k)], b = t.triangles[i + std::size_t((k + 1) % 3)];
       edges.push_back((std::uint64_t(std::min(a, b)) << 32) | std::max(a, b));
     }
-  std::sort(edges.begin(), edges.end());
+  const int vertex_bits = bits_for(t.vertexCount());
+  radix_sort(edges, 2 * vertex_bits, [vertex_bits](std::uint64_t e) { return (e >> 32) << vertex_bits | (e & 0xFFFFFFFFu); });
   t.boundary.assign(nv, 0);
   t.nonManifold.assign(nv, 0);
   std::vector<std::uint32_t> degree(nv, 0);
