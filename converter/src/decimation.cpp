@@ -189,9 +189,10 @@ class Decimator {
     // Boundary edges get a plane through them, perpendicular to their face, weighted heavily: the
     // outline of an open scan is its silhouette and must stay where it is.
     // An edge is on the boundary when one triangle alone has its two ends (the surface has no triangle
-    // with two corners at one place, so a triangle has each edge once); the planes are added in triangle
-    // order.
+    // with two corners at one place, so a triangle has each edge once), and then both ends are boundary
+    // vertices; the planes are added in triangle order.
     auto on_boundary = [&](std::uint32_t a, std::uint32_t b) {
+      if (!s_.boundary[a] || !s_.boundary[b]) return false;
       int triangles = 0;
       for (std::uint32_t t : incident_[a]) triangles += corner_of(t, b) >= 0;
       return triangles == 1;

@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 
 #include <meshoptimizer.h>
 
 #include "decimation.h"
 #include "level_error_queue.h"
 #include "parallel.h"
+#include "radix_sort.h"
 #include "scale_space.h"
 #include "surface_distance.h"
 #include "surface_topology.h"
@@ -111,13 +111,23 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
   // Rank order: vertices used by more levels first; within a level's block, the later a vertex stopped
   // being used, the earlier it comes.
   const std::size_t nv = mesh.vertexCount();
+  // As one key per vertex (levels, then last use, each inverted so that more comes first), sorted stably
+  // from index order, which breaks the ties. A last use is a collapse count, below 2^32, or "still used".
+  const std::uint32_t most_levels = nv ? *std::max_element(decimation.levelsUsed.begin(), decimation.levelsUsed.end()) : 0;
+  auto later_first = [](std::uint64_t last_use) {
+    constexpr std::uint64_t kEnd = (std::uint64_t(1) << 33) - 1;
+    return last_use == std::numeric_limits<std::uint64_t>::max() ? 0 : kEnd - std::min<std::uint64_t>(last_use, 0xFFFFFFFFu);
+  };
+  struct Keyed {
+    std::uint64_t key;
+    std::uint32_t vertex;
+  };
+  std::vector<Keyed> keyed(nv);
+  for (std::size_t v = 0; v < nv; ++v)
+    keyed[v] = {std::uint64_t(most_levels - decimation.levelsUsed[v]) << 33 | later_first(decimation.lastUse[v]), static_cast<std::uint32_t>(v)};
+  radix_sort(keyed, 33 + bits_for(std::uint64_t(most_levels) + 1), [](const Keyed& k) { return k.key; });
   std::vector<std::uint32_t> order(nv);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    if (decimation.levelsUsed[a] != decimation.levelsUsed[b]) return decimation.levelsUsed[a] > decimation.levelsUsed[b];
-    if (decimation.lastUse[a] != decimation.lastUse[b]) return decimation.lastUse[a] > decimation.lastUse[b];
-    return a < b;
-  });
+  for (std::size_t i = 0; i < nv; ++i) order[i] = keyed[i].vertex;
   std::vector<std::uint32_t> new_index(nv);
   for (std::uint32_t i = 0; i < nv; ++i) new_index[order[i]] = i;
 

@@ -3,6 +3,7 @@
 // comparisons would each wait on memory.
 #pragma once
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -33,6 +34,13 @@ void radix_sort(std::vector<T>& items, int key_bits, Key&& key) {
     for (const T& x : items) sorted[start[digit(x)]++] = x;
     items.swap(sorted);
   }
+}
+
+// A float's bits as an unsigned key in the float's order (-0 and +0 equal; a positive NaN above infinity).
+inline std::uint32_t ordered_bits(float f) {
+  if (f == 0.0f) f = 0.0f;
+  const auto b = std::bit_cast<std::uint32_t>(f);
+  return (b & 0x80000000u) ? ~b : (b | 0x80000000u);
 }
 
 // Bits needed to hold every value below n (at least 1).

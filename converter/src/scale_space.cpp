@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include "parallel.h"
+#include "radix_sort.h"
 #include "scale_space_1d.h"
 
 namespace texmesh {
@@ -294,14 +294,19 @@ ScaleSpace analyze_scale_space(const SurfaceTopology& surface, const ScaleSpaceO
 }
 
 std::vector<std::uint32_t> removal_priority(const ScaleSpace& space) {
-  std::vector<std::uint32_t> order(space.rank.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    if (space.rank[a] != space.rank[b]) return space.rank[a] < space.rank[b];
-    if (space.persistence[a] != space.persistence[b]) return space.persistence[a] < space.persistence[b];
-    if (space.strength[a] != space.strength[b]) return space.strength[a] < space.strength[b];
-    return a < b;
-  });
+  // One key per vertex, rank in the high bits, then persistence, then strength; sorted stably from
+  // index order, which breaks the ties.
+  struct Keyed {
+    std::uint64_t key;
+    std::uint32_t vertex;
+  };
+  std::vector<Keyed> keyed(space.rank.size());
+  for (std::size_t v = 0; v < keyed.size(); ++v)
+    keyed[v] = {std::uint64_t(std::uint16_t(space.rank[v] + 1)) << 40 | std::uint64_t(space.persistence[v]) << 32 | ordered_bits(space.strength[v]),
+                static_cast<std::uint32_t>(v)};
+  radix_sort(keyed, 56, [](const Keyed& k) { return k.key; });
+  std::vector<std::uint32_t> order(keyed.size());
+  for (std::size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].vertex;
   return order;
 }
 

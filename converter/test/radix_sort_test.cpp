@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <utility>
 #include <vector>
@@ -49,6 +50,14 @@ TEST(RadixSort, SortsByTheKeyItIsGivenAndLeavesShortInputsAlone) {
   radix_sort(one, 64, [](std::uint64_t k) { return k; });
   EXPECT_TRUE(none.empty());
   EXPECT_EQ(one, std::vector<std::uint64_t>{42});
+}
+
+TEST(RadixSort, OrderedBitsOrderFloatsAsTheyCompare) {
+  const std::vector<float> ascending{-std::numeric_limits<float>::infinity(), -3.5e10f, -1.0f, -1e-30f, 0.0f, 1e-40f, 1e-30f, 0.5f, 1.0f,
+                                     2.0f, 7.25e20f, std::numeric_limits<float>::infinity()};
+  for (std::size_t i = 0; i + 1 < ascending.size(); ++i) EXPECT_LT(ordered_bits(ascending[i]), ordered_bits(ascending[i + 1])) << ascending[i];
+  EXPECT_EQ(ordered_bits(-0.0f), ordered_bits(0.0f));
+  EXPECT_GT(ordered_bits(std::numeric_limits<float>::quiet_NaN()), ordered_bits(std::numeric_limits<float>::infinity()));
 }
 
 TEST(RadixSort, BitsForHoldsEveryValueBelowItsArgument) {
