@@ -47,6 +47,7 @@ class Decimator {
       for (std::size_t i = 0; i + 2 < mesh.primitives[p].indices.size(); i += 3)
         all.push_back({p, mesh.primitives[p].indices[i], mesh.primitives[p].indices[i + 1], mesh.primitives[p].indices[i + 2]});
     const std::size_t nv = s.vertexCount();
+    number_by_first_use();
     incident_.resize(nv);
     quadric_.resize(nv);
     {
@@ -86,12 +87,14 @@ class Decimator {
     build_quadrics();
   }
 
+  // The decimator's number of surface vertex sv.
+  std::uint32_t inner(std::uint32_t sv) const { return inner_[sv]; }
   std::size_t alive_triangles() const { return alive_tris_; }
   std::size_t initial_triangles() const { return tri_.size(); }
 
   // Tries to remove v under `bound`; returns true when it did.
   bool try_remove(std::uint32_t v, double bound) {
-    if (!alive_[v] || s_.nonManifold[v]) return false;
+    if (!alive_[v] || non_manifold_[v]) return false;
     if (dirty_[v] || cost_[v] <= bound) {
       Candidate best = evaluate(v, bound);
       cost_[v] = best.cost;
@@ -161,19 +164,52 @@ class Decimator {
     std::vector<std::pair<std::uint32_t, std::uint32_t>> remap;  // v's mesh vertex -> u's mesh vertex
   };
 
-  std::uint32_t surface(std::uint32_t mesh_vertex) const { return s_.surfaceOf[mesh_vertex]; }
+  std::uint32_t surface(std::uint32_t mesh_vertex) const { return surface_of_[mesh_vertex]; }
   Vec3 position(std::uint32_t mesh_vertex) const {
     const float* p = &mesh_.positions[3 * std::size_t(mesh_vertex)];
     return {p[0], p[1], p[2]};
   }
   Vec3 surface_position(std::uint32_t sv) const {
-    const float* p = &s_.positions[3 * std::size_t(sv)];
+    const float* p = &positions_[3 * std::size_t(sv)];
     return {p[0], p[1], p[2]};
   }
   double uv_area(std::uint32_t a, std::uint32_t b, std::uint32_t c) const {
     const float* t = mesh_.texcoords.data();
     return (double(t[2 * b]) - t[2 * a]) * (double(t[2 * c + 1]) - t[2 * a + 1]) -
            (double(t[2 * b + 1]) - t[2 * a + 1]) * (double(t[2 * c]) - t[2 * a]);
+  }
+
+  // The surface numbers its vertices by position (its weld sorts them by x, then y, then z), so a
+  // one-ring spans a slab of the model: hundreds of entries apart in every per-vertex array. The
+  // decimator numbers them in the order the mesh first uses them, which follows its triangles, so a
+  // one-ring's entries share cache lines. Nothing else changes: ties are still broken in the surface's
+  // order.
+  void number_by_first_use() {
+    const std::size_t nv = s_.vertexCount();
+    inner_.assign(nv, kNone);
+    outer_.reserve(nv);
+    for (std::uint32_t sv : s_.surfaceOf)
+      if (inner_[sv] == kNone) {
+        inner_[sv] = static_cast<std::uint32_t>(outer_.size());
+        outer_.push_back(sv);
+      }
+    for (std::uint32_t sv = 0; sv < nv; ++sv)  // every surface vertex comes from a mesh vertex; kept total regardless
+      if (inner_[sv] == kNone) {
+        inner_[sv] = static_cast<std::uint32_t>(outer_.size());
+        outer_.push_back(sv);
+      }
+    surface_of_.resize(s_.surfaceOf.size());
+    for (std::size_t mv = 0; mv < surface_of_.size(); ++mv) surface_of_[mv] = inner_[s_.surfaceOf[mv]];
+    positions_.resize(3 * nv);
+    normals_.resize(3 * nv);
+    boundary_.resize(nv);
+    non_manifold_.resize(nv);
+    for (std::size_t i = 0; i < nv; ++i) {
+      const std::size_t sv = outer_[i];
+      for (std::size_t d = 0; d < 3; ++d) positions_[3 * i + d] = s_.positions[3 * sv + d], normals_[3 * i + d] = s_.normals[3 * sv + d];
+      boundary_[i] = s_.boundary[sv];
+      non_manifold_[i] = s_.nonManifold[sv];
+    }
   }
 
   void build_quadrics() {
@@ -192,7 +228,7 @@ class Decimator {
     // with two corners at one place, so a triangle has each edge once), and then both ends are boundary
     // vertices; the planes are added in triangle order.
     auto on_boundary = [&](std::uint32_t a, std::uint32_t b) {
-      if (!s_.boundary[a] || !s_.boundary[b]) return false;
+      if (!boundary_[a] || !boundary_[b]) return false;
       int triangles = 0;
       for (std::uint32_t t : incident_[a]) triangles += corner_of(t, b) >= 0;
       return triangles == 1;
@@ -261,7 +297,10 @@ class Decimator {
       best.cost = cheapest;
       return best;
     }
-    std::sort(by_cost_.begin(), by_cost_.end());
+    // Equal costs in the surface's order, as before the renumbering.
+    std::sort(by_cost_.begin(), by_cost_.end(), [&](const auto& a, const auto& b) {
+      return a.first != b.first ? a.first < b.first : outer_[a.second] < outer_[b.second];
+    });
     for (const auto& [cost, u] : by_cost_) {
       if (cost > bound) {
         best.cost = cost;  // a lower bound: nothing cheaper is valid
@@ -284,7 +323,7 @@ class Decimator {
     for (std::uint32_t t : tv)
       if (corner_of(t, u) >= 0) shared_.push_back(t);
     // A boundary vertex may only slide along its boundary edge; an interior one may go anywhere.
-    if (s_.boundary[v] ? shared_.size() != 1 : shared_.size() != 2) return false;
+    if (boundary_[v] ? shared_.size() != 1 : shared_.size() != 2) return false;
     const auto& tu = live_incident(u);
     // Each of v's copies must map onto the copy of u that shares its chart (its UV and normal): the
     // copies meet on the collapsing edge's triangles. A copy that does not reach the edge would tear its chart.
@@ -314,7 +353,7 @@ class Decimator {
       if (ln <= 1e-12 * lo || dot(n_old, n_new) < o_.minFaceCosine * lo * ln) return false;
       // ...nor face away from the original surface at any of its corners (so turns cannot add up).
       for (std::uint32_t a : moved_corners) {
-        const float* sn = &s_.normals[3 * std::size_t(a)];
+        const float* sn = &normals_[3 * std::size_t(a)];
         if (n_new[0] * sn[0] + n_new[1] * sn[1] + n_new[2] * sn[2] <= 0) return false;
       }
       // The same in the texture: the UV triangle keeps its orientation and some area (a triangle the
@@ -419,6 +458,10 @@ class Decimator {
   const TriangleMesh& mesh_;
   const SurfaceTopology& s_;
   const DecimationOptions& o_;
+  std::vector<std::uint32_t> inner_, outer_;  // surface vertex -> the decimator's number, and back
+  std::vector<std::uint32_t> surface_of_;      // mesh vertex -> the decimator's number
+  std::vector<float> positions_, normals_;     // per vertex in the decimator's numbering, as the surface's
+  std::vector<std::uint8_t> boundary_, non_manifold_;
   std::vector<std::array<std::uint32_t, 3>> tri_;
   std::vector<std::array<std::uint32_t, 3>> corners_;  // tri_ as surface vertices: the one-ring walks read these, not surfaceOf
   std::vector<std::uint32_t> prim_;
@@ -463,12 +506,14 @@ Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, co
   const double max_bound = options.maxError * diag;
   double bound = 1e-5 * diag;
   std::size_t next = 0;
+  std::vector<std::uint32_t> order(priority.size());
+  for (std::size_t i = 0; i < priority.size(); ++i) order[i] = d.inner(priority[i]);
   constexpr std::size_t kPrefetchAhead = 16;
   while (next < targets.size()) {
-    for (std::size_t i = 0; i < priority.size(); ++i) {
-      if (i + 2 * kPrefetchAhead < priority.size()) d.prefetch_far(priority[i + 2 * kPrefetchAhead]);
-      if (i + kPrefetchAhead < priority.size()) d.prefetch_ring(priority[i + kPrefetchAhead], bound);
-      if (!d.try_remove(priority[i], bound)) continue;
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      if (i + 2 * kPrefetchAhead < order.size()) d.prefetch_far(order[i + 2 * kPrefetchAhead]);
+      if (i + kPrefetchAhead < order.size()) d.prefetch_ring(order[i + kPrefetchAhead], bound);
+      if (!d.try_remove(order[i], bound)) continue;
       if (double(d.alive_triangles()) <= targets[next] * initial) {
         DecimatedLevel level = d.snapshot(targets[next], bound);
         if (level.triangles < out.levels.back().triangles) {
