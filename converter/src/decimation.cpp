@@ -179,25 +179,13 @@ class Decimator {
            (double(t[2 * b + 1]) - t[2 * a + 1]) * (double(t[2 * c]) - t[2 * a]);
   }
 
-  // The surface numbers its vertices by position (its weld sorts them by x, then y, then z), so a
-  // one-ring spans a slab of the model: hundreds of entries apart in every per-vertex array. The
-  // decimator numbers them in the order the mesh first uses them, which follows its triangles, so a
-  // one-ring's entries share cache lines. Nothing else changes: ties are still broken in the surface's
-  // order.
+  // The decimator numbers the surface's vertices by first use (first_use_order): a one-ring's entries
+  // share cache lines. Nothing else changes: ties are still broken in the surface's order.
   void number_by_first_use() {
     const std::size_t nv = s_.vertexCount();
-    inner_.assign(nv, kNone);
-    outer_.reserve(nv);
-    for (std::uint32_t sv : s_.surfaceOf)
-      if (inner_[sv] == kNone) {
-        inner_[sv] = static_cast<std::uint32_t>(outer_.size());
-        outer_.push_back(sv);
-      }
-    for (std::uint32_t sv = 0; sv < nv; ++sv)  // every surface vertex comes from a mesh vertex; kept total regardless
-      if (inner_[sv] == kNone) {
-        inner_[sv] = static_cast<std::uint32_t>(outer_.size());
-        outer_.push_back(sv);
-      }
+    outer_ = first_use_order(s_);
+    inner_.resize(nv);
+    for (std::size_t i = 0; i < nv; ++i) inner_[outer_[i]] = static_cast<std::uint32_t>(i);
     surface_of_.resize(s_.surfaceOf.size());
     for (std::size_t mv = 0; mv < surface_of_.size(); ++mv) surface_of_[mv] = inner_[s_.surfaceOf[mv]];
     positions_.resize(3 * nv);

@@ -129,4 +129,16 @@ SurfaceTopology build_surface_topology(const TriangleMesh& mesh) {
   return t;
 }
 
+std::vector<std::uint32_t> first_use_order(const SurfaceTopology& s) {
+  const std::size_t nv = s.vertexCount();
+  std::vector<std::uint8_t> placed(nv, 0);
+  std::vector<std::uint32_t> order;
+  order.reserve(nv);
+  for (std::uint32_t sv : s.surfaceOf)
+    if (!placed[sv]) placed[sv] = 1, order.push_back(sv);
+  for (std::uint32_t sv = 0; sv < nv; ++sv)  // every surface vertex comes from a mesh vertex; a permutation regardless
+    if (!placed[sv]) order.push_back(sv);
+  return order;
+}
+
 }  // namespace texmesh

@@ -33,4 +33,10 @@ struct SurfaceTopology {
 // Mesh triangles are taken primitive by primitive, in order (the numbering meshTriangle refers to).
 SurfaceTopology build_surface_topology(const TriangleMesh& mesh);
 
+// The surface's vertices in the order the mesh first uses them: entry i is the surface vertex that
+// comes i-th. The surface numbers its vertices by position (the weld sorts them by x, then y, then z), so
+// a one-ring spans a slab of the model, hundreds of entries apart in every per-vertex array; the mesh's
+// order follows its triangles, and a one-ring's entries share cache lines.
+std::vector<std::uint32_t> first_use_order(const SurfaceTopology& s);
+
 }  // namespace texmesh
