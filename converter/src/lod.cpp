@@ -147,9 +147,8 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
   out.vertexRank.resize(nv);
   for (std::size_t i = 0; i < nv; ++i) out.vertexRank[i] = space.rank[surface.surfaceOf[order[i]]];
 
+  // Everything about the levels but their error first, while the error thread measures what it still has.
   const std::size_t levels = decimation.levels.size();
-  progress.begin("measuring level error", levels);
-  const std::vector<SurfaceError> errors = level_errors.finish(levels, progress);
   int scale_floor = 0;
   std::vector<LodLevelInfo> finest_first;
   for (std::size_t l = 0; l < levels; ++l) {
@@ -170,24 +169,26 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
     scale_floor = info.scale;
     info.sigma = space.sigmas[std::size_t(info.scale)];
     info.featurePointCount = count_features_at(space, info.scale, alive);
-    if (l > 0) {
-      info.errorMax = errors[l].max;
-      info.errorRms = errors[l].rms;
-    }
-    // Sampled distances are noisy, and a finer level's triangulation can sample farther from the original
-    // than a coarser one's: each level reports at least what its finer levels report. The errors are then
-    // monotone (spec rule 3), and a client that chooses a level by them never gets one farther off than
-    // the figure it chose by.
-    if (l > 0) {
-      info.errorMax = std::max(info.errorMax, finest_first.back().errorMax);
-      info.errorRms = std::max(info.errorRms, finest_first.back().errorRms);
-    }
     finest_first.push_back(std::move(info));
-    progress.advance(l + 1);
   }
   out.levels.assign(std::make_move_iterator(finest_first.rbegin()), std::make_move_iterator(finest_first.rend()));
   progress.begin("ordering for the vertex cache", 0);
   order_for_locality(out);
+  progress.end();
+
+  progress.begin("measuring level error", levels);
+  const std::vector<SurfaceError> errors = level_errors.finish(levels, progress);
+  // Sampled distances are noisy, and a finer level's triangulation can sample farther from the original
+  // than a coarser one's: each level reports at least what its finer levels report. The errors are then
+  // monotone (spec rule 3), and a client that chooses a level by them never gets one farther off than
+  // the figure it chose by. (out.levels is coarsest first; errors finest first.)
+  for (std::size_t l = 1; l < levels; ++l) {
+    LodLevelInfo& info = out.levels[levels - 1 - l];
+    const LodLevelInfo& finer = out.levels[levels - l];
+    info.errorMax = std::max(errors[l].max, finer.errorMax);
+    info.errorRms = std::max(errors[l].rms, finer.errorRms);
+    progress.advance(l + 1);
+  }
   progress.end();
   out.mesh.primitives = mesh.primitives;
   for (std::size_t p = 0; p < out.mesh.primitives.size(); ++p) out.mesh.primitives[p].indices = out.levels.back().indices[p];
