@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "parallel.h"
+#include "radix_sort.h"
 
 namespace texmesh {
 namespace {
@@ -87,9 +88,11 @@ std::vector<double> area_samples(const std::vector<float>& pos, const std::vecto
 
 // The vertices the triangles use, or `count` of them chosen evenly at random when there are more.
 std::vector<double> vertex_samples(const std::vector<float>& pos, const std::vector<std::uint32_t>& tris, std::size_t count) {
-  std::vector<std::uint32_t> used(tris.begin(), tris.end());
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
+  std::vector<std::uint8_t> is_used(pos.size() / 3, 0);
+  for (std::uint32_t v : tris) is_used[v] = 1;
+  std::vector<std::uint32_t> used;  // ascending
+  for (std::size_t v = 0; v < is_used.size(); ++v)
+    if (is_used[v]) used.push_back(static_cast<std::uint32_t>(v));
   if (used.size() > count) {
     std::mt19937_64 rng(0x51ED2705u);
     std::shuffle(used.begin(), used.end(), rng);
@@ -134,7 +137,7 @@ std::vector<std::uint32_t> spatial_order(const std::vector<double>& pts) {
     }
     keyed[i] = {code, static_cast<std::uint32_t>(i)};
   }
-  std::sort(keyed.begin(), keyed.end());
+  radix_sort(keyed, 63, [](const std::pair<std::uint64_t, std::uint32_t>& k) { return k.first; });  // ties in index order
   std::vector<std::uint32_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = keyed[i].second;
   return order;
