@@ -1,8 +1,9 @@
 // The coarser levels' geometric error, measured while decimation goes on. A thread of its own builds the
 // meter of the original surface, then measures each level decimation hands over, on one core (decimation
-// has the other); what is still waiting when decimation ends is measured side by side on every core. The
-// figures do not depend on which thread measured them or with how many (SurfaceErrorMeter sums its
-// distances in sample order, and each distance is the exact minimum).
+// has the other); when decimation ends, every other core joins the measurement under way and the ones
+// still waiting (a WorkCrew), so no core idles while the last level is measured. The figures do not
+// depend on which thread measured what (SurfaceErrorMeter sums its distances in sample order, and each
+// distance is the exact minimum).
 #pragma once
 
 #include <condition_variable>
@@ -16,6 +17,7 @@
 
 #include "background_job.h"
 #include "surface_distance.h"
+#include "work_crew.h"
 #include "texmesh/progress.h"
 
 namespace texmesh {
@@ -36,16 +38,19 @@ class LevelErrorQueue {
   std::vector<SurfaceError> finish(std::size_t levels, Progress& progress);
 
  private:
-  void close();
-  void measure_as_levels_come(std::vector<std::uint32_t> original, std::size_t samples, int threads);
+  void stop();
+  void measure_as_levels_come(std::vector<std::uint32_t> original, std::size_t samples);
 
   const std::vector<float>& positions_;
+  const int threads_;
   std::optional<SurfaceErrorMeter> meter_;
+  WorkCrew crew_;
   std::mutex lock_;
   std::condition_variable arrived_;
   std::deque<std::pair<std::size_t, std::vector<std::uint32_t>>> waiting_;
   std::map<std::size_t, SurfaceError> measured_;
-  bool closed_ = false;
+  bool all_added_ = false;  // finish was called: measure what is left, then end
+  bool stopped_ = false;    // end after the level under way
   BackgroundJob job_;  // last: joined first, after the destructor has closed the queue
 };
 

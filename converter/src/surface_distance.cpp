@@ -143,12 +143,14 @@ std::vector<std::uint32_t> spatial_order(const std::vector<double>& pts) {
   return order;
 }
 
-// Each point's distance, queried in `order`; summed in the points' own order, so the figures do not
-// depend on the query order.
-Partial distances(const std::vector<double>& pts, const std::vector<std::uint32_t>& order, const TriangleBvh& surface, int threads) {
+// Each point's distance, queried in `order` over the ranges `split` hands out (split(n, fn) calls
+// fn(begin, end) on ranges covering [0, n) once); summed in the points' own order, so the figures depend
+// neither on the query order nor on the split.
+template <typename Split>
+Partial distances(const std::vector<double>& pts, const std::vector<std::uint32_t>& order, const TriangleBvh& surface, Split&& split) {
   const std::size_t n = pts.size() / 3;
   std::vector<double> d(n);
-  parallel_for(n, threads, [&](std::size_t b, std::size_t e) {
+  split(n, [&](std::size_t b, std::size_t e) {
     std::uint32_t nearest = TriangleBvh::kNoTriangle;
     for (std::size_t k = b; k < e; ++k) {
       const std::size_t i = order[k];
@@ -285,17 +287,28 @@ SurfaceErrorMeter::SurfaceErrorMeter(const std::vector<float>& positions, const 
   original_order_ = spatial_order(samples_on_original_);
 }
 
-SurfaceError SurfaceErrorMeter::measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, int threads) const {
-  const int t = threads > 0 ? threads : threads_;
+template <typename Split>
+SurfaceError SurfaceErrorMeter::measure_split(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, Split&& split) const {
   const TriangleBvh other(positions, triangles);
-  const Partial to_other = distances(samples_on_original_, original_order_, other, t);
+  const Partial to_other = distances(samples_on_original_, original_order_, other, split);
   const std::vector<double> on_other = area_samples(positions, triangles, samples_, 0x3C6EF372u);
-  const Partial to_original = distances(on_other, spatial_order(on_other), original_, t);
+  const Partial to_original = distances(on_other, spatial_order(on_other), original_, split);
   SurfaceError e;
   e.max = std::max(to_other.max, to_original.max);
   const std::size_t n = to_other.n + to_original.n;
   e.rms = n ? std::sqrt((to_other.sum2 + to_original.sum2) / double(n)) : 0;
   return e;
+}
+
+SurfaceError SurfaceErrorMeter::measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, int threads) const {
+  const int t = threads > 0 ? threads : threads_;
+  return measure_split(positions, triangles, [t](std::size_t n, const auto& fn) { parallel_for(n, t, fn); });
+}
+
+SurfaceError SurfaceErrorMeter::measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, WorkCrew& crew) const {
+  // Chunks of a few hundred queries: small enough that a helper joining late still finds some left, large
+  // enough that the one unbounded search each starts with (no nearby answer yet) costs nothing.
+  return measure_split(positions, triangles, [&crew](std::size_t n, const auto& fn) { crew.run(n, 512, fn); });
 }
 
 }  // namespace texmesh

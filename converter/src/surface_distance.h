@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "work_crew.h"
+
 namespace texmesh {
 
 struct SurfaceError {
@@ -45,8 +47,13 @@ class SurfaceErrorMeter {
                     int threads = 0);
   // `threads` 0: the meter's own count. The figures are the same whatever the count.
   SurfaceError measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, int threads = 0) const;
+  // On this thread and on any thread that helps `crew` meanwhile; the same figures.
+  SurfaceError measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, WorkCrew& crew) const;
 
  private:
+  template <typename Split>
+  SurfaceError measure_split(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, Split&& split) const;
+
   TriangleBvh original_;
   std::vector<double> samples_on_original_;
   std::vector<std::uint32_t> original_order_;  // samples_on_original_ along a space-filling curve
