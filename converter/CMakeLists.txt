@@ -16,7 +16,7 @@ add_library(texmesh_converter_core STATIC
   src/scale_space.cpp
   src/scale_space_1d.cpp
   src/surface_distance.cpp
-  src/level_error_queue.cpp
+  src/level_queue.cpp
   src/surface_topology.cpp
   src/texture_tiles.cpp
   src/tile_grid.cpp

@@ -474,7 +474,7 @@ class Decimator {
 }  // namespace
 
 Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, const std::vector<std::uint32_t>& priority,
-                    const DecimationOptions& options, Progress& progress, const std::function<void(std::size_t, const DecimatedLevel&)>& level_saved) {
+                    const DecimationOptions& options, Progress& progress, const std::function<void(std::size_t, DecimatedLevel&)>& level_saved) {
   Decimation out;
   DecimatedLevel finest;
   finest.target = 1;

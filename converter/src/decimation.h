@@ -43,9 +43,10 @@ struct Decimation {
 };
 
 // `priority` lists surface vertices, least important first (removal_priority()). `level_saved`, when
-// given, is called with each coarser level's index in Decimation::levels and the level as it is saved.
+// given, is called with each coarser level's index in Decimation::levels and the level as it is saved;
+// it may take the level's indices (decimation does not read them again), leaving that level's empty.
 Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, const std::vector<std::uint32_t>& priority,
                     const DecimationOptions& options, Progress& progress,
-                    const std::function<void(std::size_t, const DecimatedLevel&)>& level_saved = {});
+                    const std::function<void(std::size_t, DecimatedLevel&)>& level_saved = {});
 
 }  // namespace texmesh

@@ -4,11 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include <meshoptimizer.h>
-
 #include "decimation.h"
-#include "level_error_queue.h"
-#include "parallel.h"
+#include "level_queue.h"
 #include "radix_sort.h"
 #include "scale_space.h"
 #include "surface_distance.h"
@@ -16,12 +13,6 @@
 
 namespace texmesh {
 namespace {
-
-std::vector<std::uint32_t> flatten(const std::vector<std::vector<std::uint32_t>>& per_primitive) {
-  std::vector<std::uint32_t> all;
-  for (const auto& p : per_primitive) all.insert(all.end(), p.begin(), p.end());
-  return all;
-}
 
 // The scale whose feature set (vertices of rank >= i) is closest in size to the level's surface.
 int equivalent_scale(const ScaleSpace& space, std::size_t level_surface_vertices, int at_least) {
@@ -36,16 +27,11 @@ int equivalent_scale(const ScaleSpace& space, std::size_t level_surface_vertices
   return best;
 }
 
-// Within what the prefix rule fixes, order for locality: each coarser level's triangles for the vertex
-// cache (the finest keeps the input's order), and each level's block of new vertices in the order its
-// triangles first use them. GPUs fetch less, and delta codecs (EXT_meshopt_compression, gzip) find
+// Within what the prefix rule fixes, order for locality: each level's block of new vertices in the order
+// its triangles first use them (each coarser level's triangles are in vertex-cache order already, the
+// finest in the input's). GPUs fetch less, and delta codecs (EXT_meshopt_compression, gzip) find
 // neighbouring data next to each other.
-void order_for_locality(LodSet& lods) {
-  // The levels are independent: optimised side by side (the finest coarser level alone is half the work).
-  run_side_by_side(lods.levels.size() - 1, [&](std::size_t k) {
-    for (auto& indices : lods.levels[k].indices)
-      if (!indices.empty()) meshopt_optimizeVertexCache(indices.data(), indices.data(), indices.size(), lods.levels[k].vertexCount);
-  });
+void number_blocks_by_first_use(LodSet& lods) {
   const std::size_t nv = lods.mesh.vertexCount();
   std::vector<std::uint32_t> new_index(nv, 0xFFFFFFFFu);
   std::uint32_t next = 0, block_start = 0;
@@ -96,17 +82,18 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
   const ScaleSpace space = analyze_scale_space(surface, ss, progress);
 
   // The error meter needs only the original surface (the finest level is the mesh's own triangles): it is
-  // built on another thread while decimation runs on this one, and measures each level as it is saved.
+  // built on another thread while decimation runs on this one, which then orders each level for the
+  // vertex cache and measures it as it is saved.
   std::vector<std::uint32_t> original;
   for (const Primitive& p : mesh.primitives) original.insert(original.end(), p.indices.begin(), p.indices.end());
-  LevelErrorQueue level_errors(mesh.positions, std::move(original), options.errorSamples, options.threads);
+  LevelQueue saved_levels(mesh.positions, std::move(original), options.errorSamples, options.threads);
 
   DecimationOptions dec;
   dec.targets = options.targets;
   dec.maxError = options.maxError;
   if (decimation_begins) decimation_begins();
   const Decimation decimation = decimate(mesh, surface, removal_priority(space), dec, progress,
-                                         [&](std::size_t level, const DecimatedLevel& saved) { level_errors.add(level, flatten(saved.indices)); });
+                                         [&](std::size_t level, DecimatedLevel& saved) { saved_levels.add(level, std::move(saved.indices)); });
 
   // Rank order: vertices used by more levels first; within a level's block, the later a vertex stopped
   // being used, the earlier it comes.
@@ -147,7 +134,8 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
   out.vertexRank.resize(nv);
   for (std::size_t i = 0; i < nv; ++i) out.vertexRank[i] = space.rank[surface.surfaceOf[order[i]]];
 
-  // Everything about the levels but their error first, while the error thread measures what it still has.
+  // Everything about the levels but their error and (coarser levels) triangle order first, while the
+  // queue's thread finishes what it still has.
   const std::size_t levels = decimation.levels.size();
   int scale_floor = 0;
   std::vector<LodLevelInfo> finest_first;
@@ -157,13 +145,16 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
     info.triangleCount = d.triangles;
     info.vertexCount = static_cast<std::uint32_t>(
         std::count_if(decimation.levelsUsed.begin(), decimation.levelsUsed.end(), [&](std::uint32_t u) { return u >= l + 1; }));
-    for (const auto& prim : d.indices) {
-      info.indices.emplace_back(prim.size());
-      for (std::size_t i = 0; i < prim.size(); ++i) info.indices.back()[i] = new_index[prim[i]];
-    }
+    if (l == 0)
+      for (const auto& prim : d.indices) {
+        info.indices.emplace_back(prim.size());
+        for (std::size_t i = 0; i < prim.size(); ++i) info.indices.back()[i] = new_index[prim[i]];
+      }
+    // The surface vertices the level uses (its indices are the queue's by now: the levels are nested, so
+    // those are the vertices used by at least l + 1 levels).
     std::vector<std::uint8_t> alive(surface.vertexCount(), 0);
-    for (const auto& prim : d.indices)
-      for (std::uint32_t v : prim) alive[surface.surfaceOf[v]] = 1;
+    for (std::size_t v = 0; v < nv; ++v)
+      if (decimation.levelsUsed[v] >= l + 1) alive[surface.surfaceOf[v]] = 1;
     const std::size_t surface_vertices = std::size_t(std::count(alive.begin(), alive.end(), 1));
     info.scale = l == 0 ? 0 : equivalent_scale(space, surface_vertices, scale_floor);
     scale_floor = info.scale;
@@ -172,23 +163,26 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
     finest_first.push_back(std::move(info));
   }
   out.levels.assign(std::make_move_iterator(finest_first.rbegin()), std::make_move_iterator(finest_first.rend()));
-  progress.begin("ordering for the vertex cache", 0);
-  order_for_locality(out);
-  progress.end();
 
-  progress.begin("measuring level error", levels);
-  const std::vector<SurfaceError> errors = level_errors.finish(levels, progress);
+  progress.begin("level error and vertex-cache order", levels);
+  std::vector<QueuedLevel> queued = saved_levels.finish(levels, progress);
   // Sampled distances are noisy, and a finer level's triangulation can sample farther from the original
   // than a coarser one's: each level reports at least what its finer levels report. The errors are then
   // monotone (spec rule 3), and a client that chooses a level by them never gets one farther off than
-  // the figure it chose by. (out.levels is coarsest first; errors finest first.)
+  // the figure it chose by. (out.levels is coarsest first; queued finest first.)
   for (std::size_t l = 1; l < levels; ++l) {
     LodLevelInfo& info = out.levels[levels - 1 - l];
     const LodLevelInfo& finer = out.levels[levels - l];
-    info.errorMax = std::max(errors[l].max, finer.errorMax);
-    info.errorRms = std::max(errors[l].rms, finer.errorRms);
+    info.errorMax = std::max(queued[l].error.max, finer.errorMax);
+    info.errorRms = std::max(queued[l].error.rms, finer.errorRms);
+    info.indices = std::move(queued[l].cacheOrder);
+    for (auto& prim : info.indices)
+      for (std::uint32_t& v : prim) v = new_index[v];
     progress.advance(l + 1);
   }
+  progress.end();
+  progress.begin("numbering vertices level by level", 0);
+  number_blocks_by_first_use(out);
   progress.end();
   out.mesh.primitives = mesh.primitives;
   for (std::size_t p = 0; p < out.mesh.primitives.size(); ++p) out.mesh.primitives[p].indices = out.levels.back().indices[p];

@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
-#include "level_error_queue.h"
+#include <meshoptimizer.h>
+
+#include "level_queue.h"
 
 namespace texmesh {
 namespace {
@@ -82,39 +85,74 @@ std::vector<std::uint32_t> thinned(const Surface& s, std::size_t every) {
   return out;
 }
 
+// A level handed over as two primitives.
+std::vector<std::vector<std::uint32_t>> two_primitives(const std::vector<std::uint32_t>& triangles) {
+  const std::size_t half = triangles.size() / 6 * 3;
+  return {std::vector<std::uint32_t>(triangles.begin(), triangles.begin() + std::ptrdiff_t(half)),
+          std::vector<std::uint32_t>(triangles.begin() + std::ptrdiff_t(half), triangles.end())};
+}
+
 // The figures a level gets do not depend on when it reached the queue: measured beside decimation with
-// one thread, or left for finish with every core, each is what the meter measures on its own, to the bit.
-TEST(LevelErrorQueue, EveryLevelGetsWhatTheMeterMeasuresWhenItArrived) {
+// one thread, or shared with finish's thread, each is what the meter measures on its own, to the bit;
+// and each primitive comes back in the order meshoptimizer gives it.
+TEST(LevelQueue, EveryLevelGetsWhatTheMeterAndTheCacheOrderGiveWhenItArrived) {
   const Surface s = wavy_grid_with_degenerates(40);
   const SurfaceErrorMeter meter(s.positions, s.triangles, 3000, 2);
   const std::vector<std::vector<std::uint32_t>> levels = {thinned(s, 2), thinned(s, 3), thinned(s, 5)};
   SilentProgress progress;
-  LevelErrorQueue queue(s.positions, s.triangles, 3000, 2);
-  queue.add(1, levels[0]);
-  queue.add(2, levels[1]);
-  queue.add(3, levels[2]);  // some measured by the queue's thread, the rest by finish
-  const std::vector<SurfaceError> errors = queue.finish(4, progress);
-  ASSERT_EQ(errors.size(), 4u);
-  EXPECT_EQ(errors[0].max, 0.0);
-  EXPECT_EQ(errors[0].rms, 0.0);
+  LevelQueue queue(s.positions, s.triangles, 3000, 2);
+  for (std::size_t k = 0; k < levels.size(); ++k) queue.add(k + 1, two_primitives(levels[k]));  // some done by the queue's thread alone
+  const std::vector<QueuedLevel> done = queue.finish(4, progress);
+  ASSERT_EQ(done.size(), 4u);
+  EXPECT_EQ(done[0].error.max, 0.0);
+  EXPECT_EQ(done[0].error.rms, 0.0);
+  EXPECT_TRUE(done[0].cacheOrder.empty());
   for (std::size_t k = 0; k < levels.size(); ++k) {
     const SurfaceError alone = meter.measure(s.positions, levels[k]);
     EXPECT_GT(alone.rms, 0.0);
-    EXPECT_EQ(errors[k + 1].max, alone.max) << "level " << k + 1;
-    EXPECT_EQ(errors[k + 1].rms, alone.rms) << "level " << k + 1;
+    EXPECT_EQ(done[k + 1].error.max, alone.max) << "level " << k + 1;
+    EXPECT_EQ(done[k + 1].error.rms, alone.rms) << "level " << k + 1;
     EXPECT_EQ(meter.measure(s.positions, levels[k], 1).rms, alone.rms) << "one thread sums as many do";
+    const auto primitives = two_primitives(levels[k]);
+    ASSERT_EQ(done[k + 1].cacheOrder.size(), 2u);
+    for (std::size_t p = 0; p < 2; ++p) {
+      std::vector<std::uint32_t> expected = primitives[p];
+      meshopt_optimizeVertexCache(expected.data(), expected.data(), expected.size(), s.positions.size() / 3);
+      EXPECT_EQ(done[k + 1].cacheOrder[p], expected) << "level " << k + 1 << ", primitive " << p;
+      EXPECT_NE(done[k + 1].cacheOrder[p], primitives[p]) << "the order changed";
+    }
+  }
+}
+
+// The queue orders a level in the mesh's numbering, and the level is written in another (vertices by
+// rank): that is the same order only because meshoptimizer's vertex-cache order does not depend on the
+// vertices' numbers. Pinned for a scrambled numbering of a real grid with seams' worth of ties.
+TEST(LevelQueue, VertexCacheOrderDoesNotDependOnHowVerticesAreNumbered) {
+  const Surface s = wavy_grid_with_degenerates(40);
+  const std::size_t nv = s.positions.size() / 3;
+  std::vector<std::uint32_t> renumber(nv);
+  for (std::uint32_t v = 0; v < nv; ++v) renumber[v] = v;
+  std::shuffle(renumber.begin(), renumber.end(), std::mt19937(11));
+  for (const std::vector<std::uint32_t>& level : {s.triangles, thinned(s, 3)}) {
+    std::vector<std::uint32_t> ordered = level;
+    meshopt_optimizeVertexCache(ordered.data(), ordered.data(), ordered.size(), nv);
+    std::vector<std::uint32_t> renumbered = level;
+    for (std::uint32_t& v : renumbered) v = renumber[v];
+    meshopt_optimizeVertexCache(renumbered.data(), renumbered.data(), renumbered.size(), nv);
+    for (std::uint32_t& v : ordered) v = renumber[v];
+    EXPECT_EQ(renumbered, ordered);
   }
 }
 
 // A run that stops during decimation (an error, a Ctrl-C) leaves the queue with levels waiting: it must
-// end without measuring them all or waiting forever.
-TEST(LevelErrorQueue, EndsWithLevelsStillWaiting) {
+// end without doing them all or waiting forever.
+TEST(LevelQueue, EndsWithLevelsStillWaiting) {
   const Surface s = wavy_grid_with_degenerates(40);
   for (int i = 0; i < 3; ++i) {
-    LevelErrorQueue queue(s.positions, s.triangles, 3000, 2);
-    for (std::size_t k = 1; k <= 4; ++k) queue.add(k, thinned(s, k + 1));
+    LevelQueue queue(s.positions, s.triangles, 3000, 2);
+    for (std::size_t k = 1; k <= 4; ++k) queue.add(k, two_primitives(thinned(s, k + 1)));
   }
-  LevelErrorQueue never_given_a_level(s.positions, s.triangles, 3000, 2);
+  LevelQueue never_given_a_level(s.positions, s.triangles, 3000, 2);
 }
 
 }  // namespace

@@ -252,7 +252,7 @@ TEST(Cli, VerboseConvertTellsWhereItsTimeWent) {
   EXPECT_GT(table, r.err.find("texmesh-gltf: wrote ")) << "the table comes after the summary";
   // Every stage of the chain, once, in the order it ran, with seconds and a share of the whole.
   std::size_t at = table;
-  for (const char* step : {"loading the converter", "parsing", "scale space", "levels of detail", "measuring level error", "writing glTF",
+  for (const char* step : {"loading the converter", "parsing", "scale space", "levels of detail", "level error and vertex-cache order", "writing glTF",
                            "checking the written bundle", "outside the steps", "total, since the process started"}) {
     const std::size_t line = r.err.find(std::string("\n  ") + step + " ", at);
     ASSERT_NE(line, std::string::npos) << step << "\n" << r.err;

@@ -1,32 +1,34 @@
-#include "level_error_queue.h"
+#include "level_queue.h"
 
 #include <algorithm>
 #include <chrono>
+
+#include <meshoptimizer.h>
 
 #include "parallel.h"
 
 namespace texmesh {
 
-LevelErrorQueue::LevelErrorQueue(const std::vector<float>& positions, std::vector<std::uint32_t> original, std::size_t samples, int threads)
+LevelQueue::LevelQueue(const std::vector<float>& positions, std::vector<std::uint32_t> original, std::size_t samples, int threads)
     : positions_(positions), threads_(hardware_threads(threads)) {
-  job_.start([this, original = std::move(original), samples]() mutable { measure_as_levels_come(std::move(original), samples); });
+  job_.start([this, original = std::move(original), samples]() mutable { work_as_levels_come(std::move(original), samples); });
 }
 
-LevelErrorQueue::~LevelErrorQueue() { stop(); }
+LevelQueue::~LevelQueue() { stop(); }
 
-void LevelErrorQueue::stop() {
+void LevelQueue::stop() {
   std::lock_guard<std::mutex> guard(lock_);
   stopped_ = true;
   arrived_.notify_all();
 }
 
-void LevelErrorQueue::add(std::size_t level, std::vector<std::uint32_t> triangles) {
+void LevelQueue::add(std::size_t level, std::vector<std::vector<std::uint32_t>> triangles) {
   std::lock_guard<std::mutex> guard(lock_);
   waiting_.emplace_back(level, std::move(triangles));
   arrived_.notify_all();
 }
 
-void LevelErrorQueue::measure_as_levels_come(std::vector<std::uint32_t> original, std::size_t samples) {
+void LevelQueue::work_as_levels_come(std::vector<std::uint32_t> original, std::size_t samples) {
   struct CloseCrew {  // however this ends, the helpers are let go
     WorkCrew& crew;
     ~CloseCrew() { crew.close(); }
@@ -36,16 +38,22 @@ void LevelErrorQueue::measure_as_levels_come(std::vector<std::uint32_t> original
   for (;;) {
     arrived_.wait(guard, [&] { return stopped_ || all_added_ || !waiting_.empty(); });
     if (stopped_ || waiting_.empty()) return;
-    auto [level, triangles] = std::move(waiting_.front());
+    auto [level, per_primitive] = std::move(waiting_.front());
     waiting_.pop_front();
     guard.unlock();
-    const SurfaceError error = meter_->measure(positions_, triangles, crew_);
+    QueuedLevel done;
+    std::vector<std::uint32_t> all;
+    for (const auto& p : per_primitive) all.insert(all.end(), p.begin(), p.end());
+    done.error = meter_->measure(positions_, all, crew_);
+    for (auto& indices : per_primitive)
+      if (!indices.empty()) meshopt_optimizeVertexCache(indices.data(), indices.data(), indices.size(), positions_.size() / 3);
+    done.cacheOrder = std::move(per_primitive);
     guard.lock();
-    measured_[level] = error;
+    done_[level] = std::move(done);
   }
 }
 
-std::vector<SurfaceError> LevelErrorQueue::finish(std::size_t levels, Progress& progress) {
+std::vector<QueuedLevel> LevelQueue::finish(std::size_t levels, Progress& progress) {
   {
     std::lock_guard<std::mutex> guard(lock_);
     all_added_ = true;
@@ -64,9 +72,9 @@ std::vector<SurfaceError> LevelErrorQueue::finish(std::size_t levels, Progress& 
   });
   job_.wait(progress);
   job_.rethrow_failure();
-  std::vector<SurfaceError> errors(levels);
-  for (const auto& [level, error] : measured_) errors.at(level) = error;
-  return errors;
+  std::vector<QueuedLevel> out(levels);
+  for (auto& [level, done] : done_) out.at(level) = std::move(done);
+  return out;
 }
 
 }  // namespace texmesh
