@@ -28,7 +28,7 @@ TEST(WorkCrew, EveryIndexRunsOnceWhoeverJoinsAndWhenever) {
   const std::thread::id owner = std::this_thread::get_id();
   for (std::size_t l = 0; l < loops.size(); ++l) {
     if (l == 3) helpers.emplace_back(helper);  // joining between loops
-    const auto [n, chunk] = loops[l];
+    const std::size_t n = loops[l].first, chunk = loops[l].second;
     std::vector<std::atomic<int>> runs(n);
     crew.run(n, chunk, [&](std::size_t b, std::size_t e) {
       ASSERT_LT(b, e);
