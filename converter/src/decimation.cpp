@@ -5,8 +5,6 @@
 #include <cmath>
 #include <limits>
 
-#include "parallel.h"
-
 namespace texmesh {
 namespace {
 
@@ -270,7 +268,7 @@ class Decimator {
   Candidate evaluate(std::uint32_t v, double bound) {
     Candidate best;
     const auto& tv = live_incident(v);
-    const double cheapest = cheapest_removal(v, nv_, by_cost_);
+    const double cheapest = cheapest_removal(v);
     if (tv.empty()) return best;
     // Most looks find nothing under the bound: the cheapest cost is all they need to keep.
     if (cheapest > bound) {
@@ -295,43 +293,39 @@ class Decimator {
     return best;  // nothing valid at all
   }
 
-  // The cost of removing v into each live neighbour (into `by_cost`, the one-ring into `ring`), and the
+  // The cost of removing v into each live neighbour (into by_cost_, the one-ring into nv_), and the
   // cheapest, kept as v's cheapest_ and cheapest_to_ and returned; infinite for a vertex with no triangle.
-  double cheapest_removal(std::uint32_t v, std::vector<std::uint32_t>& ring, std::vector<std::pair<double, std::uint32_t>>& by_cost) {
+  double cheapest_removal(std::uint32_t v) {
     cheapest_[v] = kInfinity;
     cheapest_to_[v] = kNone;
-    by_cost.clear();
+    by_cost_.clear();
     const auto& tv = live_incident(v);
     if (tv.empty()) return kInfinity;
-    neighbours(v, tv, ring);
+    neighbours(v, tv, nv_);
     double cheapest = kInfinity;
-    for (std::uint32_t u : ring)
+    for (std::uint32_t u : nv_)
       if (alive_[u]) {
-        by_cost.push_back({std::sqrt(quadric_[v].mean_error(surface_position(u))), u});
-        if (by_cost.back().first < cheapest) cheapest = by_cost.back().first, cheapest_to_[v] = u;
+        by_cost_.push_back({std::sqrt(quadric_[v].mean_error(surface_position(u))), u});
+        if (by_cost_.back().first < cheapest) cheapest = by_cost_.back().first, cheapest_to_[v] = u;
       }
     cheapest_[v] = cheapest;
     return cheapest;
   }
 
  public:
-  // Before the first pass, on `threads` threads: every vertex's cheapest removal, which is what that
-  // pass's look at a vertex finds before its bound stops it (the bound is tiny: it removes almost
-  // nothing and looked at every vertex, a tenth of decimation on one core). Each vertex is then
+  // Before the first pass: every vertex's cheapest removal, which is what that pass's look at a vertex
+  // finds before its bound stops it (the bound is tiny: the pass removes almost nothing, and its looks
+  // were a tenth of decimation). Made here in the decimator's numbering, where a one-ring's data share
+  // cache lines, instead of in rank order, where every look waited on memory. Each vertex is then
   // "looked at": only one whose cheapest fits the bound gets a full look, and collapses keep the cheapest
   // of a vertex whose ring changes up to date as they do for any vertex looked at. The same removals in
   // the same order as looking at each in the first pass.
-  void look_at_every_vertex(int threads) {
-    parallel_for(alive_.size(), threads, [&](std::size_t b, std::size_t e) {
-      std::vector<std::uint32_t> ring;
-      std::vector<std::pair<double, std::uint32_t>> by_cost;
-      for (std::size_t i = b; i < e; ++i) {
-        const auto v = static_cast<std::uint32_t>(i);
-        if (!alive_[v] || non_manifold_[v]) continue;  // never looked at
-        cost_[v] = cheapest_removal(v, ring, by_cost);
-        dirty_[v] = 0;
-      }
-    });
+  void look_at_every_vertex() {
+    for (std::uint32_t v = 0; v < alive_.size(); ++v) {
+      if (!alive_[v] || non_manifold_[v]) continue;  // never looked at
+      cost_[v] = cheapest_removal(v);
+      dirty_[v] = 0;
+    }
   }
 
  private:
@@ -519,7 +513,7 @@ Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, co
 
   progress.begin("levels of detail", surface.meshTriangle.size());  // one surface triangle each, as d holds them
   Decimator d(mesh, surface, options);
-  d.look_at_every_vertex(options.threads);
+  d.look_at_every_vertex();
   const double initial = double(d.initial_triangles());
   std::vector<double> targets = options.targets;
   std::sort(targets.rbegin(), targets.rend());

@@ -23,7 +23,6 @@ struct DecimationOptions {
   std::vector<double> targets{0.5, 0.25, 0.1, 0.05};  // fractions of the input's triangles, descending
   double maxError = 0.05;                             // largest bound, as a fraction of the bounding-box diagonal
   double minFaceCosine = 0.2;                         // a face may turn by at most acos of this
-  int threads = 0;                                    // for the first look at every vertex; 0 = all cores
 };
 
 struct DecimatedLevel {

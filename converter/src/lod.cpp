@@ -91,7 +91,6 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
   DecimationOptions dec;
   dec.targets = options.targets;
   dec.maxError = options.maxError;
-  dec.threads = options.threads;
   if (decimation_begins) decimation_begins();
   const Decimation decimation = decimate(mesh, surface, removal_priority(space), dec, progress,
                                          [&](std::size_t level, DecimatedLevel& saved) { saved_levels.add(level, std::move(saved.indices)); });

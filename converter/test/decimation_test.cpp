@@ -42,26 +42,6 @@ TEST(Decimation, LevelsAreNestedAndReachTheirTargets) {
 
 // A target the error bound keeps out of reach still gets a level, at the closest count reached (before,
 // no coarser level was written at all when the one target asked for could not be met).
-// The first look at every vertex runs on several threads; what decimation does must not depend on how
-// many (a grid of more than 3 x 4096 vertices, so that two and three threads do split it).
-TEST(Decimation, TheSameLevelsWhateverTheThreadCount) {
-  const TriangleMesh mesh = test::height_grid(120, kBumps);
-  ASSERT_GT(mesh.vertexCount(), 3u * 4096u);
-  DecimationOptions one;
-  one.threads = 1;
-  const Decimation reference = run(mesh, one);
-  ASSERT_EQ(reference.levels.size(), 5u);
-  for (int threads : {2, 3}) {
-    DecimationOptions options;
-    options.threads = threads;
-    const Decimation d = run(mesh, options);
-    ASSERT_EQ(d.levels.size(), reference.levels.size()) << threads << " threads";
-    for (std::size_t k = 0; k < d.levels.size(); ++k) EXPECT_EQ(d.levels[k].indices, reference.levels[k].indices) << "level " << k << ", " << threads << " threads";
-    EXPECT_EQ(d.levelsUsed, reference.levelsUsed) << threads << " threads";
-    EXPECT_EQ(d.lastUse, reference.lastUse) << threads << " threads";
-  }
-}
-
 TEST(Decimation, AnUnreachableTargetGetsTheClosestLevel) {
   const TriangleMesh mesh = test::height_grid(60, kBumps);
   DecimationOptions tight;
