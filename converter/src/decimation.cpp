@@ -85,6 +85,7 @@ class Decimator {
         for (std::uint32_t v : t) uv_orientations_[v] |= a > 0 ? 1 : (a < 0 ? 2 : 0);
       }
     build_quadrics();
+    look_at_every_vertex();
   }
 
   // The decimator's number of surface vertex sv.
@@ -312,7 +313,6 @@ class Decimator {
     return cheapest;
   }
 
- public:
   // Before the first pass: every vertex's cheapest removal, which is what that pass's look at a vertex
   // finds before its bound stops it (the bound is tiny: the pass removes almost nothing, and its looks
   // were a tenth of decimation). Made here in the decimator's numbering, where a one-ring's data share
@@ -328,7 +328,6 @@ class Decimator {
     }
   }
 
- private:
   // Whether removing v into u passes every check; fills `c.remap` when it does.
   bool check(std::uint32_t v, std::uint32_t u, const std::vector<std::uint32_t>& tv, Candidate& c) {
     const Vec3 pu = surface_position(u);
@@ -513,7 +512,6 @@ Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, co
 
   progress.begin("levels of detail", surface.meshTriangle.size());  // one surface triangle each, as d holds them
   Decimator d(mesh, surface, options);
-  d.look_at_every_vertex();
   const double initial = double(d.initial_triangles());
   std::vector<double> targets = options.targets;
   std::sort(targets.rbegin(), targets.rend());
