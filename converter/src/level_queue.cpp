@@ -44,7 +44,7 @@ void LevelQueue::work_as_levels_come(std::vector<std::uint32_t> original, std::s
     QueuedLevel done;
     std::vector<std::uint32_t> all;
     for (const auto& p : per_primitive) all.insert(all.end(), p.begin(), p.end());
-    done.error = meter_->measure(positions_, all, crew_);
+    done.error = meter_->measure_level(positions_, all, crew_);
     for (auto& indices : per_primitive)
       if (!indices.empty()) meshopt_optimizeVertexCache(indices.data(), indices.data(), indices.size(), positions_.size() / 3);
     done.cacheOrder = std::move(per_primitive);

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <utility>
 
 #include "parallel.h"
@@ -86,10 +87,15 @@ std::vector<double> area_samples(const std::vector<float>& pos, const std::vecto
   return pts;
 }
 
-// The vertices the triangles use, or `count` of them chosen evenly at random when there are more.
-std::vector<double> vertex_samples(const std::vector<float>& pos, const std::vector<std::uint32_t>& tris, std::size_t count) {
-  std::vector<std::uint8_t> is_used(pos.size() / 3, 0);
+std::vector<std::uint8_t> used_vertices(std::size_t vertex_count, const std::vector<std::uint32_t>& tris) {
+  std::vector<std::uint8_t> is_used(vertex_count, 0);
   for (std::uint32_t v : tris) is_used[v] = 1;
+  return is_used;
+}
+
+// The vertices the triangles use, or `count` of them chosen evenly at random when there are more.
+std::vector<std::uint32_t> vertex_samples(std::size_t vertex_count, const std::vector<std::uint32_t>& tris, std::size_t count) {
+  const std::vector<std::uint8_t> is_used = used_vertices(vertex_count, tris);
   std::vector<std::uint32_t> used;  // ascending
   for (std::size_t v = 0; v < is_used.size(); ++v)
     if (is_used[v]) used.push_back(static_cast<std::uint32_t>(v));
@@ -98,9 +104,7 @@ std::vector<double> vertex_samples(const std::vector<float>& pos, const std::vec
     std::shuffle(used.begin(), used.end(), rng);
     used.resize(count);
   }
-  std::vector<double> pts;
-  for (std::uint32_t v : used) pts.insert(pts.end(), {pos[3 * std::size_t(v)], pos[3 * std::size_t(v) + 1], pos[3 * std::size_t(v) + 2]});
-  return pts;
+  return used;
 }
 
 struct Partial {
@@ -145,16 +149,18 @@ std::vector<std::uint32_t> spatial_order(const std::vector<double>& pts) {
 
 // Each point's distance, queried in `order` over the ranges `split` hands out (split(n, fn) calls
 // fn(begin, end) on ranges covering [0, n) once); summed in the points' own order, so the figures depend
-// neither on the query order nor on the split.
-template <typename Split>
-Partial distances(const std::vector<double>& pts, const std::vector<std::uint32_t>& order, const TriangleBvh& surface, Split&& split) {
+// neither on the query order nor on the split. A point for which on_surface(i) holds is known to lie on
+// the surface (distance 0) and is not searched.
+template <typename Split, typename OnSurface>
+Partial distances(const std::vector<double>& pts, const std::vector<std::uint32_t>& order, const TriangleBvh& surface, Split&& split,
+                  OnSurface&& on_surface) {
   const std::size_t n = pts.size() / 3;
   std::vector<double> d(n);
   split(n, [&](std::size_t b, std::size_t e) {
     std::uint32_t nearest = TriangleBvh::kNoTriangle;
     for (std::size_t k = b; k < e; ++k) {
       const std::size_t i = order[k];
-      d[i] = surface.distance(&pts[3 * i], nearest);
+      d[i] = on_surface(i) ? 0.0 : surface.distance(&pts[3 * i], nearest);
     }
   });
   Partial p;
@@ -280,19 +286,26 @@ double TriangleBvh::distance(const double p[3], std::uint32_t& nearest) const {
 
 SurfaceErrorMeter::SurfaceErrorMeter(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles,
                                      std::size_t samples, int threads)
-    : original_(positions, triangles), samples_(samples), threads_(hardware_threads(threads)) {
+    : original_(positions, triangles), vertex_count_(positions.size() / 3), samples_(samples), threads_(hardware_threads(threads)) {
   samples_on_original_ = area_samples(positions, triangles, samples, 0x7E3A5CA1u);
-  const std::vector<double> vertices = vertex_samples(positions, triangles, samples);
-  samples_on_original_.insert(samples_on_original_.end(), vertices.begin(), vertices.end());
+  area_sample_count_ = samples_on_original_.size() / 3;
+  sampled_vertices_ = vertex_samples(vertex_count_, triangles, samples);
+  for (std::uint32_t v : sampled_vertices_)
+    samples_on_original_.insert(samples_on_original_.end(), {positions[3 * std::size_t(v)], positions[3 * std::size_t(v) + 1], positions[3 * std::size_t(v) + 2]});
   original_order_ = spatial_order(samples_on_original_);
 }
 
 template <typename Split>
-SurfaceError SurfaceErrorMeter::measure_split(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, Split&& split) const {
+SurfaceError SurfaceErrorMeter::measure_split(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, bool shares_vertices,
+                                              Split&& split) const {
   const TriangleBvh other(positions, triangles);
-  const Partial to_other = distances(samples_on_original_, original_order_, other, split);
+  // A sampled vertex of the original that the other surface keeps is one of its corners.
+  const std::vector<std::uint8_t> kept = shares_vertices ? used_vertices(vertex_count_, triangles) : std::vector<std::uint8_t>{};
+  const Partial to_other = distances(samples_on_original_, original_order_, other, split, [&](std::size_t i) {
+    return shares_vertices && i >= area_sample_count_ && kept[sampled_vertices_[i - area_sample_count_]];
+  });
   const std::vector<double> on_other = area_samples(positions, triangles, samples_, 0x3C6EF372u);
-  const Partial to_original = distances(on_other, spatial_order(on_other), original_, split);
+  const Partial to_original = distances(on_other, spatial_order(on_other), original_, split, [](std::size_t) { return false; });
   SurfaceError e;
   e.max = std::max(to_other.max, to_original.max);
   const std::size_t n = to_other.n + to_original.n;
@@ -302,13 +315,14 @@ SurfaceError SurfaceErrorMeter::measure_split(const std::vector<float>& position
 
 SurfaceError SurfaceErrorMeter::measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, int threads) const {
   const int t = threads > 0 ? threads : threads_;
-  return measure_split(positions, triangles, [t](std::size_t n, const auto& fn) { parallel_for(n, t, fn); });
+  return measure_split(positions, triangles, false, [t](std::size_t n, const auto& fn) { parallel_for(n, t, fn); });
 }
 
-SurfaceError SurfaceErrorMeter::measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, WorkCrew& crew) const {
+SurfaceError SurfaceErrorMeter::measure_level(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, WorkCrew& crew) const {
+  if (positions.size() / 3 != vertex_count_) throw std::invalid_argument("a level is measured over the original's own vertices");
   // Chunks of a few hundred queries: small enough that a helper joining late still finds some left, large
   // enough that the one unbounded search each starts with (no nearby answer yet) costs nothing.
-  return measure_split(positions, triangles, [&crew](std::size_t n, const auto& fn) { crew.run(n, 512, fn); });
+  return measure_split(positions, triangles, true, [&crew](std::size_t n, const auto& fn) { crew.run(n, 512, fn); });
 }
 
 }  // namespace texmesh

@@ -47,14 +47,20 @@ class SurfaceErrorMeter {
                     int threads = 0);
   // `threads` 0: the meter's own count. The figures are the same whatever the count.
   SurfaceError measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, int threads = 0) const;
-  // On this thread and on any thread that helps `crew` meanwhile; the same figures.
-  SurfaceError measure(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, WorkCrew& crew) const;
+  // A level of the original: `triangles` over the original's own vertices, `positions` the array the
+  // meter was built on. Measured on this thread and on any thread that helps `crew` meanwhile; the same
+  // figures as measure(), the original's sampled vertices the level keeps being on it without a search.
+  SurfaceError measure_level(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, WorkCrew& crew) const;
 
  private:
   template <typename Split>
-  SurfaceError measure_split(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, Split&& split) const;
+  SurfaceError measure_split(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles, bool shares_vertices,
+                             Split&& split) const;
 
   TriangleBvh original_;
+  std::size_t vertex_count_;
+  std::size_t area_sample_count_ = 0;      // samples_on_original_ begins with these, spread by area...
+  std::vector<std::uint32_t> sampled_vertices_;  // ...then these vertices of the original
   std::vector<double> samples_on_original_;
   std::vector<std::uint32_t> original_order_;  // samples_on_original_ along a space-filling curve
   std::size_t samples_;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include <meshoptimizer.h>
 
@@ -90,6 +91,25 @@ std::vector<std::vector<std::uint32_t>> two_primitives(const std::vector<std::ui
   const std::size_t half = triangles.size() / 6 * 3;
   return {std::vector<std::uint32_t>(triangles.begin(), triangles.begin() + std::ptrdiff_t(half)),
           std::vector<std::uint32_t>(triangles.begin() + std::ptrdiff_t(half), triangles.end())};
+}
+
+// A level over the original's own vertices: the vertices it keeps are not searched, and the figures
+// are those of the plain measurement, to the bit; another vertex array is refused.
+TEST(SurfaceErrorMeter, ALevelOverTheOriginalsVerticesMeasuresAsAnyOtherSurface) {
+  const Surface s = wavy_grid_with_degenerates(40);
+  const SurfaceErrorMeter meter(s.positions, s.triangles, 3000, 2);
+  WorkCrew crew;
+  for (std::size_t every : {2, 3, 5}) {
+    const std::vector<std::uint32_t> level = thinned(s, every);
+    const SurfaceError plain = meter.measure(s.positions, level);
+    const SurfaceError nested = meter.measure_level(s.positions, level, crew);
+    EXPECT_GT(plain.rms, 0.0);
+    EXPECT_EQ(nested.max, plain.max) << "every " << every;
+    EXPECT_EQ(nested.rms, plain.rms) << "every " << every;
+  }
+  std::vector<float> fewer(s.positions.begin(), s.positions.end() - 3);
+  EXPECT_THROW(meter.measure_level(fewer, thinned(s, 2), crew), std::invalid_argument);
+  crew.close();
 }
 
 // The figures a level gets do not depend on when it reached the queue: measured beside decimation with
