@@ -1,7 +1,9 @@
 #include "scale_space.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 
 #include "parallel.h"
 #include "radix_sort.h"
@@ -65,64 +67,94 @@ void neighbour_mean(const SurfaceTopology& s, const float* x, std::size_t b, std
   }
 }
 
-// x <- exp(-tau L) x, heat diffusion for time tau with the random-walk Laplacian L = I - W, as a
-// Chebyshev expansion on L's spectrum [0, 2]: exp(-tau (1 + y)) = sum_k c_k T_k(y) with
-// c_0 = T(0; tau), c_k = 2 (-1)^k T(k; tau), T the discrete Gaussian kernel (modified Bessel functions).
-// It needs about 4 sqrt(tau) products with W where explicit steps would need 2 tau. Each thread keeps
-// its share of the vertices through every term, the threads meeting between terms (a term reads the
-// neighbours' previous one).
-void diffuse(const SurfaceTopology& s, double tau, std::vector<float>& x, int threads) {
-  const int terms = static_cast<int>(std::ceil(4 * std::sqrt(tau))) + 10;
-  const std::vector<double> kernel = gaussian_kernel(std::sqrt(tau), terms);
-  auto c = [&](int k) { return (k == 0 ? 1.0 : 2.0 * (k % 2 ? -1.0 : 1.0)) * kernel[std::size_t(terms + k)]; };
-  const std::size_t n = x.size();
-  std::vector<float> first = x, second(n), result(n);
-  const double c0 = c(0), c1 = c(1);
-  parallel_passes(s.vertexCount(), threads, [&](std::size_t b, std::size_t e, auto&& sync) {
+}  // namespace
+
+// Every scale's response at once. Smoothing to scale i is heat diffusion for time tau_i with the
+// random-walk Laplacian L = I - W, exp(-tau L) x, as a Chebyshev expansion on L's spectrum [0, 2]:
+// exp(-tau (1 + y)) = sum_k c_k T_k(y) with c_0 = T(0; tau), c_k = 2 (-1)^k T(k; tau), T the discrete
+// Gaussian kernel (modified Bessel functions); about 4 sqrt(tau) terms where explicit steps would need
+// 2 tau products with W. The terms T_k(Y) x (Y = L - I = -W) are the same for every tau, only their
+// coefficients differ, so one recurrence, as long as the largest scale needs, serves all scales: each
+// term's normal component goes into each scale that still needs it. The response of scale i at v is
+// (exp(-tau_i L) x - x)_v . n_v; this gives the first part, (exp(-tau_i L) x)_v . n_v. Each thread keeps its share of the vertices through every term, the
+// threads meeting between terms (a term reads the neighbours' previous one); the calling thread reports
+// the terms to `progress` and, if it says stop, every thread leaves at the next meeting.
+std::vector<std::vector<float>> smoothed_along_normals(const SurfaceTopology& s, const std::vector<double>& taus, int threads, Progress& progress) {
+  const std::size_t nv = s.vertexCount(), scales = taus.size();
+  std::vector<int> terms(scales);
+  std::vector<std::vector<float>> coefficient(scales);  // coefficient[i][k]: c_k for tau_i
+  int most = 0;
+  for (std::size_t i = 0; i < scales; ++i) {
+    terms[i] = static_cast<int>(std::ceil(4 * std::sqrt(taus[i]))) + 10;
+    const std::vector<double> kernel = gaussian_kernel(std::sqrt(taus[i]), terms[i]);
+    for (int k = 0; k <= terms[i]; ++k)
+      coefficient[i].push_back(float((k == 0 ? 1.0 : 2.0 * (k % 2 ? -1.0 : 1.0)) * kernel[std::size_t(terms[i] + k)]));
+    most = std::max(most, terms[i]);
+  }
+  std::vector<std::vector<float>> sum(scales, std::vector<float>(nv));  // sum[i][v]: (sum_k c_k T_k x)_v . n_v
+  std::vector<float> first(s.positions), second(3 * nv);
+  const float* normal = s.normals.data();
+  auto along_normal = [normal](const float* x, std::size_t v) { return x[3 * v] * normal[3 * v] + x[3 * v + 1] * normal[3 * v + 1] + x[3 * v + 2] * normal[3 * v + 2]; };
+  // Adds term k, whose entries for the range are in t, to every scale that needs it.
+  auto add_term = [&](int k, const float* t, std::size_t b, std::size_t e) {
+    for (std::size_t i = 0; i < scales; ++i) {
+      if (terms[i] < k) continue;
+      const float c = coefficient[i][std::size_t(k)];
+      float* out = sum[i].data();
+      for (std::size_t v = b; v < e; ++v) out[v] += c * along_normal(t, v);
+    }
+  };
+  progress.begin("scale space", std::uint64_t(most));
+  std::atomic<bool> stopping{false};
+  std::exception_ptr stopped;
+  parallel_passes(nv, threads, [&](std::size_t b, std::size_t e, auto&& sync) {
     float *previous = first.data(), *current = second.data();
-    neighbour_mean(s, previous, b, e, [&](std::size_t i, float mean) {
-      current[i] = -mean;  // T_1(Y) x with Y = L - I = -W
-      result[i] = float(c0 * previous[i] + c1 * current[i]);
-    });
-    for (int k = 2; k <= terms; ++k) {
+    const bool reports = b == 0;  // the calling thread's share (parallel_passes runs the first range there)
+    auto report = [&](int k) {
+      if (!reports) return;
+      try {
+        progress.advance(std::uint64_t(k));
+      } catch (...) {
+        stopped = std::current_exception();
+        stopping = true;
+      }
+    };
+    add_term(0, previous, b, e);
+    neighbour_mean(s, previous, b, e, [&](std::size_t i, float mean) { current[i] = -mean; });  // T_1(Y) x
+    add_term(1, current, b, e);
+    report(1);
+    for (int k = 2; k <= most; ++k) {
       sync();
-      const float ck = float(c(k));
-      // The product and the sums in one pass: T_{k+1} = 2 Y T_k - T_{k-1}, written over T_{k-1} (each
-      // entry is read only by its own vertex), so a pass streams three arrays, not four.
-      neighbour_mean(s, current, b, e, [&](std::size_t i, float mean) {
-        previous[i] = -2.0f * mean - previous[i];
-        result[i] += ck * previous[i];
-      });
+      if (stopping) return;
+      // T_{k+1} = 2 Y T_k - T_{k-1}, written over T_{k-1} (each entry is read only by its own vertex).
+      neighbour_mean(s, current, b, e, [&](std::size_t i, float mean) { previous[i] = -2.0f * mean - previous[i]; });
+      add_term(k, previous, b, e);
       std::swap(previous, current);
+      report(k);
     }
   });
-  x.swap(result);
+  if (stopped) std::rethrow_exception(stopped);
+  progress.end();
+  return sum;
 }
 
+namespace {
+
 void analyze_surface(const SurfaceTopology& s, const ScaleSpaceOptions& options, ScaleSpace& out, Progress& progress) {
-  const std::size_t nv = s.vertexCount();
-  const int threads = hardware_threads(options.threads);
   const double h = s.meanEdgeLength > 0 ? s.meanEdgeLength : 1;
-  progress.begin("scale space", out.sigmas.size());
   mark_zero_crossings(s, umbrella_response(s), 0, out);
   // Diffusing for time tau spreads a point into a Gaussian of variance about tau h^2 / 2 on a mesh of
-  // edge length h, so sigma_i needs tau_i = 2 sigma_i^2 / h^2; each scale continues from the previous one.
-  std::vector<float> x(s.positions);
-  std::vector<double> response(nv);
-  double tau_done = 0;
-  for (std::size_t i = 1; i < out.sigmas.size(); ++i) {
-    const double tau = 2 * out.sigmas[i] * out.sigmas[i] / (h * h);
-    diffuse(s, tau - tau_done, x, threads);
-    tau_done = tau;
-    for (std::size_t v = 0; v < nv; ++v) {
-      double r = 0;
-      for (int d = 0; d < 3; ++d) r += (double(x[3 * v + std::size_t(d)]) - s.positions[3 * v + std::size_t(d)]) * s.normals[3 * v + std::size_t(d)];
-      response[v] = r;
-    }
-    mark_zero_crossings(s, response, static_cast<int>(i), out);
-    progress.advance(i);
+  // edge length h, so sigma_i needs tau_i = 2 sigma_i^2 / h^2.
+  std::vector<double> taus;
+  for (std::size_t i = 1; i < out.sigmas.size(); ++i) taus.push_back(2 * out.sigmas[i] * out.sigmas[i] / (h * h));
+  const std::vector<std::vector<float>> smoothed = smoothed_along_normals(s, taus, hardware_threads(options.threads), progress);
+  std::vector<double> own(s.vertexCount()), response(s.vertexCount());
+  for (std::size_t v = 0; v < own.size(); ++v)
+    for (std::size_t d = 0; d < 3; ++d) own[v] += double(s.positions[3 * v + d]) * s.normals[3 * v + d];
+  for (std::size_t i = 0; i < smoothed.size(); ++i) {
+    for (std::size_t v = 0; v < own.size(); ++v) response[v] = double(smoothed[i][v]) - own[v];
+    mark_zero_crossings(s, response, static_cast<int>(i + 1), out);
   }
-  progress.end();
 }
 
 // --- cylindrical: R(alpha, y) on a grid ---

@@ -43,6 +43,11 @@ std::vector<double> default_sigmas(double mean_edge, double diagonal, int scales
 
 ScaleSpace analyze_scale_space(const SurfaceTopology& surface, const ScaleSpaceOptions& options, Progress& progress);
 
+// The surface smoothed by heat diffusion for each time in `taus` (random-walk Laplacian; time tau is a
+// Gaussian of variance about tau h^2 / 2 at edge length h), each vertex's smoothed position along its
+// normal: out[i][v] = (exp(-tau_i L) x)_v . n_v. Reports its terms to `progress`, which can say stop.
+std::vector<std::vector<float>> smoothed_along_normals(const SurfaceTopology& s, const std::vector<double>& taus, int threads, Progress& progress);
+
 // Surface vertices in removal order: least important first. Key: rank ascending, then persistence
 // (scales at which it is a feature point) ascending, then strength ascending, then index.
 std::vector<std::uint32_t> removal_priority(const ScaleSpace& space);

@@ -7,6 +7,7 @@
 
 #include "mesh_fixtures.h"
 #include "scale_space_1d.h"
+#include "texmesh/user_error.h"
 
 namespace texmesh {
 namespace {
@@ -79,6 +80,70 @@ TEST(ScaleSpace1D, KernelsAreNormalisedAndTheLaplacianIsExactOnQuadratics) {
 ScaleSpace analyze(const TriangleMesh& mesh, ScaleSpaceOptions options = {}) {
   SilentProgress progress;
   return analyze_scale_space(build_surface_topology(mesh), options, progress);
+}
+
+// exp(-tau L) x by explicit steps x <- x - dt L x in double, L = I - W: slow, plainly right for small dt.
+std::vector<double> diffused_by_small_steps(const SurfaceTopology& t, double tau, double dt) {
+  std::vector<double> x(t.positions.begin(), t.positions.end()), next(x.size());
+  for (double done = 0; done < tau - 1e-12; done += dt)
+    for (std::size_t v = 0; v < t.vertexCount(); ++v) {
+      const std::uint32_t b = t.offsets[v], e = t.offsets[v + 1];
+      for (std::size_t d = 0; d < 3; ++d) {
+        double mean = 0;
+        for (std::uint32_t k = b; k < e; ++k) mean += x[3 * std::size_t(t.neighbors[k]) + d];
+        next[3 * v + d] = b == e ? x[3 * v + d] : x[3 * v + d] - dt * (x[3 * v + d] - mean / (e - b));
+      }
+      if (v + 1 == t.vertexCount()) x.swap(next);
+    }
+  return x;
+}
+
+// Every scale comes from one shared series, each with its own time: each must be the diffusion for
+// that time from the original surface, not from the scale before it nor for a neighbour's time.
+TEST(SurfaceScaleSpace, EachScaleIsTheSurfaceDiffusedForItsOwnTime) {
+  const SurfaceTopology t =
+      build_surface_topology(test::height_grid(24, [](double x, double y) { return 0.05 * std::sin(7 * x) * std::cos(5 * y) + 0.01 * std::sin(31 * y); }));
+  const std::vector<double> taus{2, 9, 40};
+  SilentProgress progress;
+  const std::vector<std::vector<float>> smoothed = smoothed_along_normals(t, taus, 1, progress);
+  ASSERT_EQ(smoothed.size(), taus.size());
+  for (std::size_t i = 0; i < taus.size(); ++i) {
+    const std::vector<double> reference = diffused_by_small_steps(t, taus[i], 1e-3);
+    double largest_shift = 0, worst = 0;
+    for (std::size_t v = 0; v < t.vertexCount(); ++v) {
+      double along = 0, own = 0;
+      for (std::size_t d = 0; d < 3; ++d) along += reference[3 * v + d] * t.normals[3 * v + d], own += double(t.positions[3 * v + d]) * t.normals[3 * v + d];
+      largest_shift = std::max(largest_shift, std::fabs(along - own));
+      worst = std::max(worst, std::fabs(double(smoothed[i][v]) - along));
+    }
+    ASSERT_GT(largest_shift, 1e-3) << "tau " << taus[i] << " moves the surface";
+    EXPECT_LT(worst, 2e-3 * largest_shift) << "tau " << taus[i];
+  }
+}
+
+TEST(SurfaceScaleSpace, SmoothingIsTheSameOnOneThreadAsOnTwo) {
+  const SurfaceTopology t = build_surface_topology(test::height_grid(100, [](double x, double y) { return 0.02 * std::sin(13 * x + 3 * y); }));
+  SilentProgress progress;
+  EXPECT_EQ(smoothed_along_normals(t, {2, 16, 64}, 1, progress), smoothed_along_normals(t, {2, 16, 64}, 2, progress));
+}
+
+// A stop asked while the threads smooth ends every one of them (none left waiting at a meeting) and
+// reaches the caller.
+TEST(SurfaceScaleSpace, AStopAskedDuringSmoothingEndsEveryThread) {
+  struct StopAtTerm final : Progress {
+    std::uint64_t last = 0;
+    void begin(std::string_view, std::uint64_t) override {}
+    void advance(std::uint64_t done) override {
+      last = done;
+      if (done == 5) throw Cancelled();
+    }
+    void end() override {}
+    void notice(std::string_view) override {}
+  } progress;
+  const SurfaceTopology t = build_surface_topology(test::height_grid(100, [](double x, double) { return 0.02 * std::sin(13 * x); }));
+  ASSERT_GE(t.vertexCount(), 2u * 4096u) << "large enough for two threads";
+  EXPECT_THROW(smoothed_along_normals(t, {2, 16, 64}, 2, progress), Cancelled);
+  EXPECT_EQ(progress.last, 5u) << "no term is reported after the stop";
 }
 
 TEST(SurfaceScaleSpace, AFlatSurfaceHasNoFeaturePoints) {
