@@ -341,6 +341,7 @@ class Decimator {
     // Each of v's copies must map onto the copy of u that shares its chart (its UV and normal): the
     // copies meet on the collapsing edge's triangles. A copy that does not reach the edge would tear its chart.
     c.remap.clear();
+    u_faces_.clear();  // u's triangles' corners, each sorted: made at the first face that moves
     for (std::uint32_t t : shared_) {
       const std::uint32_t av = tri_[t][std::size_t(corner_of(t, v))], au = tri_[t][std::size_t(corner_of(t, u))];
       const auto m = std::find_if(c.remap.begin(), c.remap.end(), [&](const auto& r) { return r.first == av; });
@@ -383,11 +384,12 @@ class Decimator {
       // No triangle may end up twice (a tetrahedron folding onto itself).
       std::array<std::uint32_t, 3> y = moved_corners;
       std::sort(y.begin(), y.end());
-      for (std::uint32_t other : tu) {
-        std::array<std::uint32_t, 3> x = corners_[other];
-        std::sort(x.begin(), x.end());
-        if (x == y) return false;
-      }
+      if (u_faces_.empty())
+        for (std::uint32_t other : tu) {
+          u_faces_.push_back(corners_[other]);
+          std::sort(u_faces_.back().begin(), u_faces_.back().end());
+        }
+      if (std::find(u_faces_.begin(), u_faces_.end(), y) != u_faces_.end()) return false;
     }
     // Link condition (last: it is the dearest check): v and u may share no neighbour but the apexes of
     // the triangles on edge (v, u), or the collapse would pinch the surface into a non-manifold edge.
@@ -492,6 +494,7 @@ class Decimator {
   std::uint64_t clock_ = 0;
   double cheapest_deferred_ = kInfinity;
   std::vector<std::uint32_t> nv_, nu_, shared_, opposite_;  // scratch
+  std::vector<std::array<std::uint32_t, 3>> u_faces_;         // scratch of check()
   std::vector<std::uint64_t> touched_;
   std::vector<std::pair<double, std::uint32_t>> by_cost_;
 };
