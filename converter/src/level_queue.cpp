@@ -28,6 +28,23 @@ void LevelQueue::add(std::size_t level, std::vector<std::vector<std::uint32_t>> 
   arrived_.notify_all();
 }
 
+void LevelQueue::order_for_the_vertex_cache(std::vector<std::vector<std::uint32_t>>& per_primitive) const {
+  for (auto& indices : per_primitive)
+    if (!indices.empty()) meshopt_optimizeVertexCache(indices.data(), indices.data(), indices.size(), positions_.size() / 3);
+}
+
+bool LevelQueue::order_one(std::unique_lock<std::mutex>& guard) {
+  if (unordered_.empty()) return false;
+  const std::size_t level = unordered_.front();
+  unordered_.pop_front();
+  std::vector<std::vector<std::uint32_t>> triangles = std::move(done_[level].cacheOrder);
+  guard.unlock();
+  order_for_the_vertex_cache(triangles);
+  guard.lock();
+  done_[level].cacheOrder = std::move(triangles);
+  return true;
+}
+
 void LevelQueue::work_as_levels_come(std::vector<std::uint32_t> original, std::size_t samples) {
   struct CloseCrew {  // however this ends, the helpers are let go
     WorkCrew& crew;
@@ -36,20 +53,23 @@ void LevelQueue::work_as_levels_come(std::vector<std::uint32_t> original, std::s
   meter_.emplace(positions_, original, samples, threads_);
   std::unique_lock<std::mutex> guard(lock_);
   for (;;) {
-    arrived_.wait(guard, [&] { return stopped_ || all_added_ || !waiting_.empty(); });
-    if (stopped_ || waiting_.empty()) return;
+    arrived_.wait(guard, [&] { return stopped_ || all_added_ || !waiting_.empty() || !unordered_.empty(); });
+    if (stopped_) return;
+    if (waiting_.empty()) {  // nothing to measure: order a measured level, if one is left
+      if (order_one(guard)) continue;
+      return;  // all added, all measured and all ordering taken
+    }
     auto [level, per_primitive] = std::move(waiting_.front());
     waiting_.pop_front();
     guard.unlock();
-    QueuedLevel done;
     std::vector<std::uint32_t> all;
     for (const auto& p : per_primitive) all.insert(all.end(), p.begin(), p.end());
+    QueuedLevel done;
     done.error = meter_->measure_level(positions_, all, crew_);
-    for (auto& indices : per_primitive)
-      if (!indices.empty()) meshopt_optimizeVertexCache(indices.data(), indices.data(), indices.size(), positions_.size() / 3);
-    done.cacheOrder = std::move(per_primitive);
+    done.cacheOrder = std::move(per_primitive);  // ordered by whichever thread is free first
     guard.lock();
     done_[level] = std::move(done);
+    unordered_.push_back(level);
   }
 }
 
@@ -59,12 +79,23 @@ std::vector<QueuedLevel> LevelQueue::finish(std::size_t levels, Progress& progre
     all_added_ = true;
     arrived_.notify_all();
   }
-  // Every other core joins the measurement under way and the ones after it, this thread among them (it
-  // asks `progress` between loops, so a stop is seen within a level's few loops).
+  // Every other core, this thread among them, orders the levels measured so far for the vertex cache and
+  // joins the measurement under way (it asks `progress` between tasks, so a stop is seen within a level's
+  // few loops). A helper looks for a level to order between loops of the measurement.
   run_side_by_side(std::size_t(std::max(1, threads_ - 1)), [&](std::size_t k) {
     try {
-      while (crew_.help(std::chrono::milliseconds(100)))
+      for (;;) {
+        {
+          std::unique_lock<std::mutex> guard(lock_);
+          if (stopped_) return;
+          if (order_one(guard)) continue;
+        }
+        if (!crew_.help(std::chrono::milliseconds(1))) break;
         if (k == 0) progress.advance(0);
+      }
+      std::unique_lock<std::mutex> guard(lock_);  // the crew closed: its thread has taken its last task
+      while (!stopped_ && order_one(guard)) {
+      }
     } catch (...) {
       stop();
       throw;

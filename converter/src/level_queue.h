@@ -1,8 +1,9 @@
 // What each coarser level needs once decimation has saved it, done on a thread of its own while
 // decimation goes on: its triangles in vertex-cache order and its geometric error. The thread builds
-// the error meter of the original surface, then takes each level decimation hands over, on one core
-// (decimation has the other); when decimation ends, every other core joins the measurement under way and
-// the ones still waiting (a WorkCrew). Neither result depends on which thread made it or when: the meter
+// the error meter of the original surface, then measures each level decimation hands over, on one core
+// (decimation has the other), and orders the measured ones when it has nothing to measure; when
+// decimation ends, every other core orders what is measured and joins the measurement under way and the
+// ones still waiting (a WorkCrew). Neither result depends on which thread made it or when: the meter
 // sums its distances in sample order and each distance is the exact minimum; the cache order depends
 // only on the triangles (meshoptimizer's order is the same under any renumbering of the vertices, so a
 // level ordered in the mesh's numbering is ordered for the rank numbering the levels are written in).
@@ -48,6 +49,9 @@ class LevelQueue {
  private:
   void stop();
   void work_as_levels_come(std::vector<std::uint32_t> original, std::size_t samples);
+  void order_for_the_vertex_cache(std::vector<std::vector<std::uint32_t>>& per_primitive) const;
+  // Takes a measured level still to be ordered and orders it, unlocking meanwhile; false if none waits.
+  bool order_one(std::unique_lock<std::mutex>& guard);
 
   const std::vector<float>& positions_;
   const int threads_;
@@ -56,7 +60,8 @@ class LevelQueue {
   std::mutex lock_;
   std::condition_variable arrived_;
   std::deque<std::pair<std::size_t, std::vector<std::vector<std::uint32_t>>>> waiting_;
-  std::map<std::size_t, QueuedLevel> done_;
+  std::map<std::size_t, QueuedLevel> done_;  // measured; cacheOrder not yet ordered for the levels in unordered_
+  std::deque<std::size_t> unordered_;
   bool all_added_ = false;  // finish was called: do what is left, then end
   bool stopped_ = false;    // end after the level under way
   BackgroundJob job_;  // last: joined first, after the destructor has stopped the queue
