@@ -68,7 +68,7 @@ void number_blocks_by_first_use(LodSet& lods) {
 
 LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress& progress, const std::function<void()>& decimation_begins) {
   progress.begin("surface topology", 0);
-  const SurfaceTopology surface = build_surface_topology(mesh);
+  const SurfaceTopology surface = build_surface_topology(mesh, options.threads);
   progress.end();
 
   ScaleSpaceOptions ss;

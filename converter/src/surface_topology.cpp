@@ -1,5 +1,6 @@
 #include "surface_topology.h"
 
+#include "parallel.h"
 #include "radix_sort.h"
 
 #include <algorithm>
@@ -16,9 +17,52 @@ std::uint32_t float_bits(float f) {
   return b;
 }
 
+// Every triangle side as (min, max) << 32 | max... in ascending order: a counting sort by the smaller
+// end (one pass to count, one to place), then each vertex's handful of sides by the larger end.
+std::vector<std::uint64_t> sorted_sides(const std::vector<std::uint32_t>& triangles, std::size_t vertex_count) {
+  std::vector<std::uint32_t> start(vertex_count + 1, 0);
+  auto for_each_side = [&](auto&& fn) {
+    for (std::size_t i = 0; i < triangles.size(); i += 3)
+      for (std::size_t k = 0; k < 3; ++k) {
+        const std::uint32_t a = triangles[i + k], b = triangles[i + (k + 1) % 3];
+        fn(std::min(a, b), std::max(a, b));
+      }
+  };
+  for_each_side([&](std::uint32_t lo, std::uint32_t) { ++start[lo + 1]; });
+  for (std::size_t v = 0; v < vertex_count; ++v) start[v + 1] += start[v];
+  std::vector<std::uint64_t> sides(triangles.size());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for_each_side([&](std::uint32_t lo, std::uint32_t hi) { sides[fill[lo]++] = std::uint64_t(lo) << 32 | hi; });
+  for (std::size_t v = 0; v < vertex_count; ++v) std::sort(sides.begin() + start[v], sides.begin() + start[v + 1]);
+  return sides;
+}
+
+// Area-weighted vertex normals on the welded surface, so seam copies agree.
+std::vector<float> vertex_normals(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles) {
+  const std::size_t nv = positions.size() / 3;
+  std::vector<double> nsum(3 * nv, 0.0);
+  for (std::size_t i = 0; i < triangles.size(); i += 3) {
+    const float* p0 = &positions[3 * std::size_t(triangles[i])];
+    const float* p1 = &positions[3 * std::size_t(triangles[i + 1])];
+    const float* p2 = &positions[3 * std::size_t(triangles[i + 2])];
+    const double e1[3] = {double(p1[0]) - p0[0], double(p1[1]) - p0[1], double(p1[2]) - p0[2]};
+    const double e2[3] = {double(p2[0]) - p0[0], double(p2[1]) - p0[1], double(p2[2]) - p0[2]};
+    const double c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d) nsum[3 * std::size_t(triangles[i + std::size_t(k)]) + std::size_t(d)] += c[d];
+  }
+  std::vector<float> normals(3 * nv);
+  for (std::size_t v = 0; v < nv; ++v) {
+    const double len = std::sqrt(nsum[3 * v] * nsum[3 * v] + nsum[3 * v + 1] * nsum[3 * v + 1] + nsum[3 * v + 2] * nsum[3 * v + 2]);
+    for (int d = 0; d < 3; ++d) normals[3 * v + std::size_t(d)] = len > 0 ? float(nsum[3 * v + std::size_t(d)] / len) : (d == 1 ? 1.0f : 0.0f);
+  }
+  return normals;
+}
+
 }  // namespace
 
-SurfaceTopology build_surface_topology(const TriangleMesh& mesh) {
+SurfaceTopology build_surface_topology(const TriangleMesh& mesh, int threads_wanted) {
+  const int threads = hardware_threads(threads_wanted);
   SurfaceTopology t;
   const std::size_t n = mesh.vertexCount();
 
@@ -43,6 +87,8 @@ SurfaceTopology build_surface_topology(const TriangleMesh& mesh) {
   const std::size_t nv = t.vertexCount();
 
   std::uint32_t mesh_tri = 0;
+  t.triangles.reserve(3 * mesh.triangleCount());
+  t.meshTriangle.reserve(mesh.triangleCount());
   for (const Primitive& p : mesh.primitives)
     for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3, ++mesh_tri) {
       const std::uint32_t a = t.surfaceOf[p.indices[i]], b = t.surfaceOf[p.indices[i + 1]], c = t.surfaceOf[p.indices[i + 2]];
@@ -51,71 +97,53 @@ SurfaceTopology build_surface_topology(const TriangleMesh& mesh) {
       t.meshTriangle.push_back(mesh_tri);
     }
 
-  // Edges with their triangle counts: sort the (min, max) pairs of every triangle side.
-  std::vector<std::uint64_t> edges;
-  edges.reserve(t.triangles.size());
-  for (std::size_t i = 0; i < t.triangles.size(); i += 3)
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t a = t.triangles[i + std::size_t(k)], b = t.triangles[i + std::size_t((k + 1) % 3)];
-      edges.push_back((std::uint64_t(std::min(a, b)) << 32) | std::max(a, b));
+  // The normals need only the triangles: made beside the edges, which need only the triangles too.
+  run_side_by_side(threads > 1 ? 2 : 1, [&](std::size_t job) {
+    if (job == 1) {
+      t.normals = vertex_normals(t.positions, t.triangles);
+      return;
     }
-  const int vertex_bits = bits_for(t.vertexCount());
-  radix_sort(edges, 2 * vertex_bits, [vertex_bits](std::uint64_t e) { return (e >> 32) << vertex_bits | (e & 0xFFFFFFFFu); });
-  t.boundary.assign(nv, 0);
-  t.nonManifold.assign(nv, 0);
-  std::vector<std::uint32_t> degree(nv, 0);
-  double edge_sum = 0;
-  std::size_t edge_count = 0;
-  for (std::size_t i = 0; i < edges.size();) {
-    std::size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    const auto a = static_cast<std::uint32_t>(edges[i] >> 32), b = static_cast<std::uint32_t>(edges[i] & 0xFFFFFFFFu);
-    const std::size_t uses = j - i;
-    if (uses == 1) t.boundary[a] = t.boundary[b] = 1;
-    if (uses >= 3) t.nonManifold[a] = t.nonManifold[b] = 1;
-    ++degree[a];
-    ++degree[b];
-    double d2 = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double d = double(t.positions[3 * a + std::size_t(k)]) - t.positions[3 * b + std::size_t(k)];
-      d2 += d * d;
+    // Edges with their triangle counts, from the sorted triangle sides.
+    const std::vector<std::uint64_t> edges = sorted_sides(t.triangles, nv);
+    t.boundary.assign(nv, 0);
+    t.nonManifold.assign(nv, 0);
+    std::vector<std::uint32_t> degree(nv, 0);
+    double edge_sum = 0;
+    std::size_t edge_count = 0;
+    for (std::size_t i = 0; i < edges.size();) {
+      std::size_t j = i;
+      while (j < edges.size() && edges[j] == edges[i]) ++j;
+      const auto a = static_cast<std::uint32_t>(edges[i] >> 32), b = static_cast<std::uint32_t>(edges[i] & 0xFFFFFFFFu);
+      const std::size_t uses = j - i;
+      if (uses == 1) t.boundary[a] = t.boundary[b] = 1;
+      if (uses >= 3) t.nonManifold[a] = t.nonManifold[b] = 1;
+      ++degree[a];
+      ++degree[b];
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double d = double(t.positions[3 * a + std::size_t(k)]) - t.positions[3 * b + std::size_t(k)];
+        d2 += d * d;
+      }
+      edge_sum += std::sqrt(d2);
+      ++edge_count;
+      i = j;
     }
-    edge_sum += std::sqrt(d2);
-    ++edge_count;
-    i = j;
-  }
-  t.meanEdgeLength = edge_count ? edge_sum / double(edge_count) : 0;
+    t.meanEdgeLength = edge_count ? edge_sum / double(edge_count) : 0;
 
-  t.offsets.assign(nv + 1, 0);
-  for (std::size_t v = 0; v < nv; ++v) t.offsets[v + 1] = t.offsets[v] + degree[v];
-  t.neighbors.resize(t.offsets[nv]);
-  std::vector<std::uint32_t> fill(t.offsets.begin(), t.offsets.end() - 1);
-  for (std::size_t i = 0; i < edges.size();) {
-    std::size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    const auto a = static_cast<std::uint32_t>(edges[i] >> 32), b = static_cast<std::uint32_t>(edges[i] & 0xFFFFFFFFu);
-    t.neighbors[fill[a]++] = b;
-    t.neighbors[fill[b]++] = a;
-    i = j;
-  }
-
-  // Area-weighted vertex normals on the welded surface, so seam copies agree.
-  std::vector<double> nsum(3 * nv, 0.0);
-  for (std::size_t i = 0; i < t.triangles.size(); i += 3) {
-    const float* p0 = &t.positions[3 * std::size_t(t.triangles[i])];
-    const float* p1 = &t.positions[3 * std::size_t(t.triangles[i + 1])];
-    const float* p2 = &t.positions[3 * std::size_t(t.triangles[i + 2])];
-    const double e1[3] = {double(p1[0]) - p0[0], double(p1[1]) - p0[1], double(p1[2]) - p0[2]};
-    const double e2[3] = {double(p2[0]) - p0[0], double(p2[1]) - p0[1], double(p2[2]) - p0[2]};
-    const double c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-    for (int k = 0; k < 3; ++k)
-      for (int d = 0; d < 3; ++d) nsum[3 * std::size_t(t.triangles[i + std::size_t(k)]) + std::size_t(d)] += c[d];
-  }
-  t.normals.resize(3 * nv);
-  for (std::size_t v = 0; v < nv; ++v) {
-    const double len = std::sqrt(nsum[3 * v] * nsum[3 * v] + nsum[3 * v + 1] * nsum[3 * v + 1] + nsum[3 * v + 2] * nsum[3 * v + 2]);
-    for (int d = 0; d < 3; ++d) t.normals[3 * v + std::size_t(d)] = len > 0 ? float(nsum[3 * v + std::size_t(d)] / len) : (d == 1 ? 1.0f : 0.0f);
-  }
+    t.offsets.assign(nv + 1, 0);
+    for (std::size_t v = 0; v < nv; ++v) t.offsets[v + 1] = t.offsets[v] + degree[v];
+    t.neighbors.resize(t.offsets[nv]);
+    std::vector<std::uint32_t> fill(t.offsets.begin(), t.offsets.end() - 1);
+    for (std::size_t i = 0; i < edges.size();) {
+      std::size_t j = i;
+      while (j < edges.size() && edges[j] == edges[i]) ++j;
+      const auto a = static_cast<std::uint32_t>(edges[i] >> 32), b = static_cast<std::uint32_t>(edges[i] & 0xFFFFFFFFu);
+      t.neighbors[fill[a]++] = b;
+      t.neighbors[fill[b]++] = a;
+      i = j;
+    }
+  });
+  if (threads <= 1) t.normals = vertex_normals(t.positions, t.triangles);
 
   float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (std::size_t v = 0; v < nv; ++v)

@@ -31,7 +31,7 @@ struct SurfaceTopology {
 };
 
 // Mesh triangles are taken primitive by primitive, in order (the numbering meshTriangle refers to).
-SurfaceTopology build_surface_topology(const TriangleMesh& mesh);
+SurfaceTopology build_surface_topology(const TriangleMesh& mesh, int threads = 0);  // threads 0: all cores
 
 // The surface's vertices in the order the mesh first uses them: entry i is the surface vertex that
 // comes i-th. The surface numbers its vertices by position (the weld sorts them by x, then y, then z), so
