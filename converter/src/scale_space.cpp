@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <limits>
 
 #include "parallel.h"
 #include "radix_sort.h"
@@ -105,7 +106,9 @@ std::vector<std::vector<float>> smoothed_along_normals(const SurfaceTopology& s,
     }
   };
   progress.begin("scale space", std::uint64_t(most));
-  std::atomic<bool> stopping{false};
+  // A stop reported after term k takes effect at the meeting before term k + 1: a thread reading the flag
+  // after the meeting of term k may or may not see it yet, so what it reads must not matter there.
+  std::atomic<int> stop_before{std::numeric_limits<int>::max()};
   std::exception_ptr stopped;
   parallel_passes(nv, threads, [&](std::size_t b, std::size_t e, auto&& sync) {
     float *previous = first.data(), *current = second.data();
@@ -116,7 +119,7 @@ std::vector<std::vector<float>> smoothed_along_normals(const SurfaceTopology& s,
         progress.advance(std::uint64_t(k));
       } catch (...) {
         stopped = std::current_exception();
-        stopping = true;
+        stop_before = k + 1;
       }
     };
     add_term(0, previous, b, e);
@@ -125,7 +128,7 @@ std::vector<std::vector<float>> smoothed_along_normals(const SurfaceTopology& s,
     report(1);
     for (int k = 2; k <= most; ++k) {
       sync();
-      if (stopping) return;
+      if (stop_before.load() <= k) return;
       // T_{k+1} = 2 Y T_k - T_{k-1}, written over T_{k-1} (each entry is read only by its own vertex).
       neighbour_mean(s, current, b, e, [&](std::size_t i, float mean) { previous[i] = -2.0f * mean - previous[i]; });
       add_term(k, previous, b, e);
