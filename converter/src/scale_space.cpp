@@ -70,16 +70,17 @@ void neighbour_mean(const SurfaceTopology& s, const float* x, std::size_t b, std
 
 }  // namespace
 
-// Every scale's response at once. Smoothing to scale i is heat diffusion for time tau_i with the
+// Every scale's smoothing at once. Smoothing to scale i is heat diffusion for time tau_i with the
 // random-walk Laplacian L = I - W, exp(-tau L) x, as a Chebyshev expansion on L's spectrum [0, 2]:
 // exp(-tau (1 + y)) = sum_k c_k T_k(y) with c_0 = T(0; tau), c_k = 2 (-1)^k T(k; tau), T the discrete
 // Gaussian kernel (modified Bessel functions); about 4 sqrt(tau) terms where explicit steps would need
 // 2 tau products with W. The terms T_k(Y) x (Y = L - I = -W) are the same for every tau, only their
 // coefficients differ, so one recurrence, as long as the largest scale needs, serves all scales: each
-// term's normal component goes into each scale that still needs it. The response of scale i at v is
-// (exp(-tau_i L) x - x)_v . n_v; this gives the first part, (exp(-tau_i L) x)_v . n_v. Each thread keeps its share of the vertices through every term, the
-// threads meeting between terms (a term reads the neighbours' previous one); the calling thread reports
-// the terms to `progress` and, if it says stop, every thread leaves at the next meeting.
+// term's component along the normal goes into each scale that still needs it (the response of scale i
+// at v is (exp(-tau_i L) x - x)_v . n_v, so that component is all it needs). Each thread keeps its share
+// of the vertices through every term, the threads meeting between terms (a term reads the neighbours'
+// previous one); the calling thread reports the terms to `progress` and, if it says stop, every thread
+// leaves at the next meeting.
 std::vector<std::vector<float>> smoothed_along_normals(const SurfaceTopology& s, const std::vector<double>& taus, int threads, Progress& progress) {
   const std::size_t nv = s.vertexCount(), scales = taus.size();
   std::vector<int> terms(scales);

@@ -17,8 +17,8 @@ std::uint32_t float_bits(float f) {
   return b;
 }
 
-// Every triangle side as (min, max) << 32 | max... in ascending order: a counting sort by the smaller
-// end (one pass to count, one to place), then each vertex's handful of sides by the larger end.
+// Every triangle side as min << 32 | max of its two ends, ascending: a counting sort by the smaller end
+// (one pass to count, one to place), then each vertex's handful of sides by the larger end.
 std::vector<std::uint64_t> sorted_sides(const std::vector<std::uint32_t>& triangles, std::size_t vertex_count) {
   std::vector<std::uint32_t> start(vertex_count + 1, 0);
   auto for_each_side = [&](auto&& fn) {
