@@ -90,11 +90,9 @@ std::vector<QueuedLevel> LevelQueue::finish(std::size_t levels, Progress& progre
           if (stopped_) return;
           if (order_one(guard)) continue;
         }
-        if (!crew_.help(std::chrono::milliseconds(1))) break;
+        // Closed: the queue's thread has ended, with nothing left to order (or failed, rethrown below).
+        if (!crew_.help(std::chrono::milliseconds(1))) return;
         if (k == 0) progress.advance(0);
-      }
-      std::unique_lock<std::mutex> guard(lock_);  // the crew closed: its thread has taken its last task
-      while (!stopped_ && order_one(guard)) {
       }
     } catch (...) {
       stop();

@@ -97,12 +97,8 @@ SurfaceTopology build_surface_topology(const TriangleMesh& mesh, int threads_wan
       t.meshTriangle.push_back(mesh_tri);
     }
 
-  // The normals need only the triangles: made beside the edges, which need only the triangles too.
-  run_side_by_side(threads > 1 ? 2 : 1, [&](std::size_t job) {
-    if (job == 1) {
-      t.normals = vertex_normals(t.positions, t.triangles);
-      return;
-    }
+  // Edges and normals need only the triangles: the normals are made beside the edges.
+  auto make_edges = [&] {
     // Edges with their triangle counts, from the sorted triangle sides.
     const std::vector<std::uint64_t> edges = sorted_sides(t.triangles, nv);
     t.boundary.assign(nv, 0);
@@ -142,8 +138,14 @@ SurfaceTopology build_surface_topology(const TriangleMesh& mesh, int threads_wan
       t.neighbors[fill[b]++] = a;
       i = j;
     }
-  });
-  if (threads <= 1) t.normals = vertex_normals(t.positions, t.triangles);
+  };
+  auto make_normals = [&] { t.normals = vertex_normals(t.positions, t.triangles); };
+  if (threads > 1) {
+    run_side_by_side(2, [&](std::size_t job) { job == 0 ? make_edges() : make_normals(); });
+  } else {
+    make_edges();
+    make_normals();
+  }
 
   float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (std::size_t v = 0; v < nv; ++v)
