@@ -358,7 +358,9 @@ class Decimator {
       moved[std::size_t(k)] = m->second;
       moved_corners[std::size_t(k)] = u;
       // The face must not flip or fold over, nor collapse to nothing.
-      const Vec3 p0 = position(tri_[t][0]), p1 = position(tri_[t][1]), p2 = position(tri_[t][2]);
+      // Corners from the decimator's copy of the positions (a seam's copies share theirs), which is near
+      // the ring's other data: the mesh's array is in the file's order.
+      const Vec3 p0 = surface_position(corners_[t][0]), p1 = surface_position(corners_[t][1]), p2 = surface_position(corners_[t][2]);
       const Vec3 n_old = cross(sub(p1, p0), sub(p2, p0));
       Vec3 q[3] = {p0, p1, p2};
       q[k] = pu;
@@ -411,7 +413,6 @@ class Decimator {
     std::vector<std::uint64_t>& touched = touched_;
     touched.clear();
     for (std::uint32_t t : incident_[v]) {
-      if (!tri_alive_[t]) continue;
       const bool stays = corner_of(t, u) < 0;
       for (std::uint32_t sv : corners_[t]) touched.push_back(std::uint64_t(sv) << 1 | std::uint64_t(stays));
       if (!stays) {
