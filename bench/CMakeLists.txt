@@ -5,7 +5,7 @@ add_executable(bench_ingest ingest_bench.cpp)
 texmesh_target_defaults(bench_ingest)
 target_link_libraries(bench_ingest PRIVATE texmesh::converter tinyobjloader::tinyobjloader)
 
-add_executable(bench_lod lod_bench.cpp)
+add_executable(bench_lod lod_bench.cpp ${PROJECT_SOURCE_DIR}/cli/conversion_heap.cpp)
 texmesh_target_defaults(bench_lod)
 target_link_libraries(bench_lod PRIVATE texmesh::converter)
 

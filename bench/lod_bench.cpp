@@ -1,16 +1,23 @@
 // Levels-of-detail benchmark: time per stage of texmesh's scale-space analysis and level chain, with
 // peak memory, side by side with gltfpack (meshoptimizer's simplifier, which also keeps the vertex
 // buffer) at the same triangle counts; both results measured by the same surface sampler.
-// Usage: bench_lod [--gltfpack PATH] [--threads N] FILE.obj...
+// The ratio of the chain's time to one `gltfpack -si 0.05` run is taken from --repeat rounds of runs, the
+// chain and gltfpack alternating (the machine is shared: a figure from one run each, minutes apart, moves
+// by 10% either way), as the ratio of their medians. The chain runs on the heap `convert` gives it
+// (conversion_heap.h: transparent huge pages, freed memory kept); gltfpack runs as its users run it, with
+// the environment this benchmark was started with, and once more per round on huge pages too.
+// Usage: bench_lod [--gltfpack PATH] [--threads N] [--repeat N] FILE.obj...
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <algorithm>
 #include <map>
 #include <string>
 
+#include "../cli/conversion_heap.h"
 #include "../converter/src/surface_distance.h"
 #include "harness.h"
 #include "texmesh/accessor_data.h"
@@ -40,11 +47,17 @@ class StageTimer final : public texmesh::Progress {
   Clock::time_point start_;
 };
 
-double run_process(const std::vector<std::string>& argv) {
+// The GLIBC_TUNABLES this benchmark was started with ("" when unset), kept across its restart.
+constexpr const char* kStartTunables = "TEXMESH_BENCH_START_TUNABLES";
+
+// Runs argv with GLIBC_TUNABLES set to `tunables` (empty: unset); its wall time, or -1 when it failed.
+double run_process(const std::vector<std::string>& argv, const std::string& tunables) {
   std::fflush(stdout);  // a forked child would print what is still buffered a second time
   const auto t0 = Clock::now();
   const pid_t pid = fork();
   if (pid == 0) {
+    if (tunables.empty()) unsetenv("GLIBC_TUNABLES");
+    else setenv("GLIBC_TUNABLES", tunables.c_str(), 1);
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
@@ -75,17 +88,28 @@ void mesh_of(const std::filesystem::path& file, std::vector<float>& positions, s
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (!std::getenv(kStartTunables)) {
+    const char* start = std::getenv("GLIBC_TUNABLES");
+    setenv(kStartTunables, start ? start : "", 1);
+    texmesh::cli::restart_with_huge_pages(argv);
+  }
+  texmesh::cli::keep_freed_memory_for_reuse();
+  const std::string start_tunables = std::getenv(kStartTunables);
+  const std::string huge_tunables = texmesh::cli::tunables_with_huge_pages(start_tunables.c_str()).value_or(start_tunables);
+  const char* chain_tunables = std::getenv("GLIBC_TUNABLES");
   std::string gltfpack = "gltfpack";
   int threads = 0;
+  int repeat = 3;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--gltfpack" && i + 1 < argc) gltfpack = argv[++i];
     else if (a == "--threads" && i + 1 < argc) threads = std::stoi(argv[++i]);
+    else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::stoi(argv[++i]));
     else files.push_back(a);
   }
   if (files.empty()) {
-    std::fprintf(stderr, "usage: bench_lod [--gltfpack PATH] [--threads N] FILE.obj...\n");
+    std::fprintf(stderr, "usage: bench_lod [--gltfpack PATH] [--threads N] [--repeat N] FILE.obj...\n");
     return 2;
   }
   const std::vector<double> targets{0.5, 0.25, 0.1, 0.05};
@@ -126,7 +150,7 @@ int main(int argc, char** argv) {
     std::printf("peak RSS %.0f MB)\n\n", rss);
     std::printf("| target | texmesh triangles | texmesh RMS | texmesh max | gltfpack triangles | gltfpack RMS | gltfpack max | gltfpack s | RMS ratio |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|\n");
-    double gltfpack_coarsest = 0;
+    bool gltfpack_ran = true;
     for (double target : targets) {
       // Our level closest to the target, measured again with this meter (the chain's own measure agrees).
       const texmesh::LodLevelInfo* ours = nullptr;
@@ -141,8 +165,9 @@ int main(int argc, char** argv) {
       const auto out = dir / ("gltfpack-" + std::to_string(int(target * 100)) + ".glb");
       char ratio[32];
       std::snprintf(ratio, sizeof ratio, "%g", target);
-      const double seconds = run_process({gltfpack, "-i", core.string(), "-o", out.string(), "-si", ratio, "-noq"});
+      const double seconds = run_process({gltfpack, "-i", core.string(), "-o", out.string(), "-si", ratio, "-noq"}, start_tunables);
       if (seconds < 0) {
+        gltfpack_ran = false;
         std::printf("| %g | %u | %.3g | %.3g | gltfpack failed | | | | |\n", target, ours->triangleCount, mine.rms, mine.max);
         continue;
       }
@@ -150,13 +175,44 @@ int main(int argc, char** argv) {
       std::vector<std::uint32_t> gp_triangles;
       mesh_of(out, gp_positions, gp_triangles);
       const texmesh::SurfaceError theirs = meter.measure(gp_positions, gp_triangles);
-      gltfpack_coarsest = seconds;
       std::printf("| %g | %u | %.3g | %.3g | %zu | %.3g | %.3g | %.2f | %.2fx |\n", target, ours->triangleCount, mine.rms, mine.max,
                   gp_triangles.size() / 3, theirs.rms, theirs.max, seconds, theirs.rms > 0 ? mine.rms / theirs.rms : 0.0);
     }
-    if (gltfpack_coarsest > 0)
-      std::printf("\nwhole texmesh chain (analysis + %zu levels + error measurement) vs one gltfpack run at 5%%: %.2fx the time\n",
-                  lods.levels.size() - 1, chain / gltfpack_coarsest);
+    if (gltfpack_ran) {
+      // Side by side: each chain run followed by gltfpack at 5%, as started and on huge pages.
+      const auto out = dir / "gltfpack-timed.glb";
+      const std::vector<std::string> gltfpack_5{gltfpack, "-i", core.string(), "-o", out.string(), "-si", "0.05", "-noq"};
+      std::vector<double> ours_s, theirs_s, theirs_huge_s;
+      for (int r = 0; r < repeat; ++r) {
+        const auto c0 = Clock::now();
+        texmesh::SilentProgress p;
+        texmesh::build_lods(scan.mesh, options, p);
+        ours_s.push_back(std::chrono::duration<double>(Clock::now() - c0).count());
+        theirs_s.push_back(run_process(gltfpack_5, start_tunables));
+        theirs_huge_s.push_back(run_process(gltfpack_5, huge_tunables));
+      }
+      if (std::min(*std::min_element(theirs_s.begin(), theirs_s.end()), *std::min_element(theirs_huge_s.begin(), theirs_huge_s.end())) < 0) {
+        std::printf("\ngltfpack failed in a timed run: no ratio\n");
+        std::filesystem::remove_all(dir);
+        continue;
+      }
+      auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+      };
+      auto range = [&](const std::vector<double>& v) {
+        const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+        char text[64];
+        std::snprintf(text, sizeof text, "median %.3f s (%.3f-%.3f)", median(v), *lo, *hi);
+        return std::string(text);
+      };
+      std::printf("\nwhole texmesh chain (analysis + %zu levels + error measurement) vs one gltfpack run at 5%%, %d rounds "
+                  "alternating:\n- chain (GLIBC_TUNABLES=%s) %s\n- gltfpack as started (GLIBC_TUNABLES=%s) %s: %.2fx the time\n"
+                  "- gltfpack on huge pages too (GLIBC_TUNABLES=%s) %s: %.2fx the time\n",
+                  lods.levels.size() - 1, repeat, chain_tunables ? chain_tunables : "", range(ours_s).c_str(), start_tunables.c_str(),
+                  range(theirs_s).c_str(), median(ours_s) / median(theirs_s), huge_tunables.c_str(), range(theirs_huge_s).c_str(),
+                  median(ours_s) / median(theirs_huge_s));
+    }
     std::filesystem::remove_all(dir);
     std::fflush(stdout);
   }

@@ -17,7 +17,7 @@ texmesh_target_defaults(texmesh_http_module)
 target_link_libraries(texmesh_http_module PRIVATE texmesh::streamer)
 
 add_executable(texmesh-gltf main.cpp terminal_progress.cpp cmd_convert.cpp module_loader.cpp executable_modules.cpp cmd_inspect.cpp cmd_extract.cpp cmd_simulate.cpp cmd_stream.cpp
-  cmd_validate.cpp cmd_view.cpp static_server.cpp step_times.cpp atomic_output.cpp process_clock.cpp units.cpp huge_pages.cpp)
+  cmd_validate.cpp cmd_view.cpp static_server.cpp step_times.cpp atomic_output.cpp process_clock.cpp units.cpp conversion_heap.cpp)
 texmesh_target_defaults(texmesh-gltf)
 # The converter's headers only (ConvertOptions is plain data); its code comes from the module.
 target_include_directories(texmesh-gltf PRIVATE $<TARGET_PROPERTY:texmesh_converter_core,INTERFACE_INCLUDE_DIRECTORIES>)
@@ -31,8 +31,8 @@ if(TEXMESH_BUILD_TESTS)
   target_include_directories(static_server_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   texmesh_unit_test(step_times_tests SOURCES test/step_times_test.cpp step_times.cpp)
   target_include_directories(step_times_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  texmesh_unit_test(huge_pages_tests SOURCES test/huge_pages_test.cpp huge_pages.cpp)
-  target_include_directories(huge_pages_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  texmesh_unit_test(conversion_heap_tests SOURCES test/conversion_heap_test.cpp conversion_heap.cpp)
+  target_include_directories(conversion_heap_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_test(NAME heavy_libraries_stay_in_modules
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/heavy_libraries_stay_in_modules.sh $<TARGET_FILE:texmesh-gltf>
             $<TARGET_FILE:texmesh_convert_module> $<TARGET_FILE:texmesh_images_module> $<TARGET_FILE:texmesh_http_module>)

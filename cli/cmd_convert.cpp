@@ -1,29 +1,17 @@
-#include <malloc.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <memory>
 
 #include "commands.h"
+#include "conversion_heap.h"
 #include "convert_module.h"
-#include "huge_pages.h"
 #include "terminal_progress.h"
 #include "texmesh/convert.h"
 #include "texmesh/user_error.h"
 
 namespace texmesh::cli {
 namespace {
-
-// A conversion allocates and frees buffers of megabytes at every stage (a 2048^2 texture's texel
-// weights alone are 32 MB). glibc gives such blocks back to the kernel when freed, and every page of
-// the next one faults in afresh: 0.1 s of the Smithsonian scan's 1.85 s (docs/benchmarks.md). Blocks up
-// to 32 MiB (glibc's largest threshold) come from the heap instead, and the heap is not trimmed; the
-// process ends when the conversion does, so what it keeps costs nothing after (peak RSS +5 MB there).
-void keep_freed_memory_for_reuse() {
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-}
 
 // "0.5,0.25" -> {0.5, 0.25}; "none" -> {}. The ranges are checked by the library (lod.targets).
 std::vector<double> parse_level_targets(const std::string& text) {

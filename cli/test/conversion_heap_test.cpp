@@ -1,7 +1,7 @@
 // The tunable a conversion restarts itself with: added to what the user set, never over their word.
 #include <gtest/gtest.h>
 
-#include "huge_pages.h"
+#include "conversion_heap.h"
 
 namespace texmesh::cli {
 namespace {

@@ -1,5 +1,6 @@
-#include "huge_pages.h"
+#include "conversion_heap.h"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -24,6 +25,11 @@ void restart_with_huge_pages(char** argv) {
   // Still here: no /proc, or the program cannot be run again. Leave the environment as it was.
   if (before) setenv("GLIBC_TUNABLES", before->c_str(), 1);
   else unsetenv("GLIBC_TUNABLES");
+}
+
+void keep_freed_memory_for_reuse() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
 }
 
 }  // namespace texmesh::cli
