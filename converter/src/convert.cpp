@@ -8,6 +8,7 @@
 #include "core_model.h"
 #include "file_bytes.h"
 #include "level_writer.h"
+#include "lod_beside.h"
 #include "material_maps.h"
 #include "background_job.h"
 #include "parallel.h"
@@ -200,9 +201,12 @@ ConvertResult write_bundle(StagedDirectory& staged, const Scan& scan, const Conv
   BackgroundJob drafting;  // declared before the levels: on an error it is stopped and joined last
   LodSet lods;
   try {
-    lods = build_lods(scan.mesh, options.lod, progress, [&] {
-      if (!scan.textures.empty() && cores > 1) drafting.start([&] { draft_textures(beside, &ladder_workers); });
-    });
+    lods = build_lods_beside(
+        scan.mesh, options.lod, progress,
+        [&] {
+          if (!scan.textures.empty() && cores > 1) drafting.start([&] { draft_textures(beside, &ladder_workers); });
+        },
+        &ladder_workers);
     if (drafting.started()) {
       ladder_workers.set(cores);
       progress.begin("waiting for the texture work beside the levels", 0);

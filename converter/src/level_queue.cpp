@@ -9,8 +9,9 @@
 
 namespace texmesh {
 
-LevelQueue::LevelQueue(const std::vector<float>& positions, std::vector<std::uint32_t> original, std::size_t samples, int threads)
-    : positions_(positions), threads_(hardware_threads(threads)) {
+LevelQueue::LevelQueue(const std::vector<float>& positions, std::vector<std::uint32_t> original, std::size_t samples, int threads,
+                       WorkerLimit* shared_cores)
+    : positions_(positions), threads_(hardware_threads(threads)), shared_cores_(shared_cores) {
   job_.start([this, original = std::move(original), samples]() mutable { work_as_levels_come(std::move(original), samples); });
 }
 
@@ -50,7 +51,10 @@ void LevelQueue::work_as_levels_come(std::vector<std::uint32_t> original, std::s
     WorkCrew& crew;
     ~CloseCrew() { crew.close(); }
   } close_crew{crew_};
-  meter_.emplace(positions_, original, samples, threads_);
+  {
+    const WorkerTurn turn(shared_cores_, true);
+    meter_.emplace(positions_, original, samples, threads_);
+  }
   std::unique_lock<std::mutex> guard(lock_);
   for (;;) {
     arrived_.wait(guard, [&] { return stopped_ || all_added_ || !waiting_.empty() || !unordered_.empty(); });
@@ -65,7 +69,10 @@ void LevelQueue::work_as_levels_come(std::vector<std::uint32_t> original, std::s
     std::vector<std::uint32_t> all;
     for (const auto& p : per_primitive) all.insert(all.end(), p.begin(), p.end());
     QueuedLevel done;
-    done.error = meter_->measure_level(positions_, all, crew_);
+    {
+      const WorkerTurn turn(shared_cores_, true);
+      done.error = meter_->measure_level(positions_, all, crew_);
+    }
     done.cacheOrder = std::move(per_primitive);  // ordered by whichever thread is free first
     guard.lock();
     done_[level] = std::move(done);

@@ -3,7 +3,9 @@
 // the error meter of the original surface, then measures each level decimation hands over, on one core
 // (decimation has the other), and orders the measured ones when it has nothing to measure; when
 // decimation ends, every other core orders what is measured and joins the measurement under way and the
-// ones still waiting (a WorkCrew). Neither result depends on which thread made it or when: the meter
+// ones still waiting (a WorkCrew). Beside decimation, the queue's thread measures under an urgent turn
+// of `shared_cores` when the caller gives one (worker_limit.h): work of the caller's own that takes
+// ordinary turns of it yields the core to the measurement. Neither result depends on which thread made it or when: the meter
 // sums its distances in sample order and each distance is the exact minimum; the cache order depends
 // only on the triangles (meshoptimizer's order is the same under any renumbering of the vertices, so a
 // level ordered in the mesh's numbering is ordered for the rank numbering the levels are written in).
@@ -21,6 +23,7 @@
 #include "background_job.h"
 #include "surface_distance.h"
 #include "work_crew.h"
+#include "worker_limit.h"
 #include "texmesh/progress.h"
 
 namespace texmesh {
@@ -33,7 +36,8 @@ struct QueuedLevel {
 class LevelQueue {
  public:
   // `positions` must outlive the queue; `original` is the finest level's triangles.
-  LevelQueue(const std::vector<float>& positions, std::vector<std::uint32_t> original, std::size_t samples, int threads);
+  LevelQueue(const std::vector<float>& positions, std::vector<std::uint32_t> original, std::size_t samples, int threads,
+             WorkerLimit* shared_cores = nullptr);
   // Stops taking levels (a level under way is finished) and joins: after an error or a Ctrl-C.
   ~LevelQueue();
   LevelQueue(const LevelQueue&) = delete;
@@ -55,6 +59,7 @@ class LevelQueue {
 
   const std::vector<float>& positions_;
   const int threads_;
+  WorkerLimit* const shared_cores_;
   std::optional<SurfaceErrorMeter> meter_;
   WorkCrew crew_;
   std::mutex lock_;

@@ -6,6 +6,7 @@
 
 #include "decimation.h"
 #include "level_queue.h"
+#include "lod_beside.h"
 #include "radix_sort.h"
 #include "scale_space.h"
 #include "surface_distance.h"
@@ -67,6 +68,11 @@ void number_blocks_by_first_use(LodSet& lods) {
 }  // namespace
 
 LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress& progress, const std::function<void()>& decimation_begins) {
+  return build_lods_beside(mesh, options, progress, decimation_begins, nullptr);
+}
+
+LodSet build_lods_beside(const TriangleMesh& mesh, const LodOptions& options, Progress& progress, const std::function<void()>& decimation_begins,
+                         WorkerLimit* shared_cores) {
   progress.begin("surface topology", 0);
   const SurfaceTopology surface = build_surface_topology(mesh, options.threads);
   progress.end();
@@ -86,7 +92,7 @@ LodSet build_lods(const TriangleMesh& mesh, const LodOptions& options, Progress&
   // vertex cache and measures it as it is saved.
   std::vector<std::uint32_t> original;
   for (const Primitive& p : mesh.primitives) original.insert(original.end(), p.indices.begin(), p.indices.end());
-  LevelQueue saved_levels(mesh.positions, std::move(original), options.errorSamples, options.threads);
+  LevelQueue saved_levels(mesh.positions, std::move(original), options.errorSamples, options.threads, shared_cores);
 
   DecimationOptions dec;
   dec.targets = options.targets;

@@ -3,13 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 #include <meshoptimizer.h>
 
 #include "level_queue.h"
+#include "worker_limit.h"
 
 namespace texmesh {
 namespace {
@@ -161,6 +165,43 @@ TEST(LevelQueue, VertexCacheOrderDoesNotDependOnHowVerticesAreNumbered) {
     meshopt_optimizeVertexCache(renumbered.data(), renumbered.data(), renumbered.size(), nv);
     for (std::uint32_t& v : ordered) v = renumber[v];
     EXPECT_EQ(renumbered, ordered);
+  }
+}
+
+// Beside a conversion's texture ladder, which takes ordinary turns of the same limit row after row, the
+// queue's thread takes urgent ones: it gets through (the ladder keeps coming back for the turn), and
+// the figures are the meter's, as without the ladder.
+TEST(LevelQueue, MeasuresBesideWorkThatSharesItsCore) {
+  const Surface s = wavy_grid_with_degenerates(40);
+  const SurfaceErrorMeter meter(s.positions, s.triangles, 3000, 2);
+  WorkerLimit shared(1);
+  std::atomic<bool> done{false};
+  std::atomic<int> ladder_turns{0};
+  std::thread ladder([&] {
+    while (!done) {
+      const WorkerTurn turn(&shared);
+      ++ladder_turns;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  std::vector<QueuedLevel> measured;
+  {
+    SilentProgress progress;
+    LevelQueue queue(s.positions, s.triangles, 3000, 2, &shared);
+    for (std::size_t k = 1; k <= 3; ++k) queue.add(k, two_primitives(thinned(s, k + 1)));
+    measured = queue.finish(4, progress);
+  }
+  {
+    LevelQueue stopped(s.positions, s.triangles, 3000, 2, &shared);  // ends with levels waiting, the ladder still busy
+    for (std::size_t k = 1; k <= 3; ++k) stopped.add(k, two_primitives(thinned(s, k + 1)));
+  }
+  done = true;
+  ladder.join();
+  EXPECT_GT(ladder_turns.load(), 0);
+  for (std::size_t k = 1; k <= 3; ++k) {
+    const SurfaceError alone = meter.measure(s.positions, thinned(s, k + 1));
+    EXPECT_EQ(measured[k].error.max, alone.max) << "level " << k;
+    EXPECT_EQ(measured[k].error.rms, alone.rms) << "level " << k;
   }
 }
 

@@ -1,5 +1,5 @@
-// The ladder's workers beside the level chain: never more at once than allowed, and more as soon as the
-// limit rises.
+// The ladder's workers beside the level chain: never more at once than allowed, more as soon as the
+// limit rises, and the chain's own urgent turns first.
 #include "worker_limit.h"
 
 #include <gtest/gtest.h>
@@ -44,6 +44,30 @@ TEST(WorkerLimit, ASecondWorkerGetsInAsSoonAsTheLimitRises) {
   limit.set(2);
   second.join();  // would hang if raising the limit did not wake it
   EXPECT_TRUE(second_in);
+}
+
+TEST(WorkerLimit, AnUrgentTurnGoesBeforeOrdinaryOnesWaiting) {
+  WorkerLimit limit(1);
+  std::atomic<int> order{0}, urgent_at{-1}, ordinary_at{-1};
+  std::thread ordinary, urgent;
+  {
+    const WorkerTurn held(&limit);
+    ordinary = std::thread([&] {
+      const WorkerTurn turn(&limit);
+      ordinary_at = order++;
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the ordinary worker is likely waiting first
+    urgent = std::thread([&] {
+      const WorkerTurn turn(&limit, true);
+      urgent_at = order++;
+    });
+    while (!limit.urgent_waiting()) std::this_thread::yield();
+    EXPECT_EQ(order.load(), 0) << "one turn, held: both wait";
+  }
+  ordinary.join();
+  urgent.join();
+  EXPECT_EQ(urgent_at.load(), 0) << "the urgent turn came second and went first";
+  EXPECT_EQ(ordinary_at.load(), 1);
 }
 
 }  // namespace
