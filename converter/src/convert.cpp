@@ -185,9 +185,10 @@ ConvertResult write_bundle(StagedDirectory& staged, const Scan& scan, const Conv
 
   // The texture work that needs no levels (decoding, the ladder, the fallback) runs beside the level
   // chain from where its decimation keeps one core busy: the ladder on one core until the levels are
-  // done, then on all. On that core the chain's measurement of each saved level goes first (urgent turns
-  // of the ladder's limit): a level left waiting behind the ladder is waited for after decimation. (Started beside the scale space it only slows that down, both being bound by
-  // memory; given every core at once it slows decimation by a third.)
+  // done, then on all. On that core the chain's measurement of each saved level goes first (urgent
+  // turns of the ladder's limit): a level left waiting behind the ladder is waited for after decimation.
+  // (Started beside the scale space it only slows that down, both being bound by memory; given every
+  // core at once it slows decimation by a third.)
   const std::vector<TextureUse> uses = texture_uses(scan);
   const std::vector<std::string> stems = image_stems(scan);
   std::vector<TextureDraft> drafts(scan.textures.size());

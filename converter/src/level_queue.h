@@ -5,10 +5,11 @@
 // decimation ends, every other core orders what is measured and joins the measurement under way and the
 // ones still waiting (a WorkCrew). Beside decimation, the queue's thread measures under an urgent turn
 // of `shared_cores` when the caller gives one (worker_limit.h): work of the caller's own that takes
-// ordinary turns of it yields the core to the measurement. Neither result depends on which thread made it or when: the meter
-// sums its distances in sample order and each distance is the exact minimum; the cache order depends
-// only on the triangles (meshoptimizer's order is the same under any renumbering of the vertices, so a
-// level ordered in the mesh's numbering is ordered for the rank numbering the levels are written in).
+// ordinary turns of it yields the core to the measurement. Neither result depends on which thread made
+// it or when: the meter sums its distances in sample order and each distance is the exact minimum; the
+// cache order depends only on the triangles (meshoptimizer's order is the same under any renumbering of
+// the vertices, so a level ordered in the mesh's numbering is ordered for the rank numbering the levels
+// are written in).
 #pragma once
 
 #include <condition_variable>

@@ -17,9 +17,9 @@ class WorkerLimit {
   // urgent one waits), then takes one.
   void enter(bool urgent = false) {
     std::unique_lock<std::mutex> lock(mutex_);
-    urgent_waiting_ += urgent;
+    if (urgent) ++urgent_waiting_;
     changed_.wait(lock, [&] { return active_ < allowed_ && (urgent || urgent_waiting_ == 0); });
-    urgent_waiting_ -= urgent;
+    if (urgent) --urgent_waiting_;
     ++active_;
   }
   void leave() {
@@ -29,6 +29,7 @@ class WorkerLimit {
     }
     changed_.notify_all();  // urgent and ordinary waiters share the condition: wake the one that may go
   }
+  // Whether an urgent worker waits for a turn (what a test waits for).
   bool urgent_waiting() {
     std::lock_guard<std::mutex> lock(mutex_);
     return urgent_waiting_ > 0;
