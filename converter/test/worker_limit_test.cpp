@@ -47,27 +47,30 @@ TEST(WorkerLimit, ASecondWorkerGetsInAsSoonAsTheLimitRises) {
 }
 
 TEST(WorkerLimit, AnUrgentTurnGoesBeforeOrdinaryOnesWaiting) {
-  WorkerLimit limit(1);
-  std::atomic<int> order{0}, urgent_at{-1}, ordinary_at{-1};
-  std::thread ordinary, urgent;
-  {
-    const WorkerTurn held(&limit);
-    ordinary = std::thread([&] {
-      const WorkerTurn turn(&limit);
-      ordinary_at = order++;
-    });
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the ordinary worker is likely waiting first
-    urgent = std::thread([&] {
-      const WorkerTurn turn(&limit, true);
-      urgent_at = order++;
-    });
-    while (!limit.urgent_waiting()) std::this_thread::yield();
-    EXPECT_EQ(order.load(), 0) << "one turn, held: both wait";
+  // Without the rule, who goes first is a race the ordinary worker wins about half the time: 20 rounds.
+  for (int round = 0; round < 20; ++round) {
+    WorkerLimit limit(1);
+    std::atomic<int> order{0}, urgent_at{-1}, ordinary_at{-1};
+    std::thread ordinary, urgent;
+    {
+      const WorkerTurn held(&limit);
+      ordinary = std::thread([&] {
+        const WorkerTurn turn(&limit);
+        ordinary_at = order++;
+      });
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));  // the ordinary worker is likely waiting first
+      urgent = std::thread([&] {
+        const WorkerTurn turn(&limit, true);
+        urgent_at = order++;
+      });
+      while (!limit.urgent_waiting()) std::this_thread::yield();
+      EXPECT_EQ(order.load(), 0) << "one turn, held: both wait";
+    }
+    ordinary.join();
+    urgent.join();
+    ASSERT_EQ(urgent_at.load(), 0) << "round " << round << ": the urgent turn was asked for while the turn was held, so it goes first";
+    EXPECT_EQ(ordinary_at.load(), 1);
   }
-  ordinary.join();
-  urgent.join();
-  EXPECT_EQ(urgent_at.load(), 0) << "the urgent turn came second and went first";
-  EXPECT_EQ(ordinary_at.load(), 1);
 }
 
 }  // namespace
