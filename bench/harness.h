@@ -25,7 +25,7 @@ struct Measurement {
   std::string name;
   double medianSeconds = 0;
   double minSeconds = 0;
-  double peakRssMB = 0;  // peak resident set of a child process that ran the candidate once
+  double peakRssMB = 0;  // peak resident set of a child process that ran the candidate once (0: not asked)
 };
 
 inline double resident_mb() {
@@ -58,7 +58,7 @@ inline double child_peak_rss_mb(const std::function<void()>& fn) {
   return mb;
 }
 
-inline std::vector<Measurement> measure(const std::vector<Candidate>& candidates, int repetitions) {
+inline std::vector<Measurement> measure(const std::vector<Candidate>& candidates, int repetitions, bool peak_rss = true) {
   std::vector<std::vector<double>> times(candidates.size());
   for (const auto& c : candidates) c.run();  // warm caches and page in the input once
   for (int r = 0; r < repetitions; ++r)
@@ -71,7 +71,7 @@ inline std::vector<Measurement> measure(const std::vector<Candidate>& candidates
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     auto t = times[i];
     std::sort(t.begin(), t.end());
-    out.push_back({candidates[i].name, t[t.size() / 2], t.front(), child_peak_rss_mb(candidates[i].run)});
+    out.push_back({candidates[i].name, t[t.size() / 2], t.front(), peak_rss ? child_peak_rss_mb(candidates[i].run) : 0.0});
   }
   return out;
 }

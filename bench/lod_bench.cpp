@@ -2,8 +2,8 @@
 // peak memory, side by side with gltfpack (meshoptimizer's simplifier, which also keeps the vertex
 // buffer) at the same triangle counts; both results measured by the same surface sampler.
 // The ratio of the chain's time to one `gltfpack -si 0.05` run is taken from --repeat rounds of runs, the
-// chain and gltfpack alternating (the machine is shared: a figure from one run each, minutes apart, moves
-// by 10% either way), as the ratio of their medians. The chain runs on the heap `convert` gives it
+// chain and gltfpack alternating (bench::measure; the machine is shared: a figure from one run each,
+// minutes apart, moves by 10% either way), as the ratio of their medians. The chain runs on the heap `convert` gives it
 // (conversion_heap.h: transparent huge pages, freed memory kept); gltfpack runs as its users run it, with
 // the environment this benchmark was started with, and once more per round on huge pages too.
 // Usage: bench_lod [--gltfpack PATH] [--threads N] [--repeat N] FILE.obj...
@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     const texmesh::LodSet lods = texmesh::build_lods(scan.mesh, options, timer);
     const double chain = std::chrono::duration<double>(Clock::now() - t0).count();
-    const double rss = texmesh::bench::child_peak_rss_mb([&] {
+    const double rss = texmesh::bench::child_peak_rss_mb([&] {  // before the benchmark's own buffers exist
       texmesh::SilentProgress p;
       texmesh::build_lods(scan.mesh, options, p);
     });
@@ -178,41 +178,29 @@ int main(int argc, char** argv) {
       std::printf("| %g | %u | %.3g | %.3g | %zu | %.3g | %.3g | %.2f | %.2fx |\n", target, ours->triangleCount, mine.rms, mine.max,
                   gp_triangles.size() / 3, theirs.rms, theirs.max, seconds, theirs.rms > 0 ? mine.rms / theirs.rms : 0.0);
     }
-    if (gltfpack_ran) {
-      // Side by side: each chain run followed by gltfpack at 5%, as started and on huge pages.
-      const auto out = dir / "gltfpack-timed.glb";
-      const std::vector<std::string> gltfpack_5{gltfpack, "-i", core.string(), "-o", out.string(), "-si", "0.05", "-noq"};
-      std::vector<double> ours_s, theirs_s, theirs_huge_s;
-      for (int r = 0; r < repeat; ++r) {
-        const auto c0 = Clock::now();
-        texmesh::SilentProgress p;
-        texmesh::build_lods(scan.mesh, options, p);
-        ours_s.push_back(std::chrono::duration<double>(Clock::now() - c0).count());
-        theirs_s.push_back(run_process(gltfpack_5, start_tunables));
-        theirs_huge_s.push_back(run_process(gltfpack_5, huge_tunables));
-      }
-      if (std::min(*std::min_element(theirs_s.begin(), theirs_s.end()), *std::min_element(theirs_huge_s.begin(), theirs_huge_s.end())) < 0) {
-        std::printf("\ngltfpack failed in a timed run: no ratio\n");
-        std::filesystem::remove_all(dir);
-        continue;
-      }
-      auto median = [](std::vector<double> v) {
-        std::sort(v.begin(), v.end());
-        return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
-      };
-      auto range = [&](const std::vector<double>& v) {
-        const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-        char text[64];
-        std::snprintf(text, sizeof text, "median %.3f s (%.3f-%.3f)", median(v), *lo, *hi);
-        return std::string(text);
-      };
-      std::printf("\nwhole texmesh chain (analysis + %zu levels + error measurement) vs one gltfpack run at 5%%, %d rounds "
-                  "alternating:\n- chain (GLIBC_TUNABLES=%s) %s\n- gltfpack as started (GLIBC_TUNABLES=%s) %s: %.2fx the time\n"
-                  "- gltfpack on huge pages too (GLIBC_TUNABLES=%s) %s: %.2fx the time\n",
-                  lods.levels.size() - 1, repeat, chain_tunables ? chain_tunables : "", range(ours_s).c_str(), start_tunables.c_str(),
-                  range(theirs_s).c_str(), median(ours_s) / median(theirs_s), huge_tunables.c_str(), range(theirs_huge_s).c_str(),
-                  median(ours_s) / median(theirs_huge_s));
-    }
+    // Side by side (bench::measure: rounds of each candidate in turn, medians): the chain, then gltfpack
+    // at 5% as started and on huge pages.
+    const auto out = dir / "gltfpack-timed.glb";
+    const std::vector<std::string> gltfpack_5{gltfpack, "-i", core.string(), "-o", out.string(), "-si", "0.05", "-noq"};
+    bool gltfpack_failed = false;
+    auto gltfpack_with = [&](const std::string& tunables) {
+      return [&, tunables] { gltfpack_failed |= run_process(gltfpack_5, tunables) < 0; };
+    };
+    std::vector<texmesh::bench::Candidate> candidates{{"chain", [&] {
+                                                         texmesh::SilentProgress p;
+                                                         texmesh::build_lods(scan.mesh, options, p);
+                                                       }}};
+    if (gltfpack_ran) candidates.insert(candidates.end(), {{"gltfpack", gltfpack_with(start_tunables)}, {"gltfpack huge", gltfpack_with(huge_tunables)}});
+    const std::vector<texmesh::bench::Measurement> m = texmesh::bench::measure(candidates, repeat, false);
+    std::printf("\nwhole texmesh chain (analysis + %zu levels + error measurement), %d rounds alternating:\n"
+                "- chain (GLIBC_TUNABLES=%s) median %.3f s (fastest %.3f)\n",
+                lods.levels.size() - 1, repeat, chain_tunables ? chain_tunables : "", m[0].medianSeconds, m[0].minSeconds);
+    if (gltfpack_failed) std::printf("gltfpack failed in a timed run: no ratio\n");
+    else if (gltfpack_ran)
+      for (std::size_t i = 1; i < m.size(); ++i)
+        std::printf("- one gltfpack run at 5%% %s (GLIBC_TUNABLES=%s) median %.3f s (fastest %.3f): the chain takes %.2fx the time\n",
+                    i == 1 ? "as started" : "on huge pages too", (i == 1 ? start_tunables : huge_tunables).c_str(), m[i].medianSeconds,
+                    m[i].minSeconds, m[0].medianSeconds / m[i].medianSeconds);
     std::filesystem::remove_all(dir);
     std::fflush(stdout);
   }
