@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "texmesh/gltf_file.h"
 #include "texmesh/image_io.h"
+#include "texmesh/image_scale.h"
 #include "texmesh/jpeg_codec.h"
 #include "texmesh/level_reader.h"
 #include "texmesh/streaming_bundle_file.h"
@@ -42,6 +44,16 @@ inline std::vector<std::uint8_t> decode_stored_tile(const StreamingBundle& bundl
   return decode_jpeg(splice_jpeg_tables(read_file(bundle.folder / expand_uri_template(tex.jpegTablesUri, q)),
                                         read_file(bundle.folder / expand_uri_template(tex.tileUri, q, r.column, r.row))),
                      channels, w, h);
+}
+
+// The first tiled texture's fallback (the core texture) scaled up to the texture's size, as the client
+// shows it before any tile arrives.
+inline std::vector<std::uint8_t> fallback_shown(const StreamingBundle& bundle, const tinygltf::Model& model, const Pixels& ref) {
+  const TiledTexture& tex = bundle.ext.textures[0];
+  const tinygltf::Image& image = model.images[std::size_t(model.textures[std::size_t(tex.texture)].source)];
+  int w = 0, h = 0;
+  const std::vector<std::uint8_t> small = decode_jpeg(read_file(bundle.folder / image.uri), ref.channels, w, h);
+  return scale_bilinear(small, w, h, ref.channels, ref.width, ref.height);
 }
 
 }  // namespace texmesh::bench

@@ -33,7 +33,6 @@
 #include "texmesh/bandwidth_trace.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/image_io.h"
-#include "texmesh/image_scale.h"
 #include "texmesh/jpeg_codec.h"
 #include "texmesh/level_export.h"
 #include "texmesh/level_reader.h"
@@ -219,10 +218,7 @@ int main(int argc, char** argv) {
       }
     }
     // The fallback, scaled up as the client shows it; every tile starts there.
-    const tinygltf::Image& image = model.images[std::size_t(model.textures[std::size_t(tex.texture)].source)];
-    int fw = 0, fh = 0;
-    const std::vector<std::uint8_t> small = decode_jpeg(bench::read_file(bundle.folder / image.uri), ref.channels, fw, fh);
-    const std::vector<std::uint8_t> shown = scale_bilinear(small, fw, fh, ref.channels, ref.width, ref.height);
+    const std::vector<std::uint8_t> shown = bench::fallback_shown(bundle, model, ref);
     e.plainFallback.assign(tiles, 0);
     e.surfaceFallback.assign(tiles, 0);
     for (std::uint32_t t = 0; t < tiles; ++t) {
