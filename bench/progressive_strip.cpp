@@ -1,0 +1,168 @@
+// Progressive tiles with shared Huffman tables, cut from one strip image (progressive_strip.h).
+#include "progressive_strip.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace texmesh::bench {
+namespace {
+
+std::size_t segment_length(const std::vector<std::uint8_t>& j, std::size_t at) {
+  if (at + 4 > j.size() || j[at] != 0xFF) throw std::runtime_error("progressive strip: marker expected at " + std::to_string(at));
+  return std::size_t(j[at + 2]) << 8 | j[at + 3];
+}
+
+bool is_restart(std::uint8_t m) { return m >= 0xD0 && m <= 0xD7; }
+
+// The strip's markers and every scan's restart intervals, dealt out to the tiles in order.
+ProgressiveStrip split_strip(const std::vector<std::uint8_t>& j, std::size_t tiles, int tile_height) {
+  ProgressiveStrip s;
+  s.tileHeight = tile_height;
+  s.data.resize(tiles);
+  std::size_t at = 2;  // after SOI
+  for (;;) {
+    const std::uint8_t m = j.at(at + 1);
+    const std::size_t sof = at;
+    at += 2 + segment_length(j, at);
+    if (m == 0xC2) {
+      s.frame.assign(j.begin(), j.begin() + std::ptrdiff_t(at));
+      s.frame[sof + 5] = std::uint8_t(tile_height >> 8);
+      s.frame[sof + 6] = std::uint8_t(tile_height);
+      break;
+    }
+  }
+  std::size_t markers = at;
+  while (j.at(at + 1) != 0xD9) {
+    const std::uint8_t m = j[at + 1];
+    at += 2 + segment_length(j, at);
+    if (m != 0xDA) continue;
+    s.scanMarkers.emplace_back(j.begin() + std::ptrdiff_t(markers), j.begin() + std::ptrdiff_t(at));
+    // Entropy-coded data up to the next marker that is not a restart; restarts part the intervals.
+    std::vector<std::pair<std::size_t, std::size_t>> intervals;
+    std::size_t start = at;
+    for (;; ++at) {
+      if (at + 1 >= j.size()) throw std::runtime_error("progressive strip: scan without an end");
+      if (j[at] != 0xFF || j[at + 1] == 0x00) continue;
+      intervals.emplace_back(start, at);
+      if (!is_restart(j[at + 1])) break;
+      start = at + 2;
+      ++at;
+    }
+    if (intervals.size() % tiles) throw std::runtime_error("progressive strip: a scan's restart intervals do not divide among its tiles");
+    const std::size_t per_tile = intervals.size() / tiles;
+    for (std::size_t t = 0; t < tiles; ++t) {
+      std::vector<std::uint8_t>& out = s.data[t].emplace_back();
+      for (std::size_t r = 0; r < per_tile; ++r) {
+        if (r) out.insert(out.end(), {0xFF, std::uint8_t(0xD0 + (r - 1) % 8)});
+        const auto [b, e] = intervals[t * per_tile + r];
+        out.insert(out.end(), j.begin() + std::ptrdiff_t(b), j.begin() + std::ptrdiff_t(e));
+      }
+    }
+    markers = at;
+  }
+  return s;
+}
+
+}  // namespace
+
+std::size_t ProgressiveStrip::sharedBytes() const {
+  std::size_t n = frame.size();
+  for (const auto& m : scanMarkers) n += m.size();
+  return n;
+}
+
+std::vector<QuantTable> jpeg_quant_tables(const std::vector<std::uint8_t>& jpeg) {
+  jpeg_decompress_struct d{};
+  jpeg_error_mgr err{};
+  d.err = jpeg_std_error(&err);
+  jpeg_create_decompress(&d);
+  jpeg_mem_src(&d, jpeg.data(), static_cast<unsigned long>(jpeg.size()));
+  jpeg_read_header(&d, TRUE);
+  std::vector<QuantTable> out;
+  for (int i = 0; i < NUM_QUANT_TBLS && d.quant_tbl_ptrs[i]; ++i) {
+    QuantTable& t = out.emplace_back();
+    std::copy_n(d.quant_tbl_ptrs[i]->quantval, 64, t.begin());
+  }
+  jpeg_destroy_decompress(&d);
+  return out;
+}
+
+ProgressiveStrip encode_progressive_strip(const std::vector<const std::uint8_t*>& tiles, int width, int height, int pitch, int channels, const StripCoding& coding) {
+  const bool full_chroma = coding.fullChroma;
+  const int mcu = channels == 3 && !full_chroma ? 16 : 8;
+  if (tiles.empty() || width % mcu || height % mcu || std::size_t(height) * tiles.size() > 65535)
+    throw std::runtime_error("progressive strip: tiles must be whole MCUs and the strip at most 65535 rows");
+  jpeg_compress_struct c{};
+  jpeg_error_mgr err{};
+  c.err = jpeg_std_error(&err);
+  jpeg_create_compress(&c);
+  unsigned char* out = nullptr;
+  unsigned long size = 0;
+  jpeg_mem_dest(&c, &out, &size);
+  c.image_width = JDIMENSION(width);
+  c.image_height = JDIMENSION(height * int(tiles.size()));
+  c.input_components = channels;
+  c.in_color_space = channels == 1 ? JCS_GRAYSCALE : JCS_RGB;
+  jpeg_set_defaults(&c);
+  jpeg_set_quality(&c, coding.quality, TRUE);
+  for (std::size_t i = 0; i < coding.tables.size() && i < 2; ++i) jpeg_add_quant_table(&c, int(i), coding.tables[i].data(), 100, TRUE);
+  if (channels == 3 && full_chroma) c.comp_info[0].h_samp_factor = c.comp_info[0].v_samp_factor = 1;
+  // One tile's MCUs: in a scan of one component a tile is then a whole number of intervals too.
+  c.restart_interval = unsigned((width / mcu) * (height / mcu));
+  if (coding.script.empty()) {
+    jpeg_simple_progression(&c);
+  } else {
+    c.scan_info = coding.script.data();
+    c.num_scans = int(coding.script.size());
+  }
+  jpeg_start_compress(&c, TRUE);
+  while (c.next_scanline < c.image_height) {
+    const int y = int(c.next_scanline);
+    JSAMPROW row = const_cast<JSAMPROW>(tiles[std::size_t(y / height)] + std::size_t(y % height) * std::size_t(pitch));
+    jpeg_write_scanlines(&c, &row, 1);
+  }
+  jpeg_finish_compress(&c);
+  const std::vector<std::uint8_t> bytes(out, out + size);
+  jpeg_destroy_compress(&c);
+  std::free(out);
+  return split_strip(bytes, tiles.size(), height);
+}
+
+std::vector<std::uint8_t> progressive_prefix(const ProgressiveStrip& strip, std::size_t tile, std::size_t scans) {
+  std::vector<std::uint8_t> out = strip.frame;
+  for (std::size_t k = 0; k < scans && k < strip.scanMarkers.size(); ++k) {
+    out.insert(out.end(), strip.scanMarkers[k].begin(), strip.scanMarkers[k].end());
+    out.insert(out.end(), strip.data[tile][k].begin(), strip.data[tile][k].end());
+  }
+  out.insert(out.end(), {0xFF, 0xD9});
+  return out;
+}
+
+std::vector<jpeg_scan_info> bit_plane_script(int channels, int top) {
+  std::vector<jpeg_scan_info> s;
+  jpeg_scan_info dc{};
+  dc.comps_in_scan = channels;
+  for (int c = 0; c < channels; ++c) dc.component_index[c] = c;
+  s.push_back(dc);  // Ss = Se = Ah = Al = 0
+  auto ac = [&](int comp, int ah, int al) {
+    jpeg_scan_info i{};
+    i.comps_in_scan = 1;
+    i.component_index[0] = comp;
+    i.Ss = 1;
+    i.Se = 63;
+    i.Ah = ah;
+    i.Al = al;
+    s.push_back(i);
+  };
+  const int chroma_top = std::max(0, top - 1);
+  for (int al = top; al >= 0; --al) {
+    ac(0, al == top ? 0 : al + 1, al);
+    if (channels == 3 && al <= chroma_top)
+      for (int comp : {1, 2}) ac(comp, al == chroma_top ? 0 : al + 1, al);
+  }
+  return s;
+}
+
+}  // namespace texmesh::bench

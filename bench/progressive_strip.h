@@ -1,0 +1,52 @@
+// Progressive JPEG tiles that share one set of Huffman tables per scan (issue 11, point 3).
+// libjpeg-turbo always writes a progressive image with tables optimised per scan, and a tile encoded on
+// its own carries them all (a few hundred bytes a tile). Here equal-sized tiles are stacked into one
+// strip image, one tile wide, and encoded once with a restart interval of one tile's MCUs: every tile's
+// part of every scan is then a run of whole restart intervals, coded with the strip's (texture-wide)
+// tables, its DC predictions and end-of-band runs starting afresh. Cut out and put after the strip's
+// frame header (its height set to one tile's) and each scan's markers, that part is a standard
+// progressive JPEG of the tile, and any prefix of its scans, ended with EOI, is one too.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <cstdio>
+// jpeglib.h needs FILE and size_t first.
+#include <jpeglib.h>
+
+namespace texmesh::bench {
+
+struct ProgressiveStrip {
+  int tileHeight = 0;
+  std::vector<std::uint8_t> frame;                   // SOI through SOF2, the height one tile's
+  std::vector<std::vector<std::uint8_t>> scanMarkers;  // [scan] the markers before its data (DHT, DRI, SOS)
+  std::vector<std::vector<std::vector<std::uint8_t>>> data;  // [tile][scan] its entropy-coded bytes, RSTs renumbered
+  std::size_t sharedBytes() const;                   // frame and every scan's markers: sent once per strip
+};
+
+using QuantTable = std::array<unsigned, 64>;  // natural (row-major) order
+
+// The quantisation tables of a JPEG file, by slot.
+std::vector<QuantTable> jpeg_quant_tables(const std::vector<std::uint8_t>& jpeg);
+
+struct StripCoding {
+  int quality = 100;               // IJG quality of the tables, unless `tables` are given
+  std::vector<QuantTable> tables;  // slot 0 luma, 1 chroma (a source JPEG's own: its cliff kept)
+  std::vector<jpeg_scan_info> script;  // empty: libjpeg's jpeg_simple_progression
+  bool fullChroma = false;         // 4:4:4 instead of 4:2:0
+};
+
+// The tiles (each `width` x `height`, rows `pitch` bytes apart) as one strip; at most 65535 / height
+// tiles (JPEG's largest height).
+ProgressiveStrip encode_progressive_strip(const std::vector<const std::uint8_t*>& tiles, int width, int height, int pitch, int channels, const StripCoding& coding);
+
+// Tile `tile`'s first `scans` scans as a JPEG file any decoder reads.
+std::vector<std::uint8_t> progressive_prefix(const ProgressiveStrip& strip, std::size_t tile, std::size_t scans);
+
+// A scan script of successive approximation alone: DC in full, then each component's AC coefficients a
+// bit plane at a time from bit `top` down, luma first at each plane (the chroma planes a step behind).
+std::vector<jpeg_scan_info> bit_plane_script(int channels, int top);
+
+}  // namespace texmesh::bench
