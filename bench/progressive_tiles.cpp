@@ -1,12 +1,16 @@
 // Progressive JPEG tiles against the baseline ladder (issue 11, point 3): does appending scans beat
 // fetching a tile again at a higher quality?
-// Every used tile of a bundle is encoded once as a progressive JPEG (libjpeg's scan script, optimised
-// Huffman tables) at each of a few top qualities; each scan prefix, ended with EOI, is decoded and its
-// error measured against the original texture over the texels the UVs reach. Per tile, the prefixes
-// are a ladder whose upgrades cost only the appended bytes. The texture's equal-slope hull over the
-// prefixes is set beside the hull over the baseline ladder (the bundle's stored tile sizes, shared tables
-// not counted), at the same byte budgets. Bytes of a prefix: everything after the shareable header
-// (SOI, APP0 and DQT; the progressive stream's Huffman tables are per scan and counted).
+// Every used tile is encoded as a progressive JPEG (libjpeg's scan script, or a bit-plane one) at each
+// top quality given, three ways: each tile on its own with its own per-scan Huffman tables (counted in
+// its bytes); cut from a strip of tiles that shares them (progressive_strip.h; the tables counted once);
+// the same in 4:4:4; and, for a JPEG source, with the source's own quantisation tables. Each scan prefix,
+// ended with EOI, is decoded and its error measured against the original texture over the texels the UVs
+// reach. Two views:
+//  - fetched once: the texture's equal-slope choice over the prefixes beside the one over the baseline
+//    ladder (the bundle's stored tile sizes, shared tables not counted) and uniform quality;
+//  - anytime: every tile's prefixes as one stream, the next scans of whichever tile gains the most per
+//    byte first, from the fallback; cut anywhere, against uniform quality at those bytes. This is what a
+//    client fetching scans would hold at every moment, whatever the link does.
 // Usage: bench_progressive_tiles BUNDLE.gltf TEXTURE [--top 90,95,100] [--planes N: a bit-plane script]
 #include <cstdio>
 // jpeglib.h needs FILE and size_t first.
@@ -15,12 +19,14 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "bundle_texture.h"
 #include "jpeg_ladder.h"
+#include "progressive_strip.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/image_io.h"
 #include "texmesh/jpeg_codec.h"
@@ -33,33 +39,6 @@
 namespace {
 
 using namespace texmesh;
-
-// A scan script of successive approximation alone: DC in full, then every component's AC coefficients a bit
-// plane at a time from bit `top` down, luma first at each plane (the chroma planes a step behind).
-std::vector<jpeg_scan_info> bit_plane_script(int channels, int top) {
-  std::vector<jpeg_scan_info> s;
-  jpeg_scan_info dc{};
-  dc.comps_in_scan = channels;
-  for (int c = 0; c < channels; ++c) dc.component_index[c] = c;
-  s.push_back(dc);  // Ss = Se = Ah = Al = 0
-  auto ac = [&](int comp, int ah, int al) {
-    jpeg_scan_info i{};
-    i.comps_in_scan = 1;
-    i.component_index[0] = comp;
-    i.Ss = 1;
-    i.Se = 63;
-    i.Ah = ah;
-    i.Al = al;
-    s.push_back(i);
-  };
-  const int chroma_top = std::max(0, top - 1);
-  for (int al = top; al >= 0; --al) {
-    ac(0, al == top ? 0 : al + 1, al);
-    if (channels == 3 && al <= chroma_top)
-      for (int comp : {1, 2}) ac(comp, al == chroma_top ? 0 : al + 1, al);
-  }
-  return s;
-}
 
 // A progressive JPEG of a w x h block (pitch in bytes) at `quality`: libjpeg's standard scan script, or
 // the bit-plane one from bit `planes - 1`.
@@ -79,7 +58,7 @@ std::vector<std::uint8_t> encode_progressive(const std::uint8_t* pixels, int w, 
   jpeg_set_quality(&c, quality, TRUE);
   std::vector<jpeg_scan_info> script;
   if (planes > 0) {
-    script = bit_plane_script(channels, planes - 1);
+    script = bench::bit_plane_script(channels, planes - 1);
     c.scan_info = script.data();
     c.num_scans = int(script.size());
   } else {
@@ -126,16 +105,90 @@ ScanLayout scan_layout(const std::vector<std::uint8_t>& j) {
   return s;
 }
 
-struct Hull {
-  std::vector<double> bytes, se;  // per lambda row
+// Every prefix of a tile's scans: bytes (those after what the texture shares) and squared error.
+struct Prefixes {
+  std::size_t scans = 0;
+  double shared = 0;                              // bytes sent once for the texture
+  std::vector<std::vector<std::uint32_t>> bytes;  // [tile][prefix]
+  std::vector<std::vector<float>> errors;
+};
+
+struct Measure {
+  const Pixels& ref;
+  const std::vector<float>& weights;
+  double error(const std::vector<std::uint8_t>& jpeg, const TileRect& r) const {
+    int w = 0, h = 0;
+    const auto px = decode_jpeg(jpeg, ref.channels, w, h);
+    if (w != int(r.width) || h != int(r.height)) throw std::runtime_error("a prefix decoded to the wrong size");
+    return weighted_squared_error(px.data(), ref, weights, int(r.x0), int(r.y0), w, h);
+  }
+  const std::uint8_t* origin(const TileRect& r) const { return ref.data.data() + (std::size_t(r.y0) * std::size_t(ref.width) + r.x0) * std::size_t(ref.channels); }
+};
+
+// Each tile a progressive JPEG of its own, its Huffman tables in it (counted), the header before them not.
+Prefixes own_tables(const TiledTexture& tex, const std::vector<std::uint8_t>& used, const Measure& m, int top, int planes) {
+  Prefixes p;
+  p.bytes.resize(tex.tileCount());
+  p.errors.resize(tex.tileCount());
+  for (std::uint32_t t = 0; t < tex.tileCount(); ++t) {
+    if (!used[t]) continue;
+    const TileRect r = tile_rect(tex, t);
+    const auto jpeg = encode_progressive(m.origin(r), int(r.width), int(r.height), m.ref.width * m.ref.channels, m.ref.channels, top, planes);
+    const ScanLayout layout = scan_layout(jpeg);
+    p.scans = layout.ends.size();
+    for (const std::size_t end : layout.ends) {
+      std::vector<std::uint8_t> prefix(jpeg.begin(), jpeg.begin() + std::ptrdiff_t(end));
+      prefix.insert(prefix.end(), {0xFF, 0xD9});
+      p.bytes[t].push_back(std::uint32_t(end - layout.header));
+      p.errors[t].push_back(float(m.error(prefix, r)));
+    }
+  }
+  return p;
+}
+
+// The used tiles cut from strips of equal-sized tiles (progressive_strip.h): Huffman tables per scan and
+// strip, shared by its tiles.
+Prefixes shared_tables(const TiledTexture& tex, const std::vector<std::uint8_t>& used, const Measure& m, const bench::StripCoding& coding) {
+  Prefixes p;
+  p.bytes.resize(tex.tileCount());
+  p.errors.resize(tex.tileCount());
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> groups;
+  for (std::uint32_t t = 0; t < tex.tileCount(); ++t)
+    if (used[t]) groups[{tile_rect(tex, t).width, tile_rect(tex, t).height}].push_back(t);
+  for (const auto& [size, members] : groups) {
+    const std::size_t per_strip = 65535 / size.second;
+    for (std::size_t first = 0; first < members.size(); first += per_strip) {
+      const std::vector<std::uint32_t> part(members.begin() + std::ptrdiff_t(first), members.begin() + std::ptrdiff_t(std::min(members.size(), first + per_strip)));
+      std::vector<const std::uint8_t*> origins;
+      for (const std::uint32_t t : part) origins.push_back(m.origin(tile_rect(tex, t)));
+      const bench::ProgressiveStrip strip =
+          bench::encode_progressive_strip(origins, int(size.first), int(size.second), m.ref.width * m.ref.channels, m.ref.channels, coding);
+      p.shared += double(strip.sharedBytes());
+      p.scans = strip.scanMarkers.size();
+      for (std::size_t i = 0; i < part.size(); ++i) {
+        std::uint32_t bytes = 0;
+        for (std::size_t k = 0; k < p.scans; ++k) {
+          bytes += std::uint32_t(strip.data[i][k].size());
+          p.bytes[part[i]].push_back(bytes);
+          p.errors[part[i]].push_back(float(m.error(bench::progressive_prefix(strip, i, k + 1), tile_rect(tex, part[i]))));
+        }
+      }
+    }
+  }
+  return p;
+}
+
+struct Curve {
+  std::vector<double> bytes, se;  // rising bytes, falling squared error
 };
 
 // The equal-slope totals of a [choice][tiles] table over a dense lambda sweep (fallback excluded: every
 // tile gets some choice), like the converter's grid.
-Hull equal_slope_curve(const std::vector<float>& d, const std::vector<std::uint32_t>& s, std::size_t choices, std::size_t tiles, const std::vector<std::uint8_t>& used) {
+Curve equal_slope_curve(const std::vector<float>& d, const std::vector<std::uint32_t>& s, std::size_t choices, std::size_t tiles,
+                        const std::vector<std::uint8_t>& used) {
   std::vector<float> never(tiles, 1e30f);
   const TileRateDistortion table{d.data(), s.data(), never.data(), choices, tiles};
-  Hull h;
+  Curve c;
   for (int k = 0; k <= 400; ++k) {
     const double lambda = std::pow(10.0, -3 + 7.0 * k / 400);
     double bytes = 0, se = 0;
@@ -145,18 +198,67 @@ Hull equal_slope_curve(const std::vector<float>& d, const std::vector<std::uint3
       bytes += s[q * tiles + t];
       se += d[q * tiles + t];
     }
-    h.bytes.push_back(bytes);
-    h.se.push_back(se);
+    c.bytes.push_back(bytes);
+    c.se.push_back(se);
   }
-  return h;
+  return c;
+}
+
+Curve equal_slope_curve(const Prefixes& p, const std::vector<std::uint8_t>& used) {
+  const std::size_t tiles = p.bytes.size();
+  std::vector<std::uint32_t> s(p.scans * tiles, 0);
+  std::vector<float> d(p.scans * tiles, 0);
+  for (std::size_t t = 0; t < tiles; ++t)
+    for (std::size_t k = 0; k < p.bytes[t].size(); ++k) s[k * tiles + t] = p.bytes[t][k], d[k * tiles + t] = p.errors[t][k];
+  return equal_slope_curve(d, s, p.scans, tiles, used);
 }
 
 // Least squared error a curve reaches within `budget` bytes (infinity when none fits).
-double best_within(const Hull& h, double budget) {
+double best_within(const Curve& c, double budget) {
   double best = INFINITY;
-  for (std::size_t k = 0; k < h.bytes.size(); ++k)
-    if (h.bytes[k] <= budget) best = std::min(best, h.se[k]);
+  for (std::size_t k = 0; k < c.bytes.size(); ++k)
+    if (c.bytes[k] <= budget) best = std::min(best, c.se[k]);
   return best;
+}
+
+// The embedded order: from every tile at its fallback, the next scans of whichever tile gains the most
+// per byte, along each tile's lower convex hull of (bytes, error) over its prefixes. Any cut of this one
+// stream is a texture; the curve is the error after each whole step.
+Curve anytime_curve(const Prefixes& p, const std::vector<double>& fallback, const std::vector<std::uint8_t>& used) {
+  struct Step {
+    double gain, bytes, drop;
+  };
+  std::vector<Step> steps;
+  double se = 0;
+  for (std::size_t t = 0; t < p.bytes.size(); ++t) {
+    se += fallback[t];
+    if (!used[t]) continue;
+    std::vector<std::pair<double, double>> hull{{0.0, fallback[t]}};
+    for (std::size_t k = 0; k < p.bytes[t].size(); ++k) {
+      const std::pair<double, double> q{double(p.bytes[t][k]), double(p.errors[t][k])};
+      if (q.second >= hull.back().second) continue;
+      auto slope = [](const auto& a, const auto& b) { return (a.second - b.second) / (b.first - a.first); };
+      while (hull.size() >= 2 && slope(hull[hull.size() - 2], hull.back()) <= slope(hull.back(), q)) hull.pop_back();
+      hull.push_back(q);
+    }
+    for (std::size_t k = 1; k < hull.size(); ++k) {
+      const double b = hull[k].first - hull[k - 1].first, drop = hull[k - 1].second - hull[k].second;
+      steps.push_back({drop / b, b, drop});
+    }
+  }
+  std::stable_sort(steps.begin(), steps.end(), [](const Step& a, const Step& b) { return a.gain > b.gain; });
+  Curve c{{0.0}, {se}};
+  for (const Step& s : steps) {
+    c.bytes.push_back(c.bytes.back() + s.bytes);
+    c.se.push_back(c.se.back() - s.drop);
+  }
+  return c;
+}
+
+// The error of an anytime curve after `budget` bytes: its last whole step within them.
+double anytime_at(const Curve& c, double budget) {
+  const auto it = std::upper_bound(c.bytes.begin(), c.bytes.end(), budget);
+  return c.se[std::size_t(it - c.bytes.begin()) - 1];
 }
 
 }  // namespace
@@ -178,7 +280,7 @@ int main(int argc, char** argv) {
     }
   }
   if (positional.size() != 2) {
-    std::fprintf(stderr, "usage: bench_progressive_tiles BUNDLE.gltf TEXTURE [--top 90,95,100]\n");
+    std::fprintf(stderr, "usage: bench_progressive_tiles BUNDLE.gltf TEXTURE [--top 90,95,100] [--planes N]\n");
     return 2;
   }
   try {
@@ -191,79 +293,104 @@ int main(int argc, char** argv) {
     const LevelGeometry finest = read_level_geometry(model, bundle.ext, bundle.ext.levels.size() - 1);
     const std::vector<std::uint32_t> triangles = bench::all_triangles(finest);
     const std::vector<float> weights = texel_weights(ref.width, ref.height, finest.texcoords, finest.positions, triangles, false);
+    const Measure measure{ref, weights};
     double covered = 0;
     for (float w : weights) covered += w;
     auto psnr = [&](double se) { return 10 * std::log10(255.0 * 255.0 * covered / se); };
 
-    // The baseline ladder as stored.
+    // The baseline ladder as stored, and the fallback every tile shows before it arrives.
     std::vector<float> base_d(qualities * tiles, 0);
     for (std::size_t k = 0; k < qualities; ++k) {
       for (std::uint32_t t = 0; t < tiles; ++t) {
         if (!tables.used[t]) continue;
-        const TileRect r = tile_rect(tex, t);
         int w = 0, h = 0;
         const auto px = bench::decode_stored_tile(bundle, k, t, ref.channels, w, h);
+        const TileRect r = tile_rect(tex, t);
         base_d[k * tiles + t] = float(weighted_squared_error(px.data(), ref, weights, int(r.x0), int(r.y0), w, h));
       }
     }
-    const Hull baseline = equal_slope_curve(base_d, tables.sizes, qualities, tiles, tables.used);
-
-    std::printf("texture %ux%u, %zu tiles; PSNR over the %0.f covered texels at equal bytes, each tile at its equal-slope choice\n", tex.width, tex.height, tiles,
-                covered);
-    std::printf("%-22s %8s %8s %8s %8s %8s %8s\n", "KB (fetched once)", "200", "350", "500", "750", "1000", "1500");
-    auto row = [&](const char* name, const Hull& h) {
-      std::printf("%-22s", name);
-      for (double kb : {200, 350, 500, 750, 1000, 1500}) {
-        const double se = best_within(h, kb * 1000);
-        std::printf(" %8s", std::isfinite(se) ? (std::to_string(psnr(se)).substr(0, 5)).c_str() : "-");
+    const std::vector<std::uint8_t> shown = bench::fallback_shown(bundle, model, ref);
+    std::vector<double> fallback(tiles, 0);
+    for (std::uint32_t t = 0; t < tiles; ++t) {
+      const TileRect r = tile_rect(tex, t);
+      const std::uint8_t* at = &shown[(std::size_t(r.y0) * tex.width + r.x0) * std::size_t(ref.channels)];
+      fallback[t] = weighted_squared_error(at, ref, weights, int(r.x0), int(r.y0), int(r.width), int(r.height), ref.width);
+    }
+    // Uniform quality: every used tile at one ladder step, linear in PSNR between steps (the fallback at 0).
+    std::vector<std::pair<double, double>> uniform{{0.0, 0.0}};  // (bytes, PSNR)
+    for (double f : fallback) uniform[0].second += f;
+    uniform[0].second = psnr(uniform[0].second);
+    Curve uniform_steps;
+    for (std::size_t k = 0; k < qualities; ++k) {
+      double bytes = 0, se = 0;
+      for (std::size_t t = 0; t < tiles; ++t) {
+        if (tables.used[t]) bytes += tables.size(k, t, tiles), se += base_d[k * tiles + t];
+        else se += fallback[t];
+      }
+      uniform.push_back({bytes, psnr(se)});
+      uniform_steps.bytes.push_back(bytes);
+      uniform_steps.se.push_back(se);
+    }
+    auto uniform_at = [&](double bytes) {
+      for (std::size_t k = 1; k < uniform.size(); ++k)
+        if (bytes <= uniform[k].first)
+          return uniform[k - 1].second + (bytes - uniform[k - 1].first) / (uniform[k].first - uniform[k - 1].first) * (uniform[k].second - uniform[k - 1].second);
+      return uniform.back().second;
+    };
+    const std::vector<double> budgets_kb{100, 200, 350, 500, 750, 1000, 1500};
+    std::vector<std::pair<std::string, Prefixes>> variants;
+    const auto script = planes > 0 ? bench::bit_plane_script(ref.channels, planes - 1) : std::vector<jpeg_scan_info>{};
+    const std::string script_name = planes > 0 ? std::to_string(planes) + " planes" : "simple";
+    for (int top : tops) {
+      const std::string name = "q" + std::to_string(top) + " " + script_name;
+      variants.emplace_back(name + ", own tables", own_tables(tex, tables.used, measure, top, planes));
+      variants.emplace_back(name + ", shared", shared_tables(tex, tables.used, measure, {top, {}, script, false}));
+      variants.emplace_back(name + ", shared 4:4:4", shared_tables(tex, tables.used, measure, {top, {}, script, true}));
+    }
+    // A JPEG source's own quantisation: its top scan re-quantises nothing.
+    const std::vector<std::uint8_t> source = bench::read_file(positional[1]);
+    if (source.size() > 2 && source[0] == 0xFF && source[1] == 0xD8)
+      variants.emplace_back("source tables " + script_name + ", shared", shared_tables(tex, tables.used, measure, {100, bench::jpeg_quant_tables(source), script, false}));
+    std::printf("texture %ux%u, %zu tiles; PSNR over the %.0f covered texels\n\n", tex.width, tex.height, tiles, covered);
+    std::printf("Fetched once, each tile at its equal-slope choice (no fallback):\n%-34s", "KB");
+    for (double kb : budgets_kb) std::printf(" %6.0f", kb);
+    std::printf("\n");
+    auto row = [&](const std::string& name, auto&& se_at) {
+      std::printf("%-34s", name.c_str());
+      for (double kb : budgets_kb) {
+        const double se = se_at(kb * 1000);
+        if (std::isfinite(se)) std::printf(" %6.2f", psnr(se));
+        else std::printf(" %6s", "-");
       }
       std::printf("\n");
     };
-    row("baseline ladder", baseline);
-    Hull uniform;  // every used tile at one ladder quality
-    for (std::size_t k = 0; k < qualities; ++k) {
-      double bytes = 0, se = 0;
-      for (std::size_t t = 0; t < tiles; ++t)
-        if (tables.used[t]) bytes += tables.size(k, t, tiles), se += base_d[k * tiles + t];
-      uniform.bytes.push_back(bytes);
-      uniform.se.push_back(se);
+    const Curve ladder = equal_slope_curve(base_d, tables.sizes, qualities, tiles, tables.used);
+    row("baseline ladder", [&](double b) { return best_within(ladder, b); });
+    row("uniform quality", [&](double b) { return best_within(uniform_steps, b); });
+    for (const auto& [name, p] : variants) {
+      const Curve c = equal_slope_curve(p, tables.used);
+      row("progressive " + name, [&](double b) { return best_within(c, b); });
     }
-    row("  uniform quality", uniform);
-    for (int top : tops) {
-      // Prefixes of every tile's progressive stream: sizes and errors.
-      std::size_t scans = 0;
-      std::vector<std::vector<std::uint32_t>> sizes(tiles), shared_sizes(tiles);
-      std::vector<std::vector<float>> errors(tiles);
-      double header = 0;
-      for (std::uint32_t t = 0; t < tiles; ++t) {
-        if (!tables.used[t]) continue;
-        const TileRect r = tile_rect(tex, t);
-        const std::uint8_t* origin = ref.data.data() + (std::size_t(r.y0) * std::size_t(ref.width) + r.x0) * std::size_t(ref.channels);
-        const std::vector<std::uint8_t> jpeg = encode_progressive(origin, int(r.width), int(r.height), ref.width * ref.channels, ref.channels, top, planes);
-        const ScanLayout layout = scan_layout(jpeg);
-        scans = layout.ends.size();
-        header += double(layout.header);
-        for (std::size_t k = 0; k < layout.ends.size(); ++k) {
-          const std::size_t end = layout.ends[k];
-          std::vector<std::uint8_t> prefix(jpeg.begin(), jpeg.begin() + std::ptrdiff_t(end));
-          prefix.push_back(0xFF);
-          prefix.push_back(0xD9);
-          int w = 0, h = 0;
-          const auto px = decode_jpeg(prefix, ref.channels, w, h);
-          sizes[t].push_back(std::uint32_t(end - layout.header));
-          shared_sizes[t].push_back(std::uint32_t(end - layout.header - layout.huffman[k]));
-          errors[t].push_back(float(weighted_squared_error(px.data(), ref, weights, int(r.x0), int(r.y0), w, h)));
-        }
+
+    std::printf("\nAnytime: one stream of scans in gain-per-byte order from the fallback, cut at each budget, against uniform\n"
+                "quality at those bytes (linear between steps); shared bytes sent once, not counted (like the ladder's tables); uniform\n"
+                "q100 is %.0f KB\n", uniform.back().first / 1000);
+    const double top_bytes = uniform.back().first;
+    const std::vector<double> fractions{0.05, 0.1, 0.25, 0.5, 0.75, 1.0};
+    std::printf("%-34s", "gain in dB at % of q100's bytes");
+    for (double f : fractions) std::printf(" %6.0f", f * 100);
+    std::printf("   least over 1%%..100%% (at KB)   shared KB\n");
+    for (const auto& [name, p] : variants) {
+      const Curve c = anytime_curve(p, fallback, tables.used);
+      std::printf("%-34s", name.c_str());
+      for (double f : fractions) std::printf(" %+6.2f", psnr(anytime_at(c, f * top_bytes)) - uniform_at(f * top_bytes));
+      double worst = INFINITY, worst_at = 0;
+      for (int k = 0; k <= 300; ++k) {
+        const double b = top_bytes * (0.01 + 0.99 * k / 300);
+        const double gain = psnr(anytime_at(c, b)) - uniform_at(b);
+        if (gain < worst) worst = gain, worst_at = b;
       }
-      std::vector<std::uint32_t> s(scans * tiles, 0), s_shared(scans * tiles, 0);
-      std::vector<float> d(scans * tiles, 0);
-      for (std::size_t t = 0; t < tiles; ++t)
-        for (std::size_t k = 0; k < sizes[t].size() && k < scans; ++k)
-          s[k * tiles + t] = sizes[t][k], s_shared[k * tiles + t] = shared_sizes[t][k], d[k * tiles + t] = errors[t][k];
-      const std::string name = "progressive q" + std::to_string(top) + " (" + std::to_string(scans) + " scans)";
-      row(name.c_str(), equal_slope_curve(d, s, scans, tiles, tables.used));
-      row("  Huffman not counted", equal_slope_curve(d, s_shared, scans, tiles, tables.used));
-      std::printf("  shareable header %.0f bytes a tile\n", header / double(std::count(tables.used.begin(), tables.used.end(), 1)));
+      std::printf("   %+6.2f (%.0f)   %.1f\n", worst, worst_at / 1000, p.shared / 1000);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_progressive_tiles: %s\n", e.what());

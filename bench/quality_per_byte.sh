@@ -34,6 +34,6 @@ for scan in "${scans[@]}"; do
   node "$here/../tests/js/screen_quality.mjs" "$out/$name.glbs/median" "$out/$name.glbs/worst"
   for run in median worst; do echo "$run run: $(tr -d '\n ' <"$out/$name.glbs/$run/run.json")"; done
   echo
-  [ "$name" = spot ] || "$build/bench/bench_progressive_tiles" "$core" "$data/meshes/$texture" --top 90,100
+  [ "$name" = spot ] || "$build/bench/bench_progressive_tiles" "$core" "$data/meshes/$texture" --top 100
   echo
 done
