@@ -39,7 +39,7 @@ target_include_directories(bench_texture_quality PRIVATE ${PROJECT_SOURCE_DIR}/c
 
 # Progressive JPEG tiles against the baseline ladder (bench/progressive_tiles.cpp, docs/streaming.md).
 find_package(JPEG REQUIRED)
-add_executable(bench_progressive_tiles progressive_tiles.cpp progressive_strip.cpp)
+add_executable(bench_progressive_tiles progressive_tiles.cpp)
 texmesh_target_defaults(bench_progressive_tiles)
 target_link_libraries(bench_progressive_tiles PRIVATE texmesh::streamer texmesh::converter JPEG::JPEG)
 target_include_directories(bench_progressive_tiles PRIVATE ${PROJECT_SOURCE_DIR}/converter/src)
@@ -49,8 +49,3 @@ add_executable(bench_resize resize_bench.cpp)
 texmesh_target_defaults(bench_resize)
 target_link_libraries(bench_resize PRIVATE texmesh::converter PkgConfig::OIIO)
 
-# The progressive strip's tiles against libjpeg's own encoding of each tile (bench/test).
-if(TEXMESH_BUILD_TESTS)
-  texmesh_unit_test(bench_progressive_strip_test SOURCES test/progressive_strip_test.cpp progressive_strip.cpp LIBS texmesh::gltf_ext JPEG::JPEG)
-  target_include_directories(bench_progressive_strip_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-endif()

@@ -17,6 +17,7 @@
 #include <jpeglib.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -26,7 +27,7 @@
 
 #include "bundle_texture.h"
 #include "jpeg_ladder.h"
-#include "progressive_strip.h"
+#include "progressive_stream.h"
 #include "texmesh/gltf_file.h"
 #include "texmesh/image_io.h"
 #include "texmesh/jpeg_codec.h"
@@ -58,7 +59,7 @@ std::vector<std::uint8_t> encode_progressive(const std::uint8_t* pixels, int w, 
   jpeg_set_quality(&c, quality, TRUE);
   std::vector<jpeg_scan_info> script;
   if (planes > 0) {
-    script = bench::bit_plane_script(channels, planes - 1);
+    script = bit_plane_script(channels, planes - 1);
     c.scan_info = script.data();
     c.num_scans = int(script.size());
   } else {
@@ -110,7 +111,9 @@ struct Prefixes {
   std::size_t scans = 0;
   double shared = 0;                              // bytes sent once for the texture
   std::vector<std::vector<std::uint32_t>> bytes;  // [tile][prefix]
-  std::vector<std::vector<float>> errors;
+  std::vector<std::vector<double>> errors;
+  std::vector<StreamStep> steps;  // the stream's order over them
+  double seconds = 0;             // to build the converter's stream (wall, both cores)
 };
 
 struct Measure {
@@ -140,41 +143,30 @@ Prefixes own_tables(const TiledTexture& tex, const std::vector<std::uint8_t>& us
       std::vector<std::uint8_t> prefix(jpeg.begin(), jpeg.begin() + std::ptrdiff_t(end));
       prefix.insert(prefix.end(), {0xFF, 0xD9});
       p.bytes[t].push_back(std::uint32_t(end - layout.header));
-      p.errors[t].push_back(float(m.error(prefix, r)));
+      p.errors[t].push_back(m.error(prefix, r));
     }
   }
   return p;
 }
 
-// The used tiles cut from strips of equal-sized tiles (progressive_strip.h): Huffman tables per scan and
-// strip, shared by its tiles.
-Prefixes shared_tables(const TiledTexture& tex, const std::vector<std::uint8_t>& used, const Measure& m, const bench::StripCoding& coding) {
+// The converter's stream (progressive_stream.h): strips of equal-sized tiles sharing their tables.
+Prefixes shared_tables(const TiledTexture& tex, const std::vector<std::uint8_t>& used, const Measure& m, const std::vector<double>& fallback,
+                       const StripCoding& coding) {
+  StreamJob job;
+  job.pixels = &m.ref;
+  job.grid = {int(tex.width), int(tex.height), int(tex.tileWidth), int(tex.tileHeight), int(tex.columns), int(tex.rows)};
+  job.used = used;
+  job.weights = &m.weights;
+  job.fallbackDistortions = fallback;
+  job.coding = coding;
+  const auto start = std::chrono::steady_clock::now();
+  const ProgressiveStream stream = build_progressive_stream(job);
   Prefixes p;
-  p.bytes.resize(tex.tileCount());
-  p.errors.resize(tex.tileCount());
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> groups;
-  for (std::uint32_t t = 0; t < tex.tileCount(); ++t)
-    if (used[t]) groups[{tile_rect(tex, t).width, tile_rect(tex, t).height}].push_back(t);
-  for (const auto& [size, members] : groups) {
-    const std::size_t per_strip = 65535 / size.second;
-    for (std::size_t first = 0; first < members.size(); first += per_strip) {
-      const std::vector<std::uint32_t> part(members.begin() + std::ptrdiff_t(first), members.begin() + std::ptrdiff_t(std::min(members.size(), first + per_strip)));
-      std::vector<const std::uint8_t*> origins;
-      for (const std::uint32_t t : part) origins.push_back(m.origin(tile_rect(tex, t)));
-      const bench::ProgressiveStrip strip =
-          bench::encode_progressive_strip(origins, int(size.first), int(size.second), m.ref.width * m.ref.channels, m.ref.channels, coding);
-      p.shared += double(strip.sharedBytes());
-      p.scans = strip.scanMarkers.size();
-      for (std::size_t i = 0; i < part.size(); ++i) {
-        std::uint32_t bytes = 0;
-        for (std::size_t k = 0; k < p.scans; ++k) {
-          bytes += std::uint32_t(strip.data[i][k].size());
-          p.bytes[part[i]].push_back(bytes);
-          p.errors[part[i]].push_back(float(m.error(bench::progressive_prefix(strip, i, k + 1), tile_rect(tex, part[i]))));
-        }
-      }
-    }
-  }
+  p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (const ProgressiveStrip& strip : stream.strips) p.shared += double(strip.sharedBytes()), p.scans = strip.scanMarkers.size();
+  p.bytes = stream.prefixBytes;
+  p.errors = stream.prefixErrors;
+  p.steps = stream.steps;
   return p;
 }
 
@@ -209,7 +201,7 @@ Curve equal_slope_curve(const Prefixes& p, const std::vector<std::uint8_t>& used
   std::vector<std::uint32_t> s(p.scans * tiles, 0);
   std::vector<float> d(p.scans * tiles, 0);
   for (std::size_t t = 0; t < tiles; ++t)
-    for (std::size_t k = 0; k < p.bytes[t].size(); ++k) s[k * tiles + t] = p.bytes[t][k], d[k * tiles + t] = p.errors[t][k];
+    for (std::size_t k = 0; k < p.bytes[t].size(); ++k) s[k * tiles + t] = p.bytes[t][k], d[k * tiles + t] = float(p.errors[t][k]);
   return equal_slope_curve(d, s, p.scans, tiles, used);
 }
 
@@ -221,36 +213,15 @@ double best_within(const Curve& c, double budget) {
   return best;
 }
 
-// The embedded order: from every tile at its fallback, the next scans of whichever tile gains the most
-// per byte, along each tile's lower convex hull of (bytes, error) over its prefixes. Any cut of this one
-// stream is a texture; the curve is the error after each whole step.
-Curve anytime_curve(const Prefixes& p, const std::vector<double>& fallback, const std::vector<std::uint8_t>& used) {
-  struct Step {
-    double gain, bytes, drop;
-  };
-  std::vector<Step> steps;
-  double se = 0;
-  for (std::size_t t = 0; t < p.bytes.size(); ++t) {
-    se += fallback[t];
-    if (!used[t]) continue;
-    std::vector<std::pair<double, double>> hull{{0.0, fallback[t]}};
-    for (std::size_t k = 0; k < p.bytes[t].size(); ++k) {
-      const std::pair<double, double> q{double(p.bytes[t][k]), double(p.errors[t][k])};
-      if (q.second >= hull.back().second) continue;
-      auto slope = [](const auto& a, const auto& b) { return (a.second - b.second) / (b.first - a.first); };
-      while (hull.size() >= 2 && slope(hull[hull.size() - 2], hull.back()) <= slope(hull.back(), q)) hull.pop_back();
-      hull.push_back(q);
-    }
-    for (std::size_t k = 1; k < hull.size(); ++k) {
-      const double b = hull[k].first - hull[k - 1].first, drop = hull[k - 1].second - hull[k].second;
-      steps.push_back({drop / b, b, drop});
-    }
-  }
-  std::stable_sort(steps.begin(), steps.end(), [](const Step& a, const Step& b) { return a.gain > b.gain; });
-  Curve c{{0.0}, {se}};
-  for (const Step& s : steps) {
+// A stream's decoded error after each of its steps, from every tile at its fallback.
+Curve anytime_curve(const Prefixes& p, const std::vector<double>& fallback) {
+  std::vector<double> now = fallback;
+  Curve c{{0.0}, {0.0}};
+  for (double f : fallback) c.se[0] += f;
+  for (const StreamStep& s : p.steps) {
     c.bytes.push_back(c.bytes.back() + s.bytes);
-    c.se.push_back(c.se.back() - s.drop);
+    c.se.push_back(c.se.back() - (now[s.tile] - s.distortion));
+    now[s.tile] = s.distortion;
   }
   return c;
 }
@@ -339,18 +310,20 @@ int main(int argc, char** argv) {
     };
     const std::vector<double> budgets_kb{100, 200, 350, 500, 750, 1000, 1500};
     std::vector<std::pair<std::string, Prefixes>> variants;
-    const auto script = planes > 0 ? bench::bit_plane_script(ref.channels, planes - 1) : std::vector<jpeg_scan_info>{};
+    const auto script = planes > 0 ? bit_plane_script(ref.channels, planes - 1) : std::vector<jpeg_scan_info>{};
     const std::string script_name = planes > 0 ? std::to_string(planes) + " planes" : "simple";
     for (int top : tops) {
       const std::string name = "q" + std::to_string(top) + " " + script_name;
       variants.emplace_back(name + ", own tables", own_tables(tex, tables.used, measure, top, planes));
-      variants.emplace_back(name + ", shared", shared_tables(tex, tables.used, measure, {top, {}, script, false}));
-      variants.emplace_back(name + ", shared 4:4:4", shared_tables(tex, tables.used, measure, {top, {}, script, true}));
+      Prefixes& own = variants.back().second;
+      own.steps = stream_order(own.bytes, own.errors, fallback, tables.used);
+      variants.emplace_back(name + ", shared", shared_tables(tex, tables.used, measure, fallback, {top, {}, script, false}));
+      variants.emplace_back(name + ", shared 4:4:4", shared_tables(tex, tables.used, measure, fallback, {top, {}, script, true}));
     }
     // A JPEG source's own quantisation: its top scan re-quantises nothing.
     const std::vector<std::uint8_t> source = bench::read_file(positional[1]);
     if (source.size() > 2 && source[0] == 0xFF && source[1] == 0xD8)
-      variants.emplace_back("source tables " + script_name + ", shared", shared_tables(tex, tables.used, measure, {100, bench::jpeg_quant_tables(source), script, false}));
+      variants.emplace_back("source tables " + script_name + ", shared", shared_tables(tex, tables.used, measure, fallback, {100, jpeg_quant_tables(source), script, false}));
     std::printf("texture %ux%u, %zu tiles; PSNR over the %.0f covered texels\n\n", tex.width, tex.height, tiles, covered);
     std::printf("Fetched once, each tile at its equal-slope choice (no fallback):\n%-34s", "KB");
     for (double kb : budgets_kb) std::printf(" %6.0f", kb);
@@ -379,9 +352,9 @@ int main(int argc, char** argv) {
     const std::vector<double> fractions{0.05, 0.1, 0.25, 0.5, 0.75, 1.0};
     std::printf("%-34s", "gain in dB at % of q100's bytes");
     for (double f : fractions) std::printf(" %6.0f", f * 100);
-    std::printf("   least over 1%%..100%% (at KB)   shared KB\n");
+    std::printf("   least over 1%%..100%% (at KB)   shared KB   built in s\n");
     for (const auto& [name, p] : variants) {
-      const Curve c = anytime_curve(p, fallback, tables.used);
+      const Curve c = anytime_curve(p, fallback);
       std::printf("%-34s", name.c_str());
       for (double f : fractions) std::printf(" %+6.2f", psnr(anytime_at(c, f * top_bytes)) - uniform_at(f * top_bytes));
       double worst = INFINITY, worst_at = 0;
@@ -390,7 +363,9 @@ int main(int argc, char** argv) {
         const double gain = psnr(anytime_at(c, b)) - uniform_at(b);
         if (gain < worst) worst = gain, worst_at = b;
       }
-      std::printf("   %+6.2f (%.0f)   %.1f\n", worst, worst_at / 1000, p.shared / 1000);
+      std::printf("   %+6.2f (%.0f)   %.1f", worst, worst_at / 1000, p.shared / 1000);
+      if (p.seconds > 0) std::printf("   %.2f", p.seconds);
+      std::printf("\n");
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_progressive_tiles: %s\n", e.what());

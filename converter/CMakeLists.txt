@@ -11,6 +11,8 @@ add_library(texmesh_converter_core STATIC
   src/draco_core.cpp
   src/feature_stats.cpp
   src/jpeg_ladder.cpp
+  src/progressive_strip.cpp
+  src/progressive_stream.cpp
   src/level_writer.cpp
   src/lod.cpp
   src/scale_space.cpp
@@ -52,7 +54,7 @@ target_include_directories(texmesh_converter_core PUBLIC $<BUILD_INTERFACE:${CMA
 set_target_properties(texmesh_converter_core PROPERTIES EXPORT_NAME converter_core)
 target_link_libraries(texmesh_converter_core
   PUBLIC texmesh::gltf_ext
-  PRIVATE PNG::PNG libjpeg-turbo::turbojpeg meshoptimizer::meshoptimizer draco::draco Threads::Threads)
+  PRIVATE PNG::PNG libjpeg-turbo::turbojpeg libjpeg-turbo::jpeg meshoptimizer::meshoptimizer draco::draco Threads::Threads)
 
 add_library(texmesh_image_formats STATIC src/other_images_oiio.cpp)
 texmesh_target_defaults(texmesh_image_formats)
@@ -71,7 +73,8 @@ if(TEXMESH_BUILD_TESTS)
             test/staged_directory_test.cpp test/text_decoding_test.cpp test/mtl_parser_test.cpp
             test/scale_space_test.cpp test/decimation_test.cpp test/tiling_test.cpp test/rate_distortion_test.cpp test/gltf_reader_test.cpp test/ply_reader_test.cpp test/convert_options_test.cpp
             test/area_reduce_test.cpp test/surface_distance_test.cpp test/worker_limit_test.cpp test/radix_sort_test.cpp test/surface_topology_test.cpp test/work_crew_test.cpp
-    LIBS texmesh::converter)
+            test/progressive_strip_test.cpp test/progressive_stream_test.cpp
+    LIBS texmesh::converter libjpeg-turbo::jpeg)
   target_include_directories(converter_tests PRIVATE src)
 endif()
 

@@ -1,4 +1,4 @@
-// Progressive JPEG tiles that share one set of Huffman tables per scan (issue 11, point 3).
+// Progressive JPEG tiles that share one set of Huffman tables per scan (issue 11, point 3; docs/streaming.md).
 // libjpeg-turbo always writes a progressive image with tables optimised per scan, and a tile encoded on
 // its own carries them all (a few hundred bytes a tile). Here equal-sized tiles are stacked into one
 // strip image, one tile wide, and encoded once with a restart interval of one tile's MCUs: every tile's
@@ -16,7 +16,7 @@
 // jpeglib.h needs FILE and size_t first.
 #include <jpeglib.h>
 
-namespace texmesh::bench {
+namespace texmesh {
 
 struct ProgressiveStrip {
   int tileHeight = 0;
@@ -39,7 +39,7 @@ struct StripCoding {
 };
 
 // The tiles (each `width` x `height`, rows `pitch` bytes apart) as one strip; at most 65535 / height
-// tiles (JPEG's largest height).
+// tiles (JPEG's largest height), each whole MCUs (16 texels, 8 in 4:4:4 or grey) unless it is alone.
 ProgressiveStrip encode_progressive_strip(const std::vector<const std::uint8_t*>& tiles, int width, int height, int pitch, int channels, const StripCoding& coding);
 
 // Tile `tile`'s first `scans` scans as a JPEG file any decoder reads.
@@ -49,4 +49,4 @@ std::vector<std::uint8_t> progressive_prefix(const ProgressiveStrip& strip, std:
 // bit plane at a time from bit `top` down, luma first at each plane (the chroma planes a step behind).
 std::vector<jpeg_scan_info> bit_plane_script(int channels, int top);
 
-}  // namespace texmesh::bench
+}  // namespace texmesh

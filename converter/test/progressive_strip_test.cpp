@@ -10,7 +10,7 @@
 
 #include "texmesh/jpeg_codec.h"
 
-namespace texmesh::bench {
+namespace texmesh {
 namespace {
 
 struct Image {
@@ -130,11 +130,16 @@ TEST(ProgressiveStrip, ASourcesQuantisationIsKept) {
   EXPECT_EQ(by_tables.data, by_quality.data);
 }
 
-TEST(ProgressiveStrip, RefusesTilesThatAreNotWholeMcus) {
+TEST(ProgressiveStrip, RefusesTilesThatAreNotWholeMcusUnlessAlone) {
   const Image im = pattern(24, 24, 3);
-  EXPECT_THROW(encode_progressive_strip({im.px.data()}, 24, 24, 72, 3, {90, {}, {}, false}), std::runtime_error);
-  EXPECT_NO_THROW(encode_progressive_strip({im.px.data()}, 24, 24, 72, 3, {90, {}, {}, true}));
+  const Image im2 = pattern(24, 48, 3);
+  EXPECT_THROW(encode_progressive_strip({im2.at(0, 0), im2.at(0, 24)}, 24, 24, 72, 3, {90, {}, {}, false}), std::runtime_error);
+  EXPECT_NO_THROW(encode_progressive_strip({im2.at(0, 0), im2.at(0, 24)}, 24, 24, 72, 3, {90, {}, {}, true}));
+  // A tile on its own needs no restarts, so any size will do: an edge tile of a texture that is not whole tiles.
+  const ProgressiveStrip odd = encode_progressive_strip({im.px.data()}, 21, 13, 72, 3, {90, {}, {}, false});
+  const std::vector<std::uint8_t> alone = encode_alone(im.px.data(), 21, 13, 72, 3, {90, {}, {}, false});
+  for (std::size_t k = 1; k <= odd.scanMarkers.size(); ++k) EXPECT_EQ(decoded(progressive_prefix(odd, 0, k), 3, 21, 13), decoded(first_scans(alone, k), 3, 21, 13));
 }
 
 }  // namespace
-}  // namespace texmesh::bench
+}  // namespace texmesh

@@ -2,11 +2,12 @@
 #include "progressive_strip.h"
 
 #include <algorithm>
+#include <csetjmp>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
 
-namespace texmesh::bench {
+namespace texmesh {
 namespace {
 
 std::size_t segment_length(const std::vector<std::uint8_t>& j, std::size_t at) {
@@ -15,6 +16,24 @@ std::size_t segment_length(const std::vector<std::uint8_t>& j, std::size_t at) {
 }
 
 bool is_restart(std::uint8_t m) { return m >= 0xD0 && m <= 0xD7; }
+
+// libjpeg reports errors by calling error_exit, which by default ends the process: here it jumps back
+// to the caller's setjmp with the message kept, and warnings are ignored.
+struct LibjpegErrors {
+  jpeg_error_mgr manager{};
+  std::jmp_buf jump{};
+  char message[JMSG_LENGTH_MAX] = {};
+  jpeg_error_mgr* install() {
+    jpeg_std_error(&manager);
+    manager.error_exit = [](j_common_ptr c) {
+      auto* self = reinterpret_cast<LibjpegErrors*>(c->err);  // manager is the first member
+      (*c->err->format_message)(c, self->message);
+      std::longjmp(self->jump, 1);
+    };
+    manager.output_message = [](j_common_ptr) {};
+    return &manager;
+  }
+};
 
 // The strip's markers and every scan's restart intervals, dealt out to the tiles in order.
 ProgressiveStrip split_strip(const std::vector<std::uint8_t>& j, std::size_t tiles, int tile_height) {
@@ -74,32 +93,43 @@ std::size_t ProgressiveStrip::sharedBytes() const {
 }
 
 std::vector<QuantTable> jpeg_quant_tables(const std::vector<std::uint8_t>& jpeg) {
+  std::vector<QuantTable> out;
   jpeg_decompress_struct d{};
-  jpeg_error_mgr err{};
-  d.err = jpeg_std_error(&err);
+  LibjpegErrors err;
+  d.err = err.install();
+  if (setjmp(err.jump)) {
+    jpeg_destroy_decompress(&d);
+    throw std::runtime_error(std::string("cannot read the JPEG's quantisation tables: ") + err.message);
+  }
   jpeg_create_decompress(&d);
   jpeg_mem_src(&d, jpeg.data(), static_cast<unsigned long>(jpeg.size()));
   jpeg_read_header(&d, TRUE);
-  std::vector<QuantTable> out;
-  for (int i = 0; i < NUM_QUANT_TBLS && d.quant_tbl_ptrs[i]; ++i) {
-    QuantTable& t = out.emplace_back();
-    std::copy_n(d.quant_tbl_ptrs[i]->quantval, 64, t.begin());
-  }
+  for (int i = 0; i < NUM_QUANT_TBLS; ++i)
+    if (d.quant_tbl_ptrs[i]) {
+      out.resize(std::size_t(i) + 1);
+      std::copy_n(d.quant_tbl_ptrs[i]->quantval, 64, out[std::size_t(i)].begin());
+    }
   jpeg_destroy_decompress(&d);
   return out;
 }
 
 ProgressiveStrip encode_progressive_strip(const std::vector<const std::uint8_t*>& tiles, int width, int height, int pitch, int channels, const StripCoding& coding) {
-  const bool full_chroma = coding.fullChroma;
-  const int mcu = channels == 3 && !full_chroma ? 16 : 8;
-  if (tiles.empty() || width % mcu || height % mcu || std::size_t(height) * tiles.size() > 65535)
+  const int mcu = channels == 3 && !coding.fullChroma ? 16 : 8;
+  const bool alone = tiles.size() == 1;
+  if (tiles.empty() || (!alone && (width % mcu || height % mcu)) || std::size_t(height) * tiles.size() > 65535)
     throw std::runtime_error("progressive strip: tiles must be whole MCUs and the strip at most 65535 rows");
   jpeg_compress_struct c{};
-  jpeg_error_mgr err{};
-  c.err = jpeg_std_error(&err);
-  jpeg_create_compress(&c);
+  LibjpegErrors err;
+  c.err = err.install();
   unsigned char* out = nullptr;
   unsigned long size = 0;
+  // Nothing with a destructor lives between here and the last libjpeg call: an error jumps back here.
+  if (setjmp(err.jump)) {
+    jpeg_destroy_compress(&c);
+    std::free(out);
+    throw std::runtime_error(std::string("progressive strip: ") + err.message);
+  }
+  jpeg_create_compress(&c);
   jpeg_mem_dest(&c, &out, &size);
   c.image_width = JDIMENSION(width);
   c.image_height = JDIMENSION(height * int(tiles.size()));
@@ -108,9 +138,9 @@ ProgressiveStrip encode_progressive_strip(const std::vector<const std::uint8_t*>
   jpeg_set_defaults(&c);
   jpeg_set_quality(&c, coding.quality, TRUE);
   for (std::size_t i = 0; i < coding.tables.size() && i < 2; ++i) jpeg_add_quant_table(&c, int(i), coding.tables[i].data(), 100, TRUE);
-  if (channels == 3 && full_chroma) c.comp_info[0].h_samp_factor = c.comp_info[0].v_samp_factor = 1;
+  if (channels == 3 && coding.fullChroma) c.comp_info[0].h_samp_factor = c.comp_info[0].v_samp_factor = 1;
   // One tile's MCUs: in a scan of one component a tile is then a whole number of intervals too.
-  c.restart_interval = unsigned((width / mcu) * (height / mcu));
+  c.restart_interval = alone ? 0 : unsigned((width / mcu) * (height / mcu));
   if (coding.script.empty()) {
     jpeg_simple_progression(&c);
   } else {
@@ -124,8 +154,14 @@ ProgressiveStrip encode_progressive_strip(const std::vector<const std::uint8_t*>
     jpeg_write_scanlines(&c, &row, 1);
   }
   jpeg_finish_compress(&c);
-  const std::vector<std::uint8_t> bytes(out, out + size);
   jpeg_destroy_compress(&c);
+  std::vector<std::uint8_t> bytes;
+  try {
+    bytes.assign(out, out + size);
+  } catch (...) {
+    std::free(out);
+    throw;
+  }
   std::free(out);
   return split_strip(bytes, tiles.size(), height);
 }
@@ -165,4 +201,4 @@ std::vector<jpeg_scan_info> bit_plane_script(int channels, int top) {
   return s;
 }
 
-}  // namespace texmesh::bench
+}  // namespace texmesh
