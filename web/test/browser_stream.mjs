@@ -150,9 +150,11 @@ for (const [traceIndex, trace] of traces.entries()) {
       const r = state.report;
       fs.writeFileSync(path.join(out, `report-${runIndex}.json`), JSON.stringify(r, null, 1));
       // GLTFLoader fetches the core; what the runtime answers for starts when it has arrived. A core that
-      // arrives after the limit leaves the runtime nothing to do but stop at once.
+      // arrives after the limit leaves the runtime nothing to do but stop at once: late by the page's first
+      // frame, or by the runtime's own look at the clock when it takes over (a frame drawn just before the
+      // limit and the runtime's start just after it straddle the limit on a loaded machine).
       // Such a run is kept out of the overrun figures; it must make no request at all.
-      const coreLate = state.firstFrameAt > limit;
+      const coreLate = state.firstFrameAt > limit || r.problems.some((p) => p.startsWith('the core arrived'));
       const overrun = coreLate ? 0 : Math.max(0, r.finishedAt - limit) / limit;
       if (coreLate && r.requests > 0) fail(name, `${r.requests} requests after a core that arrived past the limit`);
       const tiles = r.texture?.delivered ?? 0;
