@@ -1,5 +1,7 @@
 #include "bundle_rules.h"
 
+#include "progressive_rules.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -146,23 +148,6 @@ void check_core(const tinygltf::Model& m, const StreamingExtension& ext, bool le
   }
 }
 
-// The size of a file the bundle names, or UINT64_MAX when it is missing or not a regular file inside the
-// bundle's folder (a link out of it, a FIFO).
-std::uint64_t file_size_or_max(ConfinedFolder& folder, const fs::path& file) {
-  std::uint64_t size = 0;
-  return folder.problem(file, &size).empty() ? size : UINT64_MAX;
-}
-
-std::vector<std::uint8_t> read_all(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary | std::ios::ate);
-  const std::streamoff length = in ? std::streamoff(in.tellg()) : -1;
-  if (length < 0) return {};
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(length));
-  in.seekg(0);
-  in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
-  bytes.resize(static_cast<std::size_t>(in.gcount()));
-  return bytes;
-}
 
 // Rule 9: the ladder and each scale's qualities.
 void check_ladder(const TiledTexture& tex, std::size_t t, std::size_t levels, RuleSink& sink) {
@@ -459,6 +444,7 @@ void check_tables(const tinygltf::Model& m, LevelsOnce& levels, std::size_t leve
     check_eq5(tex, tables, sc, st, sp, sink);
   }
   if (tables.rd) check_rate_distortion(tex, tables, t, sink);
+  if (tables.progressive && tables.rd) check_progressive(tex, tables, t, folder, options, sink);
   // Stored files: tables per quality, every tile file, every pack; sizes as the table says.
   ConfinedFolder confined(folder);
   for (std::size_t k = 0; k < tex.qualities.size(); ++k) {
@@ -523,6 +509,24 @@ void check_tables(const tinygltf::Model& m, LevelsOnce& levels, std::size_t leve
 }
 
 }  // namespace
+
+// The size of a file the bundle names, or UINT64_MAX when it is missing or not a regular file inside the
+// bundle's folder (a link out of it, a FIFO).
+std::uint64_t file_size_or_max(ConfinedFolder& folder, const fs::path& file) {
+  std::uint64_t size = 0;
+  return folder.problem(file, &size).empty() ? size : UINT64_MAX;
+}
+
+std::vector<std::uint8_t> read_all(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  const std::streamoff length = in ? std::streamoff(in.tellg()) : -1;
+  if (length < 0) return {};
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(length));
+  in.seekg(0);
+  in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
+  return bytes;
+}
 
 void check_level_rules(const tinygltf::Model& m, const StreamingExtension& ext, RuleSink& sink) {
   if (ext.mesh < 0 || std::size_t(ext.mesh) >= m.meshes.size())

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "texmesh/bundle_uri.h"
 #include "texmesh/bundle_validation.h"
 #include "texmesh/extension.h"
 
@@ -28,6 +29,11 @@ class RuleSink {
 };
 
 inline const std::string kExtensionPointer = std::string("/extensions/") + kExtensionName;
+
+// A file's size, or UINT64_MAX when it is missing or not a plain file inside the bundle's folder.
+std::uint64_t file_size_or_max(ConfinedFolder& folder, const std::filesystem::path& file);
+// A file's bytes (empty when it cannot be read).
+std::vector<std::uint8_t> read_all(const std::filesystem::path& file);
 
 void check_level_rules(const tinygltf::Model& model, const StreamingExtension& ext, RuleSink& sink);
 void check_texture_rules(const tinygltf::Model& model, const StreamingExtension& ext, const std::filesystem::path& folder,

@@ -210,7 +210,7 @@ bool check_byte_ranges(const json& root, const GltfContainer& doc, const fs::pat
   return sink.result().violations.size() == before;
 }
 
-// Rule 11 for the extension's URI templates: every expansion stays inside the bundle.
+// Rule 11 for the extension's URI templates (every expansion stays inside the bundle) and the progressive stream's URI.
 void check_templates(const json& ext, RuleSink& sink) {
   if (!ext.contains("textures")) return;
   for (std::size_t t = 0; t < ext["textures"].size(); ++t)
@@ -227,6 +227,12 @@ void check_templates(const json& ext, RuleSink& sink) {
       for (std::size_t p; (p = problem.find("'" + probe + "'")) != std::string::npos;) problem.replace(p, probe.size() + 2, "'" + written + "'");
       if (!problem.empty()) sink.add(11, kExtensionPointer + "/textures/" + std::to_string(t) + "/" + key, problem);
     }
+  for (std::size_t t = 0; t < ext["textures"].size(); ++t) {
+    const json& tex = ext["textures"][t];
+    if (!tex.contains("progressive")) continue;
+    if (const std::string problem = relative_uri_problem(tex["progressive"]["uri"].get<std::string>()); !problem.empty())
+      sink.add(11, kExtensionPointer + "/textures/" + std::to_string(t) + "/progressive/uri", problem);
+  }
 }
 
 }  // namespace

@@ -69,6 +69,29 @@ Value rate_distortion_value(const RateDistortion& r) {
   return Value(std::move(o));
 }
 
+Value range_value(const ByteRange& r) { return Value(Value::Array{integer(std::int64_t(r.offset)), integer(std::int64_t(r.length))}); }
+
+Value progressive_value(const ProgressiveTiles& p) {
+  Value::Object o;
+  o["uri"] = string(p.uri);
+  o["byteLength"] = integer(std::int64_t(p.byteLength));
+  o["headerLength"] = integer(std::int64_t(p.headerLength));
+  o["scans"] = integer(p.scans);
+  o["stepCount"] = integer(p.stepCount);
+  Value::Array strips;
+  for (const StreamStrip& s : p.strips) {
+    Value::Array markers;
+    for (const ByteRange& r : s.scanMarkers) markers.push_back(range_value(r));
+    strips.push_back(Value(Value::Object{{"frame", range_value(s.frame)}, {"scanMarkers", Value(std::move(markers))}}));
+  }
+  o["strips"] = Value(std::move(strips));
+  o["tileStrips"] = integer(p.tileStrips);
+  o["scanSizes"] = integer(p.scanSizes);
+  o["steps"] = integer(p.steps);
+  o["stepDistortions"] = integer(p.stepDistortions);
+  return Value(std::move(o));
+}
+
 Value texture_value(const TiledTexture& t) {
   Value::Object o;
   o["texture"] = integer(t.texture);
@@ -90,6 +113,7 @@ Value texture_value(const TiledTexture& t) {
   for (const auto& s : t.scales) scales.push_back(scale_value(s));
   o["scales"] = Value(std::move(scales));
   if (t.rateDistortion) o["rateDistortion"] = rate_distortion_value(*t.rateDistortion);
+  if (t.progressive) o["progressive"] = progressive_value(*t.progressive);
   return Value(std::move(o));
 }
 
@@ -218,6 +242,43 @@ RateDistortion read_rate_distortion(const Value& v, const std::string& at) {
   return r;
 }
 
+constexpr std::int64_t kMaxBytes = std::int64_t(1) << 40;
+
+ByteRange read_range(const Value& v, const std::string& at) {
+  if (!v.IsArray() || v.ArrayLen() != 2) Reader::fail(at, "must be [offset, length]");
+  ByteRange r;
+  for (int i = 0; i < 2; ++i) {
+    const Value& n = v.Get(i);
+    const double d = n.IsNumber() ? n.GetNumberAsDouble() : -1;
+    if (!(d >= 0 && d <= double(kMaxBytes)) || std::floor(d) != d) Reader::fail(at + "/" + std::to_string(i), "must be an integer in [0, 2^40]");
+    (i ? r.length : r.offset) = std::uint64_t(d);
+  }
+  return r;
+}
+
+ProgressiveTiles read_progressive(const Value& v, const std::string& at) {
+  ProgressiveTiles p;
+  p.uri = Reader::get_string(v, "uri", at);
+  p.byteLength = std::uint64_t(Reader::get_integer(v, "byteLength", at, 0, kMaxBytes));
+  p.headerLength = std::uint64_t(Reader::get_integer(v, "headerLength", at, 0, kMaxBytes));
+  p.scans = std::uint32_t(Reader::get_integer(v, "scans", at, 1, 255));
+  p.stepCount = std::uint32_t(Reader::get_integer(v, "stepCount", at, 0, 65536));
+  const auto& strips = Reader::get_array(v, "strips", at, 1, 256);
+  for (std::size_t i = 0; i < strips.size(); ++i) {
+    const std::string sp = at + "/strips/" + std::to_string(i);
+    StreamStrip s;
+    s.frame = read_range(Reader::member(strips[i], "frame", sp), sp + "/frame");
+    const auto& markers = Reader::get_array(strips[i], "scanMarkers", sp, p.scans, p.scans);
+    for (std::size_t k = 0; k < markers.size(); ++k) s.scanMarkers.push_back(read_range(markers[k], sp + "/scanMarkers/" + std::to_string(k)));
+    p.strips.push_back(std::move(s));
+  }
+  p.tileStrips = Reader::get_index(v, "tileStrips", at);
+  p.scanSizes = Reader::get_index(v, "scanSizes", at);
+  p.steps = Reader::get_index(v, "steps", at);
+  p.stepDistortions = Reader::get_index(v, "stepDistortions", at);
+  return p;
+}
+
 TiledTexture read_texture(const Value& v, const std::string& at) {
   TiledTexture t;
   t.texture = Reader::get_index(v, "texture", at);
@@ -247,6 +308,10 @@ TiledTexture read_texture(const Value& v, const std::string& at) {
   const auto& scales = Reader::get_array(v, "scales", at, 1, 64);
   for (std::size_t i = 0; i < scales.size(); ++i) t.scales.push_back(read_scale(scales[i], at + "/scales/" + std::to_string(i)));
   if (v.Has("rateDistortion")) t.rateDistortion = read_rate_distortion(v.Get("rateDistortion"), at + "/rateDistortion");
+  if (v.Has("progressive")) {
+    if (!t.rateDistortion) Reader::fail(at + "/progressive", "needs rateDistortion (the tiles' fallback distortions)");
+    t.progressive = read_progressive(v.Get("progressive"), at + "/progressive");
+  }
   return t;
 }
 

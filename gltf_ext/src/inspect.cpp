@@ -169,6 +169,35 @@ BundleSummary summarize_bundle(const fs::path& path) {
           r.psnr = psnr(se);
           row.rateDistortion.push_back(r);
         }
+        if (t.progressive && tables.progressive) {
+          const ProgressiveTiles& p = *t.progressive;
+          const ProgressiveTables& pt = *tables.progressive;
+          row.hasProgressive = true;
+          row.streamBytes = p.byteLength;
+          row.streamHeaderBytes = p.headerLength;
+          row.streamSteps = p.stepCount;
+          row.streamStrips = std::uint32_t(p.strips.size());
+          const std::uint64_t data = p.byteLength - std::min(p.byteLength, p.headerLength);
+          std::vector<double> now(rd.fallbackDistortions.begin(), rd.fallbackDistortions.end());
+          std::vector<std::uint32_t> have(tiles, 0);
+          double se = fallback, bytes = 0;
+          std::size_t step = 0;
+          for (const double share : {0.1, 0.25, 0.5, 0.75, 1.0}) {
+            const double budget = share * double(data);
+            for (; step < p.stepCount; ++step) {
+              const std::size_t k = pt.steps[2 * step], n = pt.steps[2 * step + 1];
+              if (k >= tiles || n > p.scans) break;  // validate reports it
+              double b = 0;
+              for (std::size_t j = have[k]; j < n; ++j) b += pt.scanSizes[k * p.scans + j];
+              if (bytes + b > budget) break;
+              bytes += b;
+              have[k] = std::uint32_t(std::max<std::size_t>(have[k], n));
+              se -= now[k] - pt.stepDistortions[step];
+              now[k] = pt.stepDistortions[step];
+            }
+            row.streamCuts.push_back({std::uint64_t(budget), psnr(se)});
+          }
+        }
       }
       s.tiledTextures.push_back(row);
     }
@@ -220,6 +249,11 @@ nlohmann::json to_json(const BundleSummary& s) {
         for (const auto& r : t.rateDistortion) rows.push_back({{"lambda", r.lambda}, {"bytes", r.bytes}, {"psnr", r.psnr}, {"keptFallback", r.keptFallback}});
         row["rateDistortion"] = {{"weighting", t.weighting}, {"coveredTexels", t.coveredTexels}, {"fallbackPsnr", t.fallbackPsnr},
                                  {"psnrPerQuality", t.psnrPerQuality}, {"rows", rows}};
+      }
+      if (t.hasProgressive) {
+        json cuts = json::array();
+        for (const auto& c : t.streamCuts) cuts.push_back({{"bytes", c.bytes}, {"psnr", c.psnr}});
+        row["progressive"] = {{"bytes", t.streamBytes}, {"headerBytes", t.streamHeaderBytes}, {"steps", t.streamSteps}, {"strips", t.streamStrips}, {"cuts", cuts}};
       }
       textures.push_back(row);
     }
@@ -300,6 +334,14 @@ std::string to_text(const BundleSummary& s) {
         if (r.bytes <= t.bytesPerQuality[q] && (!best || r.psnr > best->psnr)) best = &r;
       std::snprintf(line, sizeof line, "  %8d %10s %8.2f dB %8.2f dB %8u\n", t.qualities[q], human_bytes(t.bytesPerQuality[q]).c_str(), t.psnrPerQuality[q],
                     best ? best->psnr : 0.0, best ? best->keptFallback : 0u);
+      o << line;
+    }
+    if (!t.hasProgressive) continue;
+    std::snprintf(line, sizeof line, "  progressive stream: %s (header %s), %u steps in %u strip(s); cut at\n", human_bytes(t.streamBytes).c_str(),
+                  human_bytes(t.streamHeaderBytes).c_str(), t.streamSteps, t.streamStrips);
+    o << line;
+    for (const auto& c : t.streamCuts) {
+      std::snprintf(line, sizeof line, "  %10s %8.2f dB\n", human_bytes(c.bytes).c_str(), c.psnr);
       o << line;
     }
   }

@@ -76,6 +76,33 @@ struct RateDistortion {
   LambdaTable lambda;
 };
 
+// A byte range of a file.
+struct ByteRange {
+  std::uint64_t offset = 0, length = 0;
+};
+
+// What the tiles of one strip of the progressive stream share (spec, Progressive): ranges of the
+// stream file's header.
+struct StreamStrip {
+  ByteRange frame;                     // SOI through SOF2, the height one tile's
+  std::vector<ByteRange> scanMarkers;  // per scan: the markers before its data (DHT, DRI, SOS)
+};
+
+// Every used tile as a progressive JPEG, all their scans in one file in the order that gains the most
+// per byte first: a client reading it from the start holds the best texture those bytes give, at any cut.
+struct ProgressiveTiles {
+  std::string uri;                // the stream file
+  std::uint64_t byteLength = 0;   // of the file
+  std::uint64_t headerLength = 0;  // the strips' shared bytes at its start; the steps' data follows
+  std::uint32_t scans = 0;        // scans of every tile's full stream
+  std::uint32_t stepCount = 0;
+  std::vector<StreamStrip> strips;
+  int tileStrips = -1;       // buffer view: uint8[tiles], each used tile's strip, 255 for unused ones
+  int scanSizes = -1;        // buffer view: uint32[tiles][scans], bytes of each tile's data in each scan
+  int steps = -1;            // buffer view: uint16[stepCount][2], the tile and its scan count after the step
+  int stepDistortions = -1;  // buffer view: float32[stepCount], the tile's weighted squared error after it
+};
+
 struct TiledTexture {
   int texture = -1;  // the glTF texture whose image is the fallback
   std::uint32_t width = 0, height = 0;          // full-resolution size in texels
@@ -89,6 +116,7 @@ struct TiledTexture {
   int usedTiles = -1;         // buffer view: uint8[tiles], 1 when some triangle's UVs reach the tile
   std::vector<TileScale> scales;  // one per level, same order
   std::optional<RateDistortion> rateDistortion;
+  std::optional<ProgressiveTiles> progressive;  // needs rateDistortion (its fallback distortions)
 
   std::uint32_t tileCount() const { return columns * rows; }
 };

@@ -81,6 +81,17 @@ struct BundleSummary {
     double fallbackPsnr = 0;
     std::vector<double> psnrPerQuality;
     std::vector<RateDistortionRow> rateDistortion;
+    // The progressive stream, when present: its size, and the PSNR (as above) of the texture a client
+    // holds when the stream is cut after a tenth, a quarter, half, three quarters and all of its steps'
+    // bytes (the last whole step within them).
+    struct StreamCut {
+      std::uint64_t bytes = 0;  // of the steps' data, the header not counted
+      double psnr = 0;
+    };
+    bool hasProgressive = false;
+    std::uint64_t streamBytes = 0, streamHeaderBytes = 0;
+    std::uint32_t streamSteps = 0, streamStrips = 0;
+    std::vector<StreamCut> streamCuts;
   };
   std::vector<TiledTextureRow> tiledTextures;
 };

@@ -11,6 +11,11 @@
 //   lambda.values        float64[count]             the slopes of the grid, ascending
 //   lambda.totalSizes    uint64[count]              bytes of the used tiles at each lambda
 //   lambda.qualities     uint8[count][tiles]        ladder index of each tile at each lambda
+// and, when the texture has progressive tiles:
+//   tileStrips           uint8[tiles]               each used tile's strip, 255 for unused ones
+//   scanSizes            uint32[tiles][scans]       bytes of each tile's data in each scan
+//   steps                uint16[stepCount][2]       the stream's steps: tile, its scan count after the step
+//   stepDistortions      float32[stepCount]         the tile's weighted squared error after each step
 #pragma once
 
 #include <tiny_gltf.h>
@@ -37,17 +42,26 @@ struct RateDistortionTables {
   std::vector<std::uint8_t> qualities;     // [lambda][tiles]
 };
 
+struct ProgressiveTables {
+  std::vector<std::uint8_t> tileStrips;       // [tiles]
+  std::vector<std::uint32_t> scanSizes;       // [tiles][scans]
+  std::vector<std::uint16_t> steps;           // [step][2]: tile, scans after it
+  std::vector<float> stepDistortions;         // [step]
+};
+
 struct TileTables {
   std::vector<std::uint32_t> sizes;  // [quality][tiles]
   std::vector<std::uint8_t> used;    // [tiles]
   std::vector<ScaleTables> scales;   // one per level
   std::optional<RateDistortionTables> rd;  // when the texture has rateDistortion
+  std::optional<ProgressiveTables> progressive;  // when the texture has progressive tiles
 
   std::uint32_t size(std::size_t quality_index, std::size_t tile, std::size_t tiles) const { return sizes[quality_index * tiles + tile]; }
 };
 
 // Little-endian bytes of each table, for writing into a buffer view: 4 bytes per uint32 or float, 8 per
 // uint64 or double, in order, no padding.
+std::vector<std::uint8_t> table_bytes(const std::vector<std::uint16_t>& values);
 std::vector<std::uint8_t> table_bytes(const std::vector<std::uint32_t>& values);
 std::vector<std::uint8_t> table_bytes(const std::vector<std::uint64_t>& values);
 std::vector<std::uint8_t> table_bytes(const std::vector<float>& values);
@@ -55,7 +69,8 @@ std::vector<std::uint8_t> table_bytes(const std::vector<double>& values);
 
 // Reads every table of `texture`, checks their sizes and that every value a reader uses as an index or a
 // cost is usable: Gamma choices within the ladder, rate-distortion choices within the ladder or
-// kKeepFallback, distortions finite and >= 0, slopes finite (throws UserError "<json pointer>: reason").
+// kKeepFallback, distortions finite and >= 0, slopes finite, progressive steps' tiles and scan counts
+// and used tiles' strips within range (throws UserError "<json pointer>: reason").
 // Tables a server or a disk garbled are refused here, before any client indexes with them.
 TileTables read_tile_tables(const tinygltf::Model& model, const TiledTexture& texture, std::size_t texture_index);
 

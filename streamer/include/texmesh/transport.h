@@ -13,12 +13,9 @@
 #include <vector>
 
 #include "texmesh/bandwidth_trace.h"
+#include "texmesh/extension.h"  // ByteRange
 
 namespace texmesh {
-
-struct ByteRange {
-  std::uint64_t offset = 0, length = 0;
-};
 
 struct FetchResult {
   bool ok = false;
