@@ -154,6 +154,9 @@ Command add_convert_command(CLI::App& app, const GlobalOptions& global) {
       ->capture_default_str();
   sub->add_flag("!--texel-weights", t.surfaceWeights,
                 "Weigh every reached texel's error alike in the distortion tables, not by the surface it covers (e.g. --texel-weights)");
+  sub->add_flag("--progressive", t.progressive,
+                "Also write the tiles as one stream of progressive JPEG scans, best gain per byte first, that a client can cut anywhere "
+                "(e.g. --progressive)");
   sub->add_flag("--previews", t.previews, "Write PNG previews of feature density and tile quality per level to previews/ (e.g. --previews)");
   sub->add_flag("--drop-alpha", t.dropAlpha, "Drop a texture's alpha even where the UVs reach transparent texels (e.g. --drop-alpha)");
   sub->add_option("--tile-files", *tile_files, "Tile storage: 'both' (a file per tile and a pack per quality), 'separate' or 'packed' (e.g. --tile-files separate)")

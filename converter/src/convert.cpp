@@ -82,6 +82,13 @@ void store_tables(GltfBuilder& builder, int buffer, const TileTables& tables, Ti
     rd.lambda.totalSizes = view(table_bytes(tables.rd->totalSizes));
     rd.lambda.qualities = view(tables.rd->qualities);
   }
+  if (tables.progressive && rec.progressive) {
+    ProgressiveTiles& p = *rec.progressive;
+    p.tileStrips = view(tables.progressive->tileStrips);
+    p.scanSizes = view(table_bytes(tables.progressive->scanSizes));
+    p.steps = view(table_bytes(tables.progressive->steps));
+    p.stepDistortions = view(table_bytes(tables.progressive->stepDistortions));
+  }
 }
 
 std::string percent(double fraction) {

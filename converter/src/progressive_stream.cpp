@@ -128,4 +128,46 @@ ProgressiveStream build_progressive_stream(const StreamJob& job) {
   return s;
 }
 
+StreamFile stream_file(const ProgressiveStream& stream, const std::string& uri) {
+  StreamFile f;
+  ProgressiveTiles& r = f.record;
+  r.uri = uri;
+  const std::size_t tiles = stream.stripOf.size();
+  r.scans = stream.strips.empty() ? 1 : std::uint32_t(stream.strips[0].scanMarkers.size());
+  auto append = [&](const std::vector<std::uint8_t>& b) {
+    const ByteRange range{f.bytes.size(), b.size()};
+    f.bytes.insert(f.bytes.end(), b.begin(), b.end());
+    return range;
+  };
+  for (const ProgressiveStrip& strip : stream.strips) {
+    if (strip.scanMarkers.size() != r.scans) throw std::logic_error("progressive strips with different scan counts");
+    StreamStrip s;
+    s.frame = append(strip.frame);
+    for (const auto& m : strip.scanMarkers) s.scanMarkers.push_back(append(m));
+    r.strips.push_back(std::move(s));
+  }
+  r.headerLength = f.bytes.size();
+  ProgressiveTables& t = f.tables;
+  t.tileStrips.assign(tiles, 255);
+  t.scanSizes.assign(tiles * r.scans, 0);
+  for (std::size_t i = 0; i < tiles; ++i) {
+    if (stream.stripOf[i] == ~0u) continue;
+    t.tileStrips[i] = std::uint8_t(stream.stripOf[i]);
+    const auto& data = stream.strips[stream.stripOf[i]].data[stream.slotOf[i]];
+    for (std::size_t k = 0; k < r.scans; ++k) t.scanSizes[i * r.scans + k] = std::uint32_t(data[k].size());
+  }
+  std::vector<std::uint32_t> have(tiles, 0);
+  for (const StreamStep& step : stream.steps) {
+    const auto& data = stream.strips[stream.stripOf[step.tile]].data[stream.slotOf[step.tile]];
+    for (std::uint32_t k = have[step.tile]; k < step.scans; ++k) append(data[k]);
+    have[step.tile] = step.scans;
+    t.steps.push_back(std::uint16_t(step.tile));
+    t.steps.push_back(std::uint16_t(step.scans));
+    t.stepDistortions.push_back(float(step.distortion));
+  }
+  r.stepCount = std::uint32_t(stream.steps.size());
+  r.byteLength = f.bytes.size();
+  return f;
+}
+
 }  // namespace texmesh

@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "progressive_strip.h"
+#include "texmesh/extension.h"
 #include "texmesh/image_io.h"
+#include "texmesh/tile_tables.h"
 #include "tile_grid.h"
 
 namespace texmesh {
@@ -52,5 +54,14 @@ ProgressiveStream build_progressive_stream(const StreamJob& job);
 // prefix that costs no less or lowers the error no more than the hull point before it is passed over.
 std::vector<StreamStep> stream_order(const std::vector<std::vector<std::uint32_t>>& prefix_bytes, const std::vector<std::vector<double>>& prefix_errors,
                                      const std::vector<double>& fallback, const std::vector<std::uint8_t>& used);
+
+// The stream as its file (the strips' frames and scan markers, then every step's data in order), with
+// the record and tables that describe it; the record's buffer views are left for the writer.
+struct StreamFile {
+  std::vector<std::uint8_t> bytes;
+  ProgressiveTiles record;
+  ProgressiveTables tables;
+};
+StreamFile stream_file(const ProgressiveStream& stream, const std::string& uri);
 
 }  // namespace texmesh

@@ -8,6 +8,7 @@
 #include "texmesh/jpeg_codec.h"
 #include "jpeg_ladder.h"
 #include "parallel.h"
+#include "progressive_stream.h"
 #include "rate_distortion_tables.h"
 #include "texmesh/image_scale.h"
 #include "tile_previews.h"
@@ -118,6 +119,24 @@ std::vector<int> quality_ladder(const TileOptions& o) {
   return ladder;
 }
 
+// The progressive tiles' coding: quality 100's tables, or a JPEG source's own, so the stream ends at
+// the source itself rather than re-quantising it (a JPEG texture re-encoded with its own tables loses
+// almost nothing, with any other tables much: docs/streaming.md).
+StripCoding stream_coding(const TextureImage& image) {
+  StripCoding coding;
+  if (image.format != "jpeg") return coding;
+  std::ifstream in(image.path, std::ios::binary);
+  std::vector<std::uint8_t> head(std::size_t(1) << 20);
+  in.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
+  head.resize(std::size_t(in.gcount()));
+  try {
+    coding.tables = jpeg_quant_tables(head);
+  } catch (const std::runtime_error&) {
+    // Its tables lie past the first MiB (a large metadata block): quality 100's serve.
+  }
+  return coding;
+}
+
 TextureDraft draft_texture(const TextureImage& image, const TriangleMesh& mesh, const std::vector<std::size_t>& primitives, bool blended,
                            const TileOptions& o, const fs::path& bundle, const std::string& stem, const std::string& tiles_folder, Progress& progress,
                            WorkerLimit* ladder_workers) {
@@ -147,6 +166,8 @@ TextureDraft draft_texture(const TextureImage& image, const TriangleMesh& mesh, 
   rec.jpegTablesUri = tiles_folder + "/q{q}/tables.jpg";
   if (o.packs) rec.packUri = tiles_folder + "/q{q}.pack";
   d.used = tiles_reached(rec, mesh.texcoords, triangles);
+  d.tilesFolder = tiles_folder;
+  if (o.progressive) d.streamCoding = stream_coding(image);
   progress.end();
 
   progress.begin("texel weights", 0);
@@ -261,6 +282,24 @@ TextureTiling finish_texture(TextureDraft d, const LodSet& lods, const std::vect
   rd.lambda.count = std::uint32_t(out.tables.rd->lambdas.size());
   rec.rateDistortion = rd;
   progress.end();
+
+  // A texture no triangle reaches has no tile to stream (and a stream needs a strip).
+  if (o.progressive && std::find(out.tables.used.begin(), out.tables.used.end(), 1) != out.tables.used.end()) {
+    progress.begin("progressive tiles", 0);
+    StreamJob job;
+    job.pixels = &px;
+    job.grid = grid;
+    job.used = out.tables.used;
+    job.weights = &d.weights;
+    job.fallbackDistortions = d.fallbackDistortions;
+    job.coding = d.streamCoding;
+    job.threads = o.threads;
+    StreamFile file = stream_file(build_progressive_stream(job), d.tilesFolder + "/stream.bin");
+    write_bytes(bundle / file.record.uri, file.bytes);
+    rec.progressive = std::move(file.record);
+    out.tables.progressive = std::move(file.tables);
+    progress.end();
+  }
   return out;
 }
 

@@ -15,6 +15,7 @@
 #include "texmesh/tile_options.h"
 #include "texmesh/tile_tables.h"
 #include "jpeg_ladder.h"
+#include "progressive_strip.h"
 #include "tile_grid.h"
 
 namespace texmesh {
@@ -49,6 +50,8 @@ struct TextureDraft {
   int fallbackWidth = 0, fallbackHeight = 0;
   std::vector<std::uint8_t> fallbackShown;  // the fallback JPEG decoded, fallbackWidth x fallbackHeight
   std::vector<double> fallbackDistortions;  // per tile, 0 for unused ones
+  std::string tilesFolder;                  // inside the bundle folder
+  StripCoding streamCoding;                 // of the progressive tiles, when the options ask for them
 };
 
 // `primitives`: indices into mesh.primitives of the primitives whose material uses `image`; `blended`:

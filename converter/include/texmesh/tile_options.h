@@ -29,6 +29,7 @@ struct TileOptions {
   bool dropAlpha = false;    // drop alpha even where the UVs reach transparent texels
   bool previews = false;     // write previews/<stem>_density_L<k>.png and _quality_L<k>.png
   bool separateFiles = true, packs = true;
+  bool progressive = false;  // also the tiles as one stream of progressive JPEG scans (spec, ProgressiveTiles)
   int threads = 0;
 };
 
