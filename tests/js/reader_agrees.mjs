@@ -1,10 +1,12 @@
 // Checks that the independent reader (texmesh_reader.mjs) agrees with `texmesh-gltf inspect --json` on
 // every bundle given, and recomputes from the raw tables what the spec defines (D_i(Gamma) from sizes and
 // the Gamma qualities; each level's indices inside its prefix; triangle counts from the index data; each
-// lambda row's choices by the equal-slope rule, its bytes and its weighted PSNR).
+// lambda row's choices by the equal-slope rule, its bytes and its weighted PSNR; the progressive stream's
+// texture at inspect's cuts, and the stream file as its steps lay it out, every tile's JPEG a progressive
+// one of the tile's size).
 // Usage: node reader_agrees.mjs CLI BUNDLE...   Exit 1 on any disagreement.
 import { execFileSync } from 'node:child_process';
-import { KEEP_FALLBACK, readBundle, readIndices, readTables } from './texmesh_reader.mjs';
+import { KEEP_FALLBACK, readBundle, readIndices, readStreamTiles, readTables } from './texmesh_reader.mjs';
 
 const [cli, ...files] = process.argv.slice(2);
 if (!cli || files.length === 0) {
@@ -12,6 +14,16 @@ if (!cli || files.length === 0) {
   process.exit(2);
 }
 let failures = 0;
+// A JPEG's frame type and size: the SOF marker's code and its height and width.
+function frameOf(jpeg) {
+  for (let at = 2; at + 9 < jpeg.length; ) {
+    const marker = jpeg[at + 1], length = (jpeg[at + 2] << 8) | jpeg[at + 3];
+    if (marker >= 0xc0 && marker <= 0xc2) return { marker, height: (jpeg[at + 5] << 8) | jpeg[at + 6], width: (jpeg[at + 7] << 8) | jpeg[at + 8] };
+    at += 2 + length;
+  }
+  return null;
+}
+
 const check = (ok, what) => {
   if (!ok) {
     failures++;
@@ -22,6 +34,38 @@ const near = (a, b) => Math.abs(a - b) <= 1e-9 * Math.max(1, Math.abs(a), Math.a
 
 // Each row by the spec's rule: per used tile the choice of least E + lambda * bytes (the fallback costs no
 // bytes; ties to the fallback, then the lower index), the row's bytes, and the weighted PSNR inspect shows.
+// The stream cut where inspect cut it (the last whole step within each budget of the steps' data), its
+// weighted PSNR from the tables; the file's layout; every tile a progressive JPEG of its rectangle.
+function checkProgressive(file, i, bundle, texture, tables, stream) {
+  const p = texture.progressive, { scanSizes, steps, stepDistortions } = tables.progressive;
+  const psnr = (se) => (se > 0 ? 10 * Math.log10((255 * 255 * texture.rateDistortion.coveredTexels) / se) : 99);
+  const now = tables.rd.fallback.map((e, t) => (tables.used[t] ? e : 0));
+  const have = new Array(tables.tiles).fill(0);
+  let se = now.reduce((a, b) => a + b, 0), bytes = 0, step = 0;
+  for (const cut of stream.cuts) {
+    for (; step < p.stepCount; step++) {
+      const [t, n] = [steps[2 * step], steps[2 * step + 1]];
+      let b = 0;
+      for (let k = have[t]; k < n; k++) b += scanSizes[t * p.scans + k];
+      if (bytes + b > cut.bytes) break;
+      bytes += b;
+      have[t] = n;
+      se -= now[t] - stepDistortions[step];
+      now[t] = stepDistortions[step];
+    }
+    check(Math.abs(psnr(se) - cut.psnr) < 1e-3, `${file}: texture ${i} stream cut at ${cut.bytes} bytes: ${psnr(se)} dB here, ${cut.psnr} in inspect`);
+  }
+  const { fileLength, end, jpegs } = readStreamTiles(bundle, texture, tables);
+  check(fileLength === p.byteLength && end === p.byteLength, `${file}: texture ${i} stream of ${fileLength} bytes, byteLength ${p.byteLength}, steps end at ${end}`);
+  jpegs.forEach((jpeg, t) => {
+    if (!jpeg) return;
+    const [x, y] = [t % texture.columns, Math.floor(t / texture.columns)];
+    const w = Math.min(texture.tileWidth, texture.width - x * texture.tileWidth), h = Math.min(texture.tileHeight, texture.height - y * texture.tileHeight);
+    const frame = frameOf(jpeg);
+    check(frame && frame.marker === 0xc2 && frame.width === w && frame.height === h, `${file}: texture ${i} tile ${t} from the stream is a progressive ${w}x${h} JPEG`);
+  });
+}
+
 function checkRateDistortion(file, i, texture, tables, row) {
   const { rd, tiles } = tables;
   const psnr = (se) => (se > 0 ? 10 * Math.log10((255 * 255 * texture.rateDistortion.coveredTexels) / se) : 99);
@@ -107,6 +151,9 @@ for (const file of files) {
     const row = inspected.textures[i].rateDistortion;
     check(Boolean(rd) === Boolean(row), `${file}: texture ${i} rate-distortion tables present in both readers or neither`);
     if (rd && row) checkRateDistortion(file, i, t, readTables(b, t), row);
+    const stream = inspected.textures[i].progressive;
+    check(Boolean(t.progressive) === Boolean(stream), `${file}: texture ${i} progressive tiles present in both readers or neither`);
+    if (t.progressive && stream) checkProgressive(file, i, b, t, readTables(b, t), stream);
   });
   console.log(`${failures === before ? 'ok  ' : 'FAIL'} ${file}: ${ext.levels.length} levels, ${(ext.textures ?? []).length} tiled texture(s)`);
 }

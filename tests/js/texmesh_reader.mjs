@@ -3,7 +3,9 @@
 // uint32[qualities][tiles], usedTiles uint8[tiles], featureCounts uint32[tiles], gamma.totalSizes
 // uint64[count], gamma.qualities uint8[count][tiles]; rateDistortion.distortions float32[qualities][tiles],
 // fallbackDistortions float32[tiles], lambda.values float64[count], lambda.totalSizes uint64[count],
-// lambda.qualities uint8[count][tiles]) and each level's index data.
+// lambda.qualities uint8[count][tiles]; progressive.tileStrips uint8[tiles], scanSizes uint32[tiles][scans],
+// steps uint16[stepCount][2], stepDistortions float32[stepCount]), each level's index data, and the
+// progressive stream file's tiles.
 import fs from 'node:fs';
 import path from 'node:path';
 
@@ -40,6 +42,12 @@ export function readBundle(file) {
 }
 
 const le = (bytes) => new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+
+export function uint16Table(bytes, count) {
+  if (bytes.length !== count * 2) throw new Error(`table of ${bytes.length} bytes, the layout needs ${count * 2}`);
+  const d = le(bytes);
+  return Array.from({ length: count }, (_, i) => d.getUint16(i * 2, true));
+}
 
 export function uint32Table(bytes, count) {
   if (bytes.length !== count * 4) throw new Error(`table of ${bytes.length} bytes, the layout needs ${count * 4}`);
@@ -94,7 +102,45 @@ export function readTables(bundle, texture) {
       qualities: uint8Table(bundle.viewBytes(r.lambda.qualities), r.lambda.count * tiles),
     };
   }
-  return { tiles, size: (q, t) => sizes[q * tiles + t], used, scales, rd };
+  let progressive = null;
+  if (texture.progressive) {
+    const p = texture.progressive;
+    progressive = {
+      tileStrips: uint8Table(bundle.viewBytes(p.tileStrips), tiles),
+      scanSizes: uint32Table(bundle.viewBytes(p.scanSizes), tiles * p.scans),
+      steps: uint16Table(bundle.viewBytes(p.steps), p.stepCount * 2),
+      stepDistortions: float32Table(bundle.viewBytes(p.stepDistortions), p.stepCount),
+    };
+  }
+  return { tiles, size: (q, t) => sizes[q * tiles + t], used, scales, rd, progressive };
+}
+
+// The progressive stream read as the spec lays it out: every tile's JPEG after its last step (frame,
+// then per scan the strip's markers and the tile's data, then EOI), and where the steps' data ended.
+export function readStreamTiles(bundle, texture, tables) {
+  const p = texture.progressive;
+  const file = new Uint8Array(fs.readFileSync(path.join(path.dirname(bundle.file), decodeURIComponent(p.uri))));
+  const { scanSizes, steps, tileStrips } = tables.progressive;
+  const data = Array.from({ length: tables.tiles }, () => []);
+  let at = p.headerLength;
+  for (let i = 0; i < p.stepCount; i++) {
+    const [t, n] = [steps[2 * i], steps[2 * i + 1]];
+    for (let k = data[t].length; k < n; k++) {
+      const size = scanSizes[t * p.scans + k];
+      data[t].push(file.subarray(at, at + size));
+      at += size;
+    }
+  }
+  const slice = ([offset, length]) => file.subarray(offset, offset + length);
+  const jpegs = data.map((scans, t) => {
+    if (scans.length === 0) return null;
+    const strip = p.strips[tileStrips[t]];
+    const parts = [slice(strip.frame)];
+    scans.forEach((d, k) => parts.push(slice(strip.scanMarkers[k]), d));
+    parts.push(Uint8Array.of(0xff, 0xd9));
+    return Buffer.concat(parts);
+  });
+  return { fileLength: file.length, end: at, jpegs };
 }
 
 // Triangle indices of an accessor (UNSIGNED_BYTE, SHORT or INT scalars, tightly packed or strided).

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Converts every real scan and every edge-case file that converts into bundles for the validator and
-# browser tests: <out>/<scan>-gltf/, <out>/<scan>-glb/, every level of every scan as a plain GLB in
+# browser tests: <out>/<scan>-gltf/, <out>/<scan>-glb/ (with progressive tiles), every level of every scan as a plain GLB in
 # <out>/levels/, and what a client streaming each bundle over a real mobile trace received, in
 # <out>/received/, and the GLB scans in <out>/from-glb/. Exit 77 (skip) without ../shared.
 set -euo pipefail
@@ -15,7 +15,7 @@ for obj in "$data"/meshes/*/*.obj; do
   case "$obj" in *spot_triangulated.obj|*spot_quadrangulated.obj) continue ;; esac
   name=$(basename "$obj" .obj)
   "$cli" -q convert "$obj" -o "$out/$name-gltf"
-  "$cli" -q convert "$obj" -o "$out/$name-glb" --glb
+  "$cli" -q convert "$obj" -o "$out/$name-glb" --glb --progressive
   levels=$("$cli" inspect "$out/$name-gltf/$name.gltf" --json | node -e 'let s="";process.stdin.on("data",d=>s+=d).on("end",()=>console.log(JSON.parse(s).streaming.levels.length))')
   mkdir -p "$out/levels"
   for ((k = 0; k < levels; k++)); do

@@ -1,0 +1,150 @@
+// The progressive tiles as written (spec/README.md, ProgressiveTiles), read back by the spec alone: every
+// tile reassembled from the stream file and decoded with TurboJPEG, and the stream's order judged
+// against the naive choice, every tile at one ladder quality, at the same bytes.
+#include <gtest/gtest.h>
+#include <turbojpeg.h>
+
+#include <cmath>
+
+#include "../../converter/test/test_files.h"
+#include "texmesh/convert.h"
+#include "texmesh/extension.h"
+#include "texmesh/gltf_file.h"
+#include "texmesh/image_io.h"
+#include "texmesh/obj_reader.h"
+#include "texmesh/tile_tables.h"
+
+namespace texmesh {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ProgressiveTilesOfScan : public testing::TestWithParam<const char*> {
+ protected:
+  void SetUp() override {
+    if (!fs::is_directory(test::shared_data())) GTEST_SKIP() << "needs the shared test data at " << test::shared_data();
+    ConvertOptions options;
+    options.input = test::shared_data() / "meshes" / GetParam();
+    options.outputDir = dir_.path() / "bundle";
+    options.tiles.progressive = true;
+    SilentProgress progress;
+    core_ = convert(options, progress).coreFile;
+    model_ = load_gltf(core_);
+    const StreamingExtension ext = read_extension(model_);
+    ASSERT_EQ(ext.textures.size(), 1u);
+    tex_ = ext.textures[0];
+    ASSERT_TRUE(tex_.progressive && tex_.rateDistortion);
+    tables_ = read_tile_tables(model_, tex_, 0);
+    source_ = load_pixels(read_obj(options.input, {}, progress).textures[0]);
+  }
+  test::TempDir dir_;
+  fs::path core_;
+  tinygltf::Model model_;
+  TiledTexture tex_;
+  TileTables tables_;
+  Pixels source_;
+};
+
+TEST_P(ProgressiveTilesOfScan, EveryTileDecodesFromTheStreamAloneAndEndsNearTheSource) {
+  const ProgressiveTiles& p = *tex_.progressive;
+  const std::vector<std::uint8_t> file = test::file_bytes(core_.parent_path() / p.uri);
+  ASSERT_EQ(file.size(), p.byteLength);
+  const std::size_t tiles = tex_.tileCount(), scans = p.scans;
+  // Each tile's scans as the steps bring them, one after another from the end of the header.
+  std::vector<std::vector<std::vector<std::uint8_t>>> data(tiles);
+  std::size_t at = p.headerLength;
+  for (std::size_t i = 0; i < p.stepCount; ++i) {
+    const std::size_t t = tables_.progressive->steps[2 * i], n = tables_.progressive->steps[2 * i + 1];
+    for (std::size_t k = data[t].size(); k < n; ++k) {
+      const std::size_t size = tables_.progressive->scanSizes[t * scans + k];
+      data[t].emplace_back(file.begin() + std::ptrdiff_t(at), file.begin() + std::ptrdiff_t(at + size));
+      at += size;
+    }
+  }
+  EXPECT_EQ(at, file.size()) << "the steps' scans fill the file after its header";
+  // Every tile at its last step, decoded, against the source.
+  double squared = 0;
+  std::size_t texels = 0, streamed = 0;
+  tjhandle decoder = tjInitDecompress();
+  for (std::size_t t = 0; t < tiles; ++t) {
+    if (data[t].empty()) continue;
+    ++streamed;
+    const StreamStrip& strip = p.strips[tables_.progressive->tileStrips[t]];
+    std::vector<std::uint8_t> jpeg(file.begin() + std::ptrdiff_t(strip.frame.offset), file.begin() + std::ptrdiff_t(strip.frame.offset + strip.frame.length));
+    for (std::size_t k = 0; k < data[t].size(); ++k) {
+      const ByteRange& m = strip.scanMarkers[k];
+      jpeg.insert(jpeg.end(), file.begin() + std::ptrdiff_t(m.offset), file.begin() + std::ptrdiff_t(m.offset + m.length));
+      jpeg.insert(jpeg.end(), data[t][k].begin(), data[t][k].end());
+    }
+    jpeg.insert(jpeg.end(), {0xFF, 0xD9});
+    const std::uint32_t x = std::uint32_t(t) % tex_.columns, y = std::uint32_t(t) / tex_.columns;
+    const int w = int(std::min(tex_.tileWidth, tex_.width - x * tex_.tileWidth)), h = int(std::min(tex_.tileHeight, tex_.height - y * tex_.tileHeight));
+    int dw = 0, dh = 0, sub = 0, cs = 0;
+    ASSERT_EQ(tjDecompressHeader3(decoder, jpeg.data(), jpeg.size(), &dw, &dh, &sub, &cs), 0) << "tile " << t << ": " << tjGetErrorStr2(decoder);
+    ASSERT_EQ(dw, w);
+    ASSERT_EQ(dh, h);
+    std::vector<std::uint8_t> px(std::size_t(w) * std::size_t(h) * 3);
+    ASSERT_EQ(tjDecompress2(decoder, jpeg.data(), jpeg.size(), px.data(), w, w * 3, h, TJPF_RGB, 0), 0) << "tile " << t << ": " << tjGetErrorStr2(decoder);
+    const int c = source_.channels;
+    for (int yy = 0; yy < h; ++yy)
+      for (int xx = 0; xx < w; ++xx) {
+        const std::size_t s = ((std::size_t(y) * tex_.tileHeight + std::size_t(yy)) * std::size_t(source_.width) + x * tex_.tileWidth + std::size_t(xx)) * std::size_t(c);
+        for (int k = 0; k < 3; ++k) {
+          const double d = double(source_.data[s + std::size_t(std::min(k, c - 1))]) - px[(std::size_t(yy) * std::size_t(w) + std::size_t(xx)) * 3 + std::size_t(k)];
+          squared += d * d;
+        }
+        ++texels;
+      }
+  }
+  tjDestroy(decoder);
+  EXPECT_GT(streamed, tiles / 2) << "most tiles are in the stream";
+  const double psnr = 10 * std::log10(255.0 * 255.0 * 3 * double(texels) / squared);
+  EXPECT_GT(psnr, 44) << "the whole stream is the texture at quality 100, or a JPEG source's own quantisation";
+}
+
+TEST_P(ProgressiveTilesOfScan, AtEveryCutTheTextureIsAtLeastAsGoodAsUniformQualityAtThoseBytes) {
+  const RateDistortionTables& rd = *tables_.rd;
+  const ProgressiveTables& pt = *tables_.progressive;
+  const std::size_t tiles = tex_.tileCount(), scans = tex_.progressive->scans;
+  double fallback = 0;
+  for (float e : rd.fallbackDistortions) fallback += e;
+  // Uniform quality: (bytes, log error) at every ladder step, the fallback at 0 bytes; log-linear between.
+  std::vector<std::pair<double, double>> uniform{{0.0, std::log(fallback)}};
+  for (std::size_t k = 0; k < tex_.qualities.size(); ++k) {
+    double bytes = 0, error = 0;
+    for (std::size_t t = 0; t < tiles; ++t)
+      if (tables_.used[t]) bytes += tables_.size(k, t, tiles), error += rd.distortions[k * tiles + t];
+    uniform.push_back({bytes, std::log(error)});
+  }
+  auto uniform_at = [&](double bytes) {
+    for (std::size_t k = 1; k < uniform.size(); ++k)
+      if (bytes <= uniform[k].first) {
+        const double f = (bytes - uniform[k - 1].first) / (uniform[k].first - uniform[k - 1].first);
+        return uniform[k - 1].second + f * (uniform[k].second - uniform[k - 1].second);
+      }
+    return uniform.back().second;
+  };
+  // The stream, step by step; just before a step ends the texture is still as the step before left it,
+  // so each step is judged at both ends.
+  std::vector<double> now(rd.fallbackDistortions.begin(), rd.fallbackDistortions.end());
+  std::vector<std::uint32_t> have(tiles, 0);
+  double error = fallback, bytes = 0, worst = INFINITY, worst_at = 0;
+  for (std::size_t i = 0; i < tex_.progressive->stepCount; ++i) {
+    const std::size_t t = pt.steps[2 * i], n = pt.steps[2 * i + 1];
+    for (std::size_t k = have[t]; k < n; ++k) bytes += pt.scanSizes[t * scans + k];
+    have[t] = std::uint32_t(n);
+    for (const double e : {error, error - (now[t] - pt.stepDistortions[i])}) {
+      const double margin_db = 10 / std::log(10.0) * (uniform_at(bytes) - std::log(e));
+      if (margin_db < worst) worst = margin_db, worst_at = bytes;
+      error = e;
+    }
+    now[t] = pt.stepDistortions[i];
+  }
+  EXPECT_GT(worst, -0.05) << "dB against uniform quality at " << worst_at << " bytes";
+}
+
+INSTANTIATE_TEST_SUITE_P(Scans, ProgressiveTilesOfScan, testing::Values("smithsonian_usnm_1145291/usnm_1145291.obj", "danish_statue_maria/Maria.obj"),
+                         [](const auto& param_info) { return fs::path(param_info.param).stem().string(); });
+
+}  // namespace
+}  // namespace texmesh
