@@ -38,10 +38,9 @@ target_link_libraries(bench_texture_quality PRIVATE texmesh::streamer texmesh::c
 target_include_directories(bench_texture_quality PRIVATE ${PROJECT_SOURCE_DIR}/converter/src)
 
 # Progressive JPEG tiles against the baseline ladder (bench/progressive_tiles.cpp, docs/streaming.md).
-find_package(JPEG REQUIRED)
 add_executable(bench_progressive_tiles progressive_tiles.cpp)
 texmesh_target_defaults(bench_progressive_tiles)
-target_link_libraries(bench_progressive_tiles PRIVATE texmesh::streamer texmesh::converter JPEG::JPEG)
+target_link_libraries(bench_progressive_tiles PRIVATE texmesh::streamer texmesh::converter libjpeg-turbo::jpeg)
 target_include_directories(bench_progressive_tiles PRIVATE ${PROJECT_SOURCE_DIR}/converter/src)
 
 # The core texture's reduction against OpenImageIO's Lanczos and a TurboJPEG decode (bench/resize_bench.cpp).

@@ -12,15 +12,10 @@
 //    byte first, from the fallback; cut anywhere, against uniform quality at those bytes. This is what a
 //    client fetching scans would hold at every moment, whatever the link does.
 // Usage: bench_progressive_tiles BUNDLE.gltf TEXTURE [--top 90,95,100] [--planes N: a bit-plane script]
-#include <cstdio>
-// jpeglib.h needs FILE and size_t first.
-#include <jpeglib.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
-#include <map>
+#include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -40,71 +35,6 @@
 namespace {
 
 using namespace texmesh;
-
-// A progressive JPEG of a w x h block (pitch in bytes) at `quality`: libjpeg's standard scan script, or
-// the bit-plane one from bit `planes - 1`.
-std::vector<std::uint8_t> encode_progressive(const std::uint8_t* pixels, int w, int h, int pitch, int channels, int quality, int planes) {
-  jpeg_compress_struct c{};
-  jpeg_error_mgr err{};
-  c.err = jpeg_std_error(&err);
-  jpeg_create_compress(&c);
-  unsigned char* out = nullptr;
-  unsigned long size = 0;
-  jpeg_mem_dest(&c, &out, &size);
-  c.image_width = JDIMENSION(w);
-  c.image_height = JDIMENSION(h);
-  c.input_components = channels;
-  c.in_color_space = channels == 1 ? JCS_GRAYSCALE : JCS_RGB;
-  jpeg_set_defaults(&c);
-  jpeg_set_quality(&c, quality, TRUE);
-  std::vector<jpeg_scan_info> script;
-  if (planes > 0) {
-    script = bit_plane_script(channels, planes - 1);
-    c.scan_info = script.data();
-    c.num_scans = int(script.size());
-  } else {
-    jpeg_simple_progression(&c);
-  }
-  jpeg_start_compress(&c, TRUE);
-  while (c.next_scanline < c.image_height) {
-    JSAMPROW row = const_cast<JSAMPROW>(pixels + std::size_t(c.next_scanline) * std::size_t(pitch));
-    jpeg_write_scanlines(&c, &row, 1);
-  }
-  jpeg_finish_compress(&c);
-  std::vector<std::uint8_t> bytes(out, out + size);
-  jpeg_destroy_compress(&c);
-  std::free(out);
-  return bytes;
-}
-
-// Offsets where each scan's data ends (the next marker after its entropy-coded segment), and where the
-// shareable header ends (the first marker that is not APP0 or DQT).
-struct ScanLayout {
-  std::size_t header = 0;
-  std::vector<std::size_t> ends;
-  std::vector<std::size_t> huffman;  // bytes of DHT segments before each end
-};
-
-ScanLayout scan_layout(const std::vector<std::uint8_t>& j) {
-  ScanLayout s;
-  std::size_t i = 2;  // after SOI
-  std::size_t dht = 0;
-  while (i + 4 <= j.size()) {
-    if (j[i] != 0xFF) throw std::runtime_error("marker expected");
-    const std::uint8_t m = j[i + 1];
-    if (m == 0xD9) break;
-    if (!s.header && m != 0xE0 && m != 0xDB) s.header = i;
-    const std::size_t len = std::size_t(j[i + 2]) << 8 | j[i + 3];
-    if (m == 0xC4) dht += 2 + len;
-    i += 2 + len;
-    if (m == 0xDA) {  // entropy-coded data up to the next real marker
-      while (i + 1 < j.size() && !(j[i] == 0xFF && j[i + 1] != 0x00 && (j[i + 1] < 0xD0 || j[i + 1] > 0xD7))) ++i;
-      s.ends.push_back(i);
-      s.huffman.push_back(dht);
-    }
-  }
-  return s;
-}
 
 // Every prefix of a tile's scans: bytes (those after what the texture shares) and squared error.
 struct Prefixes {
@@ -128,22 +58,22 @@ struct Measure {
   const std::uint8_t* origin(const TileRect& r) const { return ref.data.data() + (std::size_t(r.y0) * std::size_t(ref.width) + r.x0) * std::size_t(ref.channels); }
 };
 
-// Each tile a progressive JPEG of its own, its Huffman tables in it (counted), the header before them not.
-Prefixes own_tables(const TiledTexture& tex, const std::vector<std::uint8_t>& used, const Measure& m, int top, int planes) {
+// Each tile a progressive JPEG of its own (a strip of one tile): its Huffman tables, in the markers before
+// each scan, are counted in its bytes; the frame before them is not.
+Prefixes own_tables(const TiledTexture& tex, const std::vector<std::uint8_t>& used, const Measure& m, const StripCoding& coding) {
   Prefixes p;
   p.bytes.resize(tex.tileCount());
   p.errors.resize(tex.tileCount());
   for (std::uint32_t t = 0; t < tex.tileCount(); ++t) {
     if (!used[t]) continue;
     const TileRect r = tile_rect(tex, t);
-    const auto jpeg = encode_progressive(m.origin(r), int(r.width), int(r.height), m.ref.width * m.ref.channels, m.ref.channels, top, planes);
-    const ScanLayout layout = scan_layout(jpeg);
-    p.scans = layout.ends.size();
-    for (const std::size_t end : layout.ends) {
-      std::vector<std::uint8_t> prefix(jpeg.begin(), jpeg.begin() + std::ptrdiff_t(end));
-      prefix.insert(prefix.end(), {0xFF, 0xD9});
-      p.bytes[t].push_back(std::uint32_t(end - layout.header));
-      p.errors[t].push_back(m.error(prefix, r));
+    const ProgressiveStrip alone = encode_progressive_strip({m.origin(r)}, int(r.width), int(r.height), m.ref.width * m.ref.channels, m.ref.channels, coding);
+    p.scans = alone.scanMarkers.size();
+    std::uint32_t bytes = 0;
+    for (std::size_t k = 0; k < p.scans; ++k) {
+      bytes += std::uint32_t(alone.scanMarkers[k].size() + alone.data[0][k].size());
+      p.bytes[t].push_back(bytes);
+      p.errors[t].push_back(m.error(progressive_prefix(alone, 0, k + 1), r));
     }
   }
   return p;
@@ -314,7 +244,7 @@ int main(int argc, char** argv) {
     const std::string script_name = planes > 0 ? std::to_string(planes) + " planes" : "simple";
     for (int top : tops) {
       const std::string name = "q" + std::to_string(top) + " " + script_name;
-      variants.emplace_back(name + ", own tables", own_tables(tex, tables.used, measure, top, planes));
+      variants.emplace_back(name + ", own tables", own_tables(tex, tables.used, measure, {top, {}, script, false}));
       Prefixes& own = variants.back().second;
       own.steps = stream_order(own.bytes, own.errors, fallback, tables.used);
       variants.emplace_back(name + ", shared", shared_tables(tex, tables.used, measure, fallback, {top, {}, script, false}));
