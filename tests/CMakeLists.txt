@@ -25,7 +25,7 @@ texmesh_integration_test(round_trip_tests SOURCES integration/round_trip_test.cp
   LIBS texmesh::converter tinyobjloader::tinyobjloader)
 texmesh_integration_test(cli_tests SOURCES integration/cli_test.cpp LIBS texmesh::gltf_ext)
 texmesh_integration_test(tiles_tests SOURCES integration/tiles_test.cpp LIBS texmesh::converter libjpeg-turbo::turbojpeg)
-texmesh_integration_test(progressive_tiles_tests SOURCES integration/progressive_tiles_test.cpp LIBS texmesh::converter libjpeg-turbo::turbojpeg)
+texmesh_integration_test(progressive_tiles_tests SOURCES integration/progressive_tiles_test.cpp LIBS texmesh::converter texmesh::streamer libjpeg-turbo::turbojpeg)
 texmesh_integration_test(bad_images_tests SOURCES integration/bad_images_test.cpp LIBS texmesh::converter libjpeg-turbo::turbojpeg PkgConfig::OIIO)
 texmesh_integration_test(image_readers_tests SOURCES integration/image_readers_test.cpp LIBS texmesh::converter PNG::PNG PkgConfig::OIIO)
 texmesh_integration_test(reduction_quality_tests SOURCES integration/reduction_quality_test.cpp LIBS texmesh::converter PkgConfig::OIIO)

@@ -404,6 +404,7 @@ void check_tables(const tinygltf::Model& m, LevelsOnce& levels, std::size_t leve
   TileTables tables;
   try {
     tables = read_tile_tables_as_stored(m, tex, t);
+    if (tex.progressive) tables.progressive = read_progressive_tables(m, tex, t, tables.used, false);
   } catch (const UserError& e) {
     sink.add_reader_error(10, e.what(), at);
     return;

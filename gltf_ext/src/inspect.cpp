@@ -122,7 +122,8 @@ BundleSummary summarize_bundle(const fs::path& path) {
     }
     for (std::size_t i = 0; i < ext.textures.size(); ++i) {
       const TiledTexture& t = ext.textures[i];
-      const TileTables tables = read_tile_tables(m, t, i);
+      TileTables tables = read_tile_tables(m, t, i);
+      if (t.progressive) tables.progressive = read_progressive_tables(m, t, i, tables.used);
       BundleSummary::TiledTextureRow row;
       row.texture = t.texture;
       row.width = t.width, row.height = t.height, row.tileWidth = t.tileWidth, row.tileHeight = t.tileHeight;

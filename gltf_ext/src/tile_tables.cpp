@@ -55,18 +55,6 @@ std::string unusable_value(const TiledTexture& texture, const TileTables& tables
   for (std::size_t s = 0; s < tables.scales.size(); ++s)
     for (std::uint8_t q : tables.scales[s].qualities)
       if (q >= ladder) return "scale " + std::to_string(s) + ": a Gamma choice " + std::to_string(q) + " past the ladder of " + std::to_string(ladder);
-  if (tables.progressive && texture.progressive) {
-    const ProgressiveTables& p = *tables.progressive;
-    const std::size_t tiles = texture.tileCount();
-    for (std::size_t t = 0; t < tiles; ++t)
-      if (tables.used[t] && p.tileStrips[t] >= texture.progressive->strips.size())
-        return "tile " + std::to_string(t) + " in progressive strip " + std::to_string(p.tileStrips[t]) + " of " + std::to_string(texture.progressive->strips.size());
-    for (std::size_t i = 0; i + 1 < p.steps.size(); i += 2)
-      if (p.steps[i] >= tiles || p.steps[i + 1] == 0 || p.steps[i + 1] > texture.progressive->scans)
-        return "progressive step " + std::to_string(i / 2) + " names tile " + std::to_string(p.steps[i]) + " and " + std::to_string(p.steps[i + 1]) + " scans";
-    for (float e : p.stepDistortions)
-      if (!std::isfinite(e) || e < 0) return "a progressive step's distortion that is not a finite value >= 0";
-  }
   if (!tables.rd) return {};
   for (std::uint8_t q : tables.rd->qualities)
     if (q >= ladder && q != kKeepFallback) return "a rate-distortion choice " + std::to_string(q) + " past the ladder of " + std::to_string(ladder);
@@ -127,19 +115,33 @@ TileTables read_tile_tables_as_stored(const tinygltf::Model& model, const TiledT
     r.qualities = read_table<std::uint8_t>(model, rd.lambda.qualities, std::size_t(rd.lambda.count) * tiles, rp + "/lambda/qualities");
     out.rd = std::move(r);
   }
-  if (t.progressive) {
-    const ProgressiveTiles& pt = *t.progressive;
-    const std::string pp = at + "/progressive";
-    ProgressiveTables p;
-    p.tileStrips = read_table<std::uint8_t>(model, pt.tileStrips, tiles, pp + "/tileStrips");
-    p.scanSizes = read_table<std::uint32_t>(model, pt.scanSizes, tiles * pt.scans, pp + "/scanSizes");
-    p.steps = read_table<std::uint16_t>(model, pt.steps, std::size_t(pt.stepCount) * 2, pp + "/steps");
-    const std::vector<std::uint32_t> bits = read_table<std::uint32_t>(model, pt.stepDistortions, pt.stepCount, pp + "/stepDistortions");
-    p.stepDistortions.resize(bits.size());
-    std::transform(bits.begin(), bits.end(), p.stepDistortions.begin(), [](std::uint32_t b) { return same_bits<float>(b); });
-    out.progressive = std::move(p);
-  }
   return out;
+}
+
+ProgressiveTables read_progressive_tables(const tinygltf::Model& model, const TiledTexture& t, std::size_t index, const std::vector<std::uint8_t>& used,
+                                          bool check_values) {
+  const std::string at = std::string("/extensions/") + kExtensionName + "/textures/" + std::to_string(index) + "/progressive";
+  if (!t.progressive) throw UserError(at + ": the texture has no progressive tiles");
+  const ProgressiveTiles& pt = *t.progressive;
+  const std::size_t tiles = t.tileCount();
+  ProgressiveTables p;
+  p.tileStrips = read_table<std::uint8_t>(model, pt.tileStrips, tiles, at + "/tileStrips");
+  p.scanSizes = read_table<std::uint32_t>(model, pt.scanSizes, tiles * pt.scans, at + "/scanSizes");
+  p.steps = read_table<std::uint16_t>(model, pt.steps, std::size_t(pt.stepCount) * 2, at + "/steps");
+  const std::vector<std::uint32_t> bits = read_table<std::uint32_t>(model, pt.stepDistortions, pt.stepCount, at + "/stepDistortions");
+  p.stepDistortions.resize(bits.size());
+  std::transform(bits.begin(), bits.end(), p.stepDistortions.begin(), [](std::uint32_t b) { return same_bits<float>(b); });
+  if (!check_values) return p;
+  auto fail = [&](const std::string& why) { throw UserError(at + ": " + why); };
+  for (std::size_t i = 0; i < tiles && i < used.size(); ++i)
+    if (used[i] && p.tileStrips[i] >= pt.strips.size())
+      fail("tile " + std::to_string(i) + " in strip " + std::to_string(p.tileStrips[i]) + " of " + std::to_string(pt.strips.size()));
+  for (std::size_t i = 0; i + 1 < p.steps.size(); i += 2)
+    if (p.steps[i] >= tiles || p.steps[i + 1] == 0 || p.steps[i + 1] > pt.scans)
+      fail("step " + std::to_string(i / 2) + " names tile " + std::to_string(p.steps[i]) + " and " + std::to_string(p.steps[i + 1]) + " scans");
+  for (float e : p.stepDistortions)
+    if (!std::isfinite(e) || e < 0) fail("a step's distortion that is not a finite value >= 0");
+  return p;
 }
 
 TileTables read_tile_tables(const tinygltf::Model& model, const TiledTexture& t, std::size_t index) {

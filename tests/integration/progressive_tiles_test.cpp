@@ -12,7 +12,9 @@
 #include "texmesh/gltf_file.h"
 #include "texmesh/image_io.h"
 #include "texmesh/obj_reader.h"
+#include "texmesh/stream_session.h"
 #include "texmesh/tile_tables.h"
+#include "texmesh/transport.h"
 
 namespace texmesh {
 namespace {
@@ -35,6 +37,8 @@ class ProgressiveTilesOfScan : public testing::TestWithParam<const char*> {
     tex_ = ext.textures[0];
     ASSERT_TRUE(tex_.progressive && tex_.rateDistortion);
     tables_ = read_tile_tables(model_, tex_, 0);
+    EXPECT_FALSE(tables_.progressive) << "a client reads the tables it fetched, not the progressive ones";
+    tables_.progressive = read_progressive_tables(model_, tex_, 0, tables_.used);
     source_ = load_pixels(read_obj(options.input, {}, progress).textures[0]);
   }
   test::TempDir dir_;
@@ -141,6 +145,18 @@ TEST_P(ProgressiveTilesOfScan, AtEveryCutTheTextureIsAtLeastAsGoodAsUniformQuali
     now[t] = pt.stepDistortions[i];
   }
   EXPECT_GT(worst, -0.05) << "dB against uniform quality at " << worst_at << " bytes";
+}
+
+// A client that fetches only the tables its policy plans with still streams a bundle with progressive
+// tiles (their tables, never fetched, are not read).
+TEST_P(ProgressiveTilesOfScan, AClientOfTheLadderStreamsTheBundleAsBefore) {
+  const auto transport = make_local_transport(core_.parent_path());
+  StreamOptions options;
+  options.timeLimit = 30;
+  SilentProgress progress;
+  const StreamResult r = stream_bundle(*transport, core_.filename().string(), options, progress);
+  EXPECT_TRUE(r.problems.empty()) << r.problems.front();
+  EXPECT_GT(r.texture.delivered, 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scans, ProgressiveTilesOfScan, testing::Values("smithsonian_usnm_1145291/usnm_1145291.obj", "danish_statue_maria/Maria.obj"),

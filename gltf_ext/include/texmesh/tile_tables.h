@@ -54,7 +54,7 @@ struct TileTables {
   std::vector<std::uint8_t> used;    // [tiles]
   std::vector<ScaleTables> scales;   // one per level
   std::optional<RateDistortionTables> rd;  // when the texture has rateDistortion
-  std::optional<ProgressiveTables> progressive;  // when the texture has progressive tiles
+  std::optional<ProgressiveTables> progressive;  // when read (read_progressive_tables)
 
   std::uint32_t size(std::size_t quality_index, std::size_t tile, std::size_t tiles) const { return sizes[quality_index * tiles + tile]; }
 };
@@ -69,13 +69,19 @@ std::vector<std::uint8_t> table_bytes(const std::vector<double>& values);
 
 // Reads every table of `texture`, checks their sizes and that every value a reader uses as an index or a
 // cost is usable: Gamma choices within the ladder, rate-distortion choices within the ladder or
-// kKeepFallback, distortions finite and >= 0, slopes finite, progressive steps' tiles and scan counts
-// and used tiles' strips within range (throws UserError "<json pointer>: reason").
+// kKeepFallback, distortions finite and >= 0, slopes finite (throws UserError "<json pointer>: reason").
+// The progressive tiles' tables are not read: a client fetches only the tables its policy uses.
 // Tables a server or a disk garbled are refused here, before any client indexes with them.
 TileTables read_tile_tables(const tinygltf::Model& model, const TiledTexture& texture, std::size_t texture_index);
 
 // The same tables with only their sizes checked, for validate, which judges each value by its own rules
 // (rule 10) and must see the values as stored. Nothing else should index with these.
 TileTables read_tile_tables_as_stored(const tinygltf::Model& model, const TiledTexture& texture, std::size_t texture_index);
+
+// The progressive tiles' tables of `texture` (which must have them), their sizes checked, and with
+// `check_values` every value a reader indexes with: steps' tiles and scan counts, used tiles' strips,
+// the distortions finite and >= 0 (throws UserError). `used`: the texture's usedTiles.
+ProgressiveTables read_progressive_tables(const tinygltf::Model& model, const TiledTexture& texture, std::size_t texture_index,
+                                          const std::vector<std::uint8_t>& used, bool check_values = true);
 
 }  // namespace texmesh
