@@ -59,7 +59,7 @@ struct TileTables {
   std::uint32_t size(std::size_t quality_index, std::size_t tile, std::size_t tiles) const { return sizes[quality_index * tiles + tile]; }
 };
 
-// Little-endian bytes of each table, for writing into a buffer view: 4 bytes per uint32 or float, 8 per
+// Little-endian bytes of each table, for writing into a buffer view: 2 bytes per uint16, 4 per uint32 or float, 8 per
 // uint64 or double, in order, no padding.
 std::vector<std::uint8_t> table_bytes(const std::vector<std::uint16_t>& values);
 std::vector<std::uint8_t> table_bytes(const std::vector<std::uint32_t>& values);
