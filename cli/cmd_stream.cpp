@@ -63,7 +63,8 @@ Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--pixel-threshold", o->threshold, "Largest tolerated geometric error on screen, pixels (e.g. --pixel-threshold 2)")
       ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
-  sub->add_option("--policy", o->policy, "Tile scheduling: rd (rate-distortion, the default), deadline, paper, smoothed, equal or static (e.g. --policy paper)")->capture_default_str();
+  sub->add_option("--policy", o->policy, "Tile scheduling: rd (rate-distortion, the default), progressive (the bundle's progressive stream, from convert --progressive; else rd), "
+                  "deadline, paper, smoothed, equal or static (e.g. --policy progressive)")->capture_default_str();
   auto* tiles_from = sub->add_option("--tiles-from", o->tilesFrom,
                                      "Fetch exactly the tiles this report lists as arrived, in its order and at its qualities, at the level it reached "
                                      "(a report of stream or of the browser runtime), instead of scheduling (e.g. --tiles-from page-report.json)");
@@ -83,7 +84,7 @@ Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
             so.meshShare = o->meshShare;
             if (o->level >= 0) so.level = std::size_t(o->level);
             const auto policy = parse_policy(o->policy);
-            if (!policy) throw UserError("--policy: unknown policy '" + o->policy + "' (rd, deadline, paper, smoothed, equal, static)");
+            if (!policy) throw UserError("--policy: unknown policy '" + o->policy + "' (rd, progressive, deadline, paper, smoothed, equal, static)");
             so.policy = *policy;
             if (!o->tilesFrom.empty()) {
               RecordedTiles recorded = read_recorded_tiles(o->tilesFrom);

@@ -3,6 +3,7 @@ add_library(texmesh_gltf_ext
   src/accessor_data.cpp
   src/bundle_rules.cpp
   src/progressive_rules.cpp
+  src/progressive_tile.cpp
   src/bundle_uri.cpp
   src/durable_write.cpp
   src/gltf_container.cpp

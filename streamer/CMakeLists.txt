@@ -17,6 +17,7 @@ add_library(texmesh_streamer
   src/streaming_bundle_file.cpp
   src/texture_canvas.cpp
   src/texture_transfer.cpp
+  src/progressive_transfer.cpp
   src/tile_fetcher.cpp
   src/tile_plan.cpp
   src/tile_scheduler.cpp

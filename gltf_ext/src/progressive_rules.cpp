@@ -5,29 +5,10 @@
 #include <string>
 
 #include "texmesh/jpeg_codec.h"
+#include "texmesh/progressive_tile.h"
 #include "texmesh/tile_addressing.h"
 
 namespace texmesh {
-namespace {
-
-// A tile's progressive JPEG after `scans` scans, from the stream file: its strip's frame and, per scan,
-// the strip's markers and the tile's data (at `data` in the file, scan after scan).
-std::vector<std::uint8_t> assemble(const std::vector<std::uint8_t>& file, const ProgressiveTiles& p, const StreamStrip& strip, const std::vector<std::uint64_t>& data,
-                                   const std::vector<std::uint32_t>& sizes) {
-  auto add = [&](std::vector<std::uint8_t>& out, std::uint64_t offset, std::uint64_t length) {
-    out.insert(out.end(), file.begin() + std::ptrdiff_t(offset), file.begin() + std::ptrdiff_t(offset + length));
-  };
-  std::vector<std::uint8_t> out;
-  add(out, strip.frame.offset, strip.frame.length);
-  for (std::size_t k = 0; k < data.size() && k < p.scans; ++k) {
-    add(out, strip.scanMarkers[k].offset, strip.scanMarkers[k].length);
-    add(out, data[k], sizes[k]);
-  }
-  out.insert(out.end(), {0xFF, 0xD9});
-  return out;
-}
-
-}  // namespace
 
 void check_progressive(const TiledTexture& tex, const TileTables& tables, std::size_t index, const std::filesystem::path& folder,
                        const ValidationOptions& options, RuleSink& sink) {
@@ -118,13 +99,13 @@ void check_progressive(const TiledTexture& tex, const TileTables& tables, std::s
   JpegDecoder decoder;
   for (std::size_t i = 0; i < p.stepCount; ++i) {
     const std::size_t t = pt.steps[2 * i], n = pt.steps[2 * i + 1];
-    const std::vector<std::uint32_t> sizes(pt.scanSizes.begin() + std::ptrdiff_t(t * scans), pt.scanSizes.begin() + std::ptrdiff_t(t * scans + n));
-    const std::vector<std::uint64_t> where(data[t].begin(), data[t].begin() + std::ptrdiff_t(n));
+    std::vector<std::span<const std::uint8_t>> tile_scans;
+    for (std::size_t k = 0; k < n; ++k) tile_scans.push_back(std::span<const std::uint8_t>(file).subspan(std::size_t(data[t][k]), pt.scanSizes[t * scans + k]));
     const TileRect r = tile_rect(tex, std::uint32_t(t));
     int w = 0, h = 0;
     std::string problem;
     try {
-      decoder.decode(assemble(file, p, p.strips[pt.tileStrips[t]], where, sizes), 3, w, h);
+      decoder.decode(progressive_tile_jpeg(std::span<const std::uint8_t>(file).first(std::size_t(p.headerLength)), p.strips[pt.tileStrips[t]], tile_scans), 3, w, h);
       if (std::uint32_t(w) != r.width || std::uint32_t(h) != r.height)
         problem = "decodes at " + std::to_string(w) + "x" + std::to_string(h) + ", not " + std::to_string(r.width) + "x" + std::to_string(r.height);
     } catch (const std::exception& e) {

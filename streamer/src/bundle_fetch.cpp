@@ -135,7 +135,7 @@ MeshStep next_mesh_step(const CoreDocument& core, std::size_t current, std::size
   return step;
 }
 
-std::vector<ByteRange> table_ranges(const CoreDocument& core, std::size_t level, bool rate_distortion) {
+std::vector<ByteRange> table_ranges(const CoreDocument& core, std::size_t level, bool rate_distortion, bool progressive) {
   constexpr std::uint64_t kMergeGap = 4096;  // cheaper to fetch than a request of its own
   std::vector<ByteRange> views;
   auto add = [&](int view) {
@@ -153,6 +153,8 @@ std::vector<ByteRange> table_ranges(const CoreDocument& core, std::size_t level,
       if (rate_distortion) {
         const RateDistortion& rd = *t.rateDistortion;
         for (int view : {rd.distortions, rd.fallbackDistortions, rd.lambda.values, rd.lambda.totalSizes, rd.lambda.qualities}) add(view);
+        if (progressive && t.progressive)
+          for (int view : {t.progressive->tileStrips, t.progressive->scanSizes, t.progressive->steps, t.progressive->stepDistortions}) add(view);
       } else if (level < t.scales.size()) {
         add(t.scales[level].featureCounts);
         add(t.scales[level].gamma.totalSizes);

@@ -83,7 +83,13 @@ class TraceTransport final : public Transport {
     if (end > deadline) {
       clock_ = r.ok && give_up_early ? abandon_time(start, double(r.bytes.size()), deadline) : std::max(clock_, deadline);
       const bool early = clock_ < deadline;
+      std::vector<std::uint8_t> came;
+      if (r.ok) {
+        const double got = std::clamp(trace_.bytes_between(offset_ + start + latency_, offset_ + clock_), 0.0, double(r.bytes.size()));
+        came.assign(r.bytes.begin(), r.bytes.begin() + std::ptrdiff_t(got));
+      }
       r = {};
+      r.cutShort = std::move(came);
       r.error = early ? "timed out: too slow to finish by the deadline" : "timed out";
     } else {
       clock_ = end;

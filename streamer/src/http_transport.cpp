@@ -172,6 +172,8 @@ class HttpTransport final : public Transport {
                 : rx.oversized ? (expected ? "longer than the declared " + std::to_string(expected) + " bytes" : std::string("longer than 1 GiB, with no declared size"))
                 : rx.stalled   ? std::string("stalled: no bytes within the stall timeout")
                 : rc == CURLE_OPERATION_TIMEDOUT ? "timed out" : std::string(curl_easy_strerror(rc));
+      const bool answering = range ? status == 206 : status >= 200 && status < 300;
+      if ((rx.hopeless || rc == CURLE_OPERATION_TIMEDOUT) && answering) r.cutShort = std::move(r.bytes);
       r.bytes.clear();
       return r;
     }

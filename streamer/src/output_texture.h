@@ -18,6 +18,8 @@ struct OutputTexture {
   std::size_t tiles = 0;           // tiles of this texture delivered
 };
 
-OutputTexture output_texture(const TextureCanvas& canvas, const TransferOutcome& outcome, int texture);
+// `stream_quality`: the quality for tiles that came as steps of the progressive stream (which has no
+// ladder quality of its own).
+OutputTexture output_texture(const TextureCanvas& canvas, const TransferOutcome& outcome, int texture, int stream_quality);
 
 }  // namespace texmesh

@@ -9,6 +9,7 @@ nlohmann::json tile_event_json(const TileEvent& e, const StreamingExtension& ext
   nlohmann::json j{{"order", e.order}, {"texture", e.texture}, {"tile", e.tile}, {"x", r.column}, {"y", r.row},
                    {"quality", e.quality}, {"bytes", e.bytes}, {"start", e.start}, {"est", e.est}, {"act", e.act},
                    {"deltaT", e.deltaT}};
+  if (e.scans) j["scans"] = e.scans;
   if (e.upgrade) j["upgrade"] = true;
   if (e.cancelled) j["cancelled"] = true;
   if (!e.fault.empty()) j["fault"] = e.fault;
@@ -46,6 +47,8 @@ nlohmann::json texture_outcome_json(const TransferOutcome& o, const TilePlan& pl
       {"upgrades", o.upgrades},
       {"cancelled", o.cancelled},
       {"faults", faults},
+      {"streamSteps", o.steps},
+      {"streamStepCount", o.stepCount},
       {"tiles", tiles},
   };
 }

@@ -109,6 +109,13 @@ class Session {
   void fetch_core_files();
   void refine_mesh();
   bool fetch_tables();
+  // The progressive policy, and every texture has the stream (else that policy runs the ladder).
+  bool progressive_wanted() const {
+    if (o_.policy != SchedulePolicy::Progressive || o_.recordedTiles || core_.ext.textures.empty()) return false;
+    for (const TiledTexture& t : core_.ext.textures)
+      if (!t.progressive || !t.rateDistortion) return false;
+    return true;
+  }
   void stream_texture();
   void assemble();
   // Fetches every buffer in `buffers` not yet held, whole; false (and a problem) when one fails.
@@ -283,7 +290,7 @@ bool Session::fetch_tables() {
     auto& data = model_.buffers[std::size_t(b)].data;
     std::uint64_t got = 0;
     bool whole = false;
-    for (const ByteRange& range : table_ranges(core_, result_.level, o_.policy == SchedulePolicy::RateDistortion)) {
+    for (const ByteRange& range : table_ranges(core_, result_.level, o_.policy == SchedulePolicy::RateDistortion || o_.policy == SchedulePolicy::Progressive, progressive_wanted())) {
       FetchResult r = fetch_with_retries(t_, uri, range, deadline_, 0, mesh_, o_.cancelled);
       if (!r.ok && !r.rangeHonoured) {
         whole = true;  // a host without Range support: the whole buffer it is
@@ -311,7 +318,10 @@ bool Session::fetch_tables() {
   }
   // Tables a server garbled leave the texture at the fallback; past the core nothing throws.
   try {
-    for (std::size_t t = 0; t < ext.textures.size(); ++t) tables_.push_back(read_tile_tables(model_, ext.textures[t], t));
+    for (std::size_t t = 0; t < ext.textures.size(); ++t) {
+      tables_.push_back(read_tile_tables(model_, ext.textures[t], t));
+      if (progressive_wanted()) tables_.back().progressive = read_progressive_tables(model_, ext.textures[t], t, tables_.back().used);
+    }
   } catch (const UserError& e) {
     tables_.clear();
     problem("tile tables", e.what());
@@ -364,11 +374,14 @@ void Session::assemble() {
   if (texture_) {
     report["texture"] = texture_outcome_json(texture_->outcome, texture_->plan, ext);
     report["texture"]["wireBytes"] = texture_->wireBytes;
-    report["texture"]["packs"] = ext.textures.front().packUri.empty() ? "absent" : texture_->packsRefused ? "range refused: tile files used" : "range requests";
+    if (texture_->outcome.stepCount > 0)
+      report["texture"]["stream"] = texture_->packsRefused ? "range refused: one plain request" : "range requests";
+    else
+      report["texture"]["packs"] = ext.textures.front().packUri.empty() ? "absent" : texture_->packsRefused ? "range refused: tile files used" : "range requests";
     nlohmann::json written = nlohmann::json::array();
     for (std::size_t t = 0; t < ext.textures.size(); ++t) {
       const int image = image_of_texture(model_, ext.textures[t].texture);
-      const OutputTexture out = output_texture(canvases_[t], texture_->outcome, int(t));
+      const OutputTexture out = output_texture(canvases_[t], texture_->outcome, int(t), ext.textures[t].qualities.back());
       if (image >= 0 && out.tiles > 0) images_[std::size_t(image)] = {out.jpeg, "image/jpeg"};
       written.push_back({{"texture", t}, {"tilesDelivered", out.tiles}, {"jpegQuality", out.quality}, {"bytes", out.tiles ? out.jpeg.size() : 0}});
     }

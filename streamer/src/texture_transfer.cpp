@@ -3,14 +3,23 @@
 #include <algorithm>
 #include <cmath>
 
+#include "progressive_transfer.h"
 #include "texmesh/user_error.h"
 #include "texture_canvas.h"
 #include "tile_fetcher.h"
 
 namespace texmesh {
 
+bool streams_ready(const StreamingExtension& ext, const std::vector<TileTables>& tables) {
+  if (ext.textures.empty() || tables.size() != ext.textures.size()) return false;
+  for (std::size_t t = 0; t < ext.textures.size(); ++t)
+    if (!ext.textures[t].progressive || !tables[t].progressive || !tables[t].rd) return false;
+  return true;
+}
+
 TextureTransfer transfer_texture(Transport& transport, const StreamingExtension& ext, const std::vector<TileTables>& tables, std::size_t level,
                                  const TextureTransferOptions& o, std::vector<TextureCanvas>* canvases, Progress& progress) {
+  if (o.policy == SchedulePolicy::Progressive && !o.recorded && streams_ready(ext, tables)) return transfer_progressive(transport, ext, tables, level, o, canvases, progress);
   TextureTransfer out;
   out.plan = plan_tiles(ext, tables, level, o.T0, o.beta0);
   const TilePlan& plan = out.plan;

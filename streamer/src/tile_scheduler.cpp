@@ -16,13 +16,14 @@ const char* policy_name(SchedulePolicy p) {
     case SchedulePolicy::Static: return "static";
     case SchedulePolicy::Deadline: return "deadline";
     case SchedulePolicy::RateDistortion: return "rd";
+    case SchedulePolicy::Progressive: return "progressive";
   }
   return "?";
 }
 
 std::optional<SchedulePolicy> parse_policy(const std::string& name) {
   for (SchedulePolicy p : {SchedulePolicy::Paper, SchedulePolicy::Smoothed, SchedulePolicy::Equal, SchedulePolicy::Static, SchedulePolicy::Deadline,
-                          SchedulePolicy::RateDistortion})
+                          SchedulePolicy::RateDistortion, SchedulePolicy::Progressive})
     if (name == policy_name(p)) return p;
   return std::nullopt;
 }
@@ -334,6 +335,7 @@ std::unique_ptr<TileScheduler> make_scheduler(SchedulePolicy p, const TilePlan& 
     case SchedulePolicy::Static: return std::make_unique<StaticScheduler>(plan);
     case SchedulePolicy::Deadline: return std::make_unique<DeadlineScheduler>(plan);
     case SchedulePolicy::RateDistortion:
+    case SchedulePolicy::Progressive:  // the ladder's part of it: bundles without the stream
       if (plan.lambdaCount == 0) return std::make_unique<DeadlineScheduler>(plan);
       return make_rate_distortion_scheduler(plan, base_share);
   }

@@ -5,7 +5,8 @@ and the report are on disk). Every GLB written, partial ones included, must pass
 
 Cases: constant 25 KB/s and 50 KB/s with a 10 s limit (exit within the limit plus 2%); the server killed
 at 3 s (a valid GLB of what arrived, exit 4); a server that drips one byte per second (exit by the limit);
-SIGINT during the mesh phase (exit 130 with a valid GLB).
+SIGINT during the mesh phase (exit 130 with a valid GLB); the progressive stream at 50 and 100 KB/s (a
+prefix of it by the limit).
 
 Usage: deadline_test.py CLI BUNDLES OUT [--table FILE TRACES]   (exit 77 = skipped: no bundles)
 With --table it also streams at 25/50/100/200/1000 KB/s and over every two-column trace scaled to a
@@ -40,10 +41,10 @@ def paced_server(*args):
     return script_server("paced_server.py", bundles, args)
 
 
-def timed_stream(port, name, limit=LIMIT, extra=(), interrupt_at=None):
+def timed_stream(port, name, limit=LIMIT, extra=(), interrupt_at=None, core="Maria-gltf/Maria.gltf"):
     """Runs the client; returns (exit code, wall seconds from its start to its exit, report or None, stderr)."""
     glb, report = os.path.join(out, f"{name}.glb"), os.path.join(out, f"{name}.json")
-    cmd = [cli, "stream", f"http://127.0.0.1:{port}/Maria-gltf/Maria.gltf", "-o", glb, "--report", report, "--time-limit", f"{limit}s", *extra]
+    cmd = [cli, "stream", f"http://127.0.0.1:{port}/{core}", "-o", glb, "--report", report, "--time-limit", f"{limit}s", *extra]
     start = time.monotonic()
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if interrupt_at is not None:
@@ -77,6 +78,19 @@ for rate in (25e3, 50e3):
     c.expect(wall <= LIMIT * 1.02, f"{rate / 1000:.0f} KB/s: wall clock {wall:.2f} s within the {LIMIT:.0f} s limit + 2%")
     if r:
         check_glb(name, f"{rate / 1000:.0f} KB/s")
+
+# The progressive stream (the GLB bundle has one), cut by the deadline: its runs are sized to the time
+# left, and the one the deadline cuts keeps its whole steps (at 25 KB/s the core alone takes the limit).
+for rate in (50e3, 100e3):
+    name = f"progressive-{int(rate / 1000)}"
+    with paced_server("--rate", str(rate)) as (port, _):
+        code, wall, r, err = timed_stream(port, name, extra=("--policy", "progressive"), core="Maria-glb/Maria.glb")
+    c.expect(code == 0 and r is not None and r["policy"] == "progressive", f"progressive at {rate / 1000:.0f} KB/s: exit 0 ({code}: {err[-300:]})")
+    c.expect(wall <= LIMIT * 1.02, f"progressive at {rate / 1000:.0f} KB/s: wall clock {wall:.2f} s within the {LIMIT:.0f} s limit + 2%")
+    if r:
+        t = r["texture"]
+        c.expect(0 < t.get("streamSteps", 0) < t.get("streamStepCount", 0), f"progressive at {rate / 1000:.0f} KB/s: a prefix of the stream ({t.get('streamSteps')} of {t.get('streamStepCount')} steps)")
+        check_glb(name, f"progressive at {rate / 1000:.0f} KB/s")
 
 with paced_server("--rate", "100000", "--die-after", "3") as (port, _):
     code, wall, r, err = timed_stream(port, "killed")

@@ -81,6 +81,35 @@ for label, server, packs in (("nginx", nginx_server, "range requests"), ("python
     if all_tiles_at_top(r) and os.path.exists(local):
         c.expect(filecmp.cmp(local, path(f"http-{port}.glb"), shallow=False), f"{label}: received GLB identical to the local stream's")
 
+# The progressive stream (the GLB bundles carry one) over both servers: runs of Range requests from nginx,
+# one plain request from http.server; on a fast link it comes whole, the same picture either way.
+progressive_glbs = []
+for label, server, how in (("nginx", nginx_server, "range requests"), ("python http.server", python_http_server, "range refused: one plain request")):
+    port = free_port()
+    glb = path(f"progressive-{port}.glb")
+    with server(bundles, port):
+        code, err, r = stream(cli, f"http://127.0.0.1:{port}/Maria-glb/Maria.glb", glb, path(f"progressive-{port}.json"),
+                              ["--time-limit", f"{LIMIT}s", "--policy", "progressive"])
+    if not c.expect(code == 0 and r is not None, f"progressive, {label}: exit 0 ({err})"):
+        continue
+    check_report(c, r, f"progressive, {label}", LIMIT)
+    t = r["texture"]
+    steps = [e for e in t["tiles"] if "scans" in e and "fault" not in e and not e.get("cancelled")]
+    c.expect(r["policy"] == "progressive" and t.get("stream") == how, f"progressive, {label}: the stream read by {how} (report: {t.get('stream')})")
+    c.expect(0 < t["streamSteps"] == t["streamStepCount"] == len(steps), f"progressive, {label}: every step of the stream arrived ({t['streamSteps']} of {t['streamStepCount']})")
+    progressive_glbs.append(glb)
+if len(progressive_glbs) == 2:
+    c.expect(filecmp.cmp(*progressive_glbs, shallow=False), "progressive: the same GLB from either server")
+
+# The progressive stream cut by the deadline on a trace: what came is a prefix of the stream, in time.
+maria_glb = os.path.join(bundles, "Maria-glb", "Maria.glb")
+code, err, r = stream(cli, maria_glb, path("progressive-trace.glb"), path("progressive-trace.json"),
+                      ["--time-limit", "6s", "--trace", trace, "--trace-offset", "40", "--latency", "0.02", "--policy", "progressive"])
+if c.expect(code == 0 and r is not None, f"progressive over a trace: exit 0 ({err})"):
+    check_report(c, r, "progressive over a trace", 6.0)
+    t = r["texture"]
+    c.expect(0 < t["streamSteps"] < t["streamStepCount"], f"progressive over a trace: the deadline cut the stream ({t['streamSteps']} of {t['streamStepCount']} steps)")
+
 # Faults: retried while time allows, else the tile keeps the fallback; the deadline holds; all are listed.
 FAULTS = [
     ("404", ["--every", "5"], "HTTP 404", False),

@@ -16,7 +16,8 @@ struct TileEvent {
   std::size_t order = 0;  // position in the transmission
   int texture = 0;
   std::uint32_t tile = 0;
-  int quality = 0;        // JPEG quality
+  int quality = 0;        // JPEG quality (0 for a step of the progressive stream)
+  std::uint32_t scans = 0;  // a step of the progressive stream: the tile's scans after it
   std::uint64_t bytes = 0;
   double start = 0, est = 0, act = 0;  // seconds; est and act per the paper's notation
   double deltaT = 0;                  // est - act (eq. 10)
@@ -38,6 +39,7 @@ struct TransferOutcome {
   int minQuality = 0;
   std::size_t delivered = 0, dropped = 0, upgrades = 0, cancelled = 0;
   std::size_t keptFallback = 0;  // not fetched: the fallback is as good as the tile at any quality
+  std::size_t steps = 0, stepCount = 0;  // the progressive stream: steps delivered, of all its steps
   std::vector<TileEvent> events;
 };
 

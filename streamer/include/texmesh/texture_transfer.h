@@ -43,6 +43,10 @@ struct TextureTransfer {
   std::vector<std::string> problems;  // recorded tiles that the plan does not have
 };
 
+// Whether the progressive policy can read the bundle's stream: every texture has one and its tables
+// were read (read_progressive_tables); else that policy runs the ladder as `rd`.
+bool streams_ready(const StreamingExtension& ext, const std::vector<TileTables>& tables);
+
 // `canvases[t]` receives texture t's decoded tiles; pass nullptr to fetch and check without decoding.
 TextureTransfer transfer_texture(Transport& transport, const StreamingExtension& ext, const std::vector<TileTables>& tables, std::size_t level,
                                  const TextureTransferOptions& options, std::vector<TextureCanvas>* canvases, Progress& progress);

@@ -23,6 +23,9 @@
 //              then upgrades to the target row, again by gain per byte; no tile is fetched at a quality
 //              the plan would lower, and a tile whose fallback is as good as its bytes would buy is not
 //              fetched. A bundle without the tables falls back to `deadline`.
+//  - progressive: the bundle's progressive stream (spec, ProgressiveTiles), whose order is fixed at
+//              convert time: no scheduler, only runs of its steps from the start of the file until the
+//              deadline (progressive_transfer.h). A bundle without the stream falls back to `rd`.
 #pragma once
 
 #include <algorithm>
@@ -47,9 +50,10 @@ inline constexpr double kDeadlineReserve = 0.003;
 // since an upgrade fetches the whole tile again).
 inline constexpr double kAnytimeBaseShare = 0.3;
 
-enum class SchedulePolicy { Paper, Smoothed, Equal, Static, Deadline, RateDistortion };
+enum class SchedulePolicy { Paper, Smoothed, Equal, Static, Deadline, RateDistortion, Progressive };
 
-// A policy's name in reports and options ("rd", "deadline", "paper", "smoothed", "equal", "static"), and
+// A policy's name in reports and options ("rd", "progressive", "deadline", "paper", "smoothed", "equal",
+// "static"), and
 // back; parse_policy gives nothing for any other name.
 const char* policy_name(SchedulePolicy policy);
 std::optional<SchedulePolicy> parse_policy(const std::string& name);

@@ -23,6 +23,9 @@ struct FetchResult {
   double seconds = 0;          // how long the request took, on the transport's clock
   bool rangeHonoured = true;   // false when a Range request was answered with the whole file (and abandoned)
   std::string error;           // when !ok: "HTTP 404", "timed out", "connection reset", ...
+  // When the deadline (or the give-up rule) ended a successful answer early: the bytes that had come, in
+  // order from the start of what was asked for (a client of the progressive stream keeps them).
+  std::vector<std::uint8_t> cutShort;
 };
 
 // A transfer is judged hopeless (its rate so far cannot bring the rest by the deadline) only after this
