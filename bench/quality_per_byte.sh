@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Quality per byte (docs/streaming.md, "Quality per byte"): converts the shared scans, replays every
 # shared trace scaled to 50 KB/s with a 20 s texture limit through the client's own loop, and compares the
-# delivered texture with uniform quality, the paper's eq. 5 and one whole-image JPEG at equal bytes
+# delivered texture (rd, eq. 5 and the progressive stream) with uniform quality, the paper's eq. 5 and one whole-image JPEG at equal bytes
 # (bench_texture_quality), in screen space too for the median and the worst run (tests/js/screen_quality.mjs,
 # three.js in headless Chromium; needs `npm ci` in tests/js); then progressive JPEG tiles against the
 # ladder (bench_progressive_tiles).
@@ -25,7 +25,7 @@ for scan in "${scans[@]}"; do
   read -r obj texture <<<"$scan"
   name=$(dirname "$obj")
   core="$out/$name/$(basename "${obj%.obj}").gltf"
-  [ -f "$core" ] || "$build/cli/texmesh-gltf" -q convert "$data/meshes/$obj" -o "$out/$name"
+  [ -f "$core" ] || "$build/cli/texmesh-gltf" -q convert "$data/meshes/$obj" -o "$out/$name" --progressive
   echo "### $name"
   "$build/bench/bench_texture_quality" "$core" "$data/meshes/$texture" "${traces[@]}" --offsets 3 --base-shares "$shares" \
     --json "$out/$name.quality.json" --glbs "$out/$name.glbs" | sed -n '/^Gain/,$p'

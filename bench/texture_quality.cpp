@@ -5,7 +5,9 @@
 //    (bytes: every request's share of its transfer time by then, failed and superseded ones included);
 //  - uniform: every used tile at one ladder quality, PSNR linear in bytes between neighbouring steps
 //    (the fallback at 0 bytes);
-//  - one whole-image JPEG of the texture at each ladder quality, the same way.
+//  - one whole-image JPEG of the texture at each ladder quality, the same way;
+//  - with a progressive stream in the bundle, the `progressive` policy's delivery too (the stream's tiles
+//    decoded at each scan count a step leaves them at).
 // Errors are measured on decoded pixels (the bundle's tile files, spliced and decoded; the fallback
 // scaled up as the client shows it) against the original texture, over the texels the finest level's
 // UVs reach: plain PSNR and PSNR with texels weighted by the surface they cover. The first texture only.
@@ -36,6 +38,7 @@
 #include "texmesh/jpeg_codec.h"
 #include "texmesh/level_export.h"
 #include "texmesh/level_reader.h"
+#include "texmesh/progressive_tile.h"
 #include "texmesh/streaming_bundle_file.h"
 #include "texmesh/texture_transfer.h"
 #include "texmesh/tile_addressing.h"
@@ -252,6 +255,32 @@ int main(int argc, char** argv) {
     }
     std::sort(whole.begin(), whole.end(), [](const Point& a, const Point& b) { return a.bytes < b.bytes; });
 
+    // The progressive stream, when the bundle has one: every tile after every scan count a step leaves it
+    // at, decoded from the stream file.
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::pair<double, double>> stream_error;  // (tile, scans) -> (plain, surface)
+    if (tex.progressive && tables.progressive) {
+      const ProgressiveTiles& pg = *tex.progressive;
+      const ProgressiveTables& pt = *tables.progressive;
+      const std::vector<std::uint8_t> file = bench::read_file(bundle.folder / pg.uri);
+      if (file.size() != pg.byteLength) throw std::runtime_error(pg.uri + ": not the size the bundle declares");
+      const std::vector<std::uint64_t> step_bytes = progressive_step_bytes(pt, pg.scans);
+      std::vector<std::vector<std::span<const std::uint8_t>>> scans_of(tiles);
+      std::uint64_t at = pg.headerLength;
+      for (std::size_t i = 0; i < step_bytes.size(); ++i) {
+        const std::uint32_t t = pt.steps[2 * i], n = pt.steps[2 * i + 1];
+        for (std::size_t k = scans_of[t].size(); k < n; ++k) {
+          scans_of[t].push_back(std::span<const std::uint8_t>(file).subspan(std::size_t(at), pt.scanSizes[t * pg.scans + k]));
+          at += pt.scanSizes[t * pg.scans + k];
+        }
+        const TileRect r = tile_rect(tex, t);
+        int w = 0, h = 0;
+        const std::vector<std::uint8_t> px =
+            decode_jpeg(progressive_tile_jpeg(std::span<const std::uint8_t>(file).first(std::size_t(pg.headerLength)), pg.strips[pt.tileStrips[t]], scans_of[t]), ref.channels, w, h);
+        stream_error[{t, n}] = {weighted_squared_error(px.data(), ref, e.plainWeights, int(r.x0), int(r.y0), w, h),
+                                weighted_squared_error(px.data(), ref, e.surfaceWeights, int(r.x0), int(r.y0), w, h)};
+      }
+    }
+
     struct Config {
       std::string name;
       SchedulePolicy policy;
@@ -260,6 +289,7 @@ int main(int argc, char** argv) {
     std::vector<Config> configs;
     for (double share : shares) configs.push_back({"rd(base " + std::to_string(int(std::lround(share * 100))) + "%)", SchedulePolicy::RateDistortion, share});
     configs.push_back({"deadline(eq.5)", SchedulePolicy::Deadline, 0});
+    if (!stream_error.empty()) configs.push_back({"progressive", SchedulePolicy::Progressive, 0});
     const std::vector<double> cuts{0.25, 0.5, 0.75, 1.0};
 
     nlohmann::json report;
@@ -297,16 +327,25 @@ int main(int argc, char** argv) {
           for (double cut : cuts) {
             const double at = cut * limit;
             std::vector<int> have(tiles, -1);
+            std::vector<std::uint32_t> scans(tiles, 0);  // the stream's steps: a step is shown when its run has come
             double bytes = 0;
             for (const TileEvent& ev : tt.outcome.events) {
               bytes += double(ev.bytes) * std::clamp((at - ev.start) / std::max(ev.act, 1e-9), 0.0, 1.0);
-              if (ev.fault.empty() && ev.start + ev.act <= at + 1e-9) {
+              if (!ev.fault.empty()) continue;
+              if (ev.scans && ev.start + ev.act <= at + 1e-9) {
+                scans[ev.tile] = std::max(scans[ev.tile], ev.scans);
+              } else if (!ev.scans && ev.start + ev.act <= at + 1e-9) {
                 const std::size_t q = std::size_t(std::find(tex.qualities.begin(), tex.qualities.end(), ev.quality) - tex.qualities.begin());
                 have[ev.tile] = std::max(have[ev.tile], int(q));
               }
             }
             double plain = 0, surface = 0;
-            for (std::size_t t = 0; t < tiles; ++t) {
+            for (std::uint32_t t = 0; t < tiles; ++t) {
+              if (scans[t]) {
+                const auto& [sp, ss] = stream_error.at({t, scans[t]});
+                plain += sp, surface += ss;
+                continue;
+              }
               plain += have[t] < 0 ? e.plainFallback[t] : e.plain[std::size_t(have[t]) * tiles + t];
               surface += have[t] < 0 ? e.surfaceFallback[t] : e.surface[std::size_t(have[t]) * tiles + t];
             }
