@@ -40,7 +40,7 @@ std::vector<SchedulePolicy> parse_policies(const std::string& text) {
 
 Command add_simulate_command(CLI::App& app, const GlobalOptions&) {
   struct Options {
-    std::string bundle, protocol = "paper", beta0 = "20:53:3", timeLimit = "auto", policies = "paper,smoothed,equal,deadline,static,rd", traceMean;
+    std::string bundle, protocol = "paper", beta0 = "20:53:3", timeLimit = "auto", policies = "paper,smoothed,equal,deadline,static,rd,progressive", traceMean;
     std::vector<std::string> traces;
     int level = -1, offsets = 40;
     double latency = 0;
@@ -52,8 +52,8 @@ Command add_simulate_command(CLI::App& app, const GlobalOptions&) {
               "  texmesh-gltf simulate bundles/statue/statue.gltf --protocol realistic --trace traces/*/* --time-limit 10s --json\n\n"
               "Units: KB = 1000 bytes. Policies: paper (Algorithm 1), smoothed (harmonic mean of the last 5 throughputs),\n"
               "equal (deficit shared equally), static (default qualities), deadline (texmesh's re-planning policy over Gamma),\n"
-              "rd (the same over the rate-distortion tables, anytime order; the stream default), progressive (the bundle's\n"
-              "progressive stream read until the deadline; a bundle without one runs rd).");
+              "rd (the same over the rate-distortion tables, anytime order), progressive (the bundle's progressive stream\n"
+              "read until the deadline, the stream default; a bundle without one runs rd).");
   sub->add_option("bundle", o->bundle, "The bundle's .gltf or .glb (e.g. bundles/statue/statue.gltf)")->required();
   sub->add_option("--trace", o->traces, "Bandwidth trace file(s), two-column or Mahimahi (e.g. --trace traces/fcc/trace_7289)")->required();
   sub->add_option("--protocol", o->protocol, "'paper' (one trace, beta0 swept, T0 = D/beta0) or 'realistic' (random starts in every trace) (e.g. --protocol realistic)")

@@ -34,7 +34,7 @@ std::pair<std::string, std::string> split_source(const std::string& source) {
 
 Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
   struct Options {
-    std::string source, output, report, timeLimit = "10s", bandwidth, trace, policy = "rd", tilesFrom;
+    std::string source, output, report, timeLimit = "10s", bandwidth, trace, policy = "progressive", tilesFrom;
     std::optional<double> distance;
     int level = -1;
     double traceOffset = 0, latency = 0, fov = 45, viewport = 1080, threshold = 1, stall = 5, meshShare = 0.5;
@@ -63,8 +63,8 @@ Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--pixel-threshold", o->threshold, "Largest tolerated geometric error on screen, pixels (e.g. --pixel-threshold 2)")
       ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
-  sub->add_option("--policy", o->policy, "Tile scheduling: rd (rate-distortion, the default), progressive (the bundle's progressive stream, from convert --progressive; else rd), "
-                  "deadline, paper, smoothed, equal or static (e.g. --policy progressive)")->capture_default_str();
+  sub->add_option("--policy", o->policy, "Texture scheduling: progressive (the default: the bundle's progressive stream, from convert --progressive; a bundle "
+                  "without one runs rd), rd (rate-distortion over the tile ladder), deadline, paper, smoothed, equal or static (e.g. --policy paper)")->capture_default_str();
   auto* tiles_from = sub->add_option("--tiles-from", o->tilesFrom,
                                      "Fetch exactly the tiles this report lists as arrived, in its order and at its qualities, at the level it reached "
                                      "(a report of stream or of the browser runtime), instead of scheduling (e.g. --tiles-from page-report.json)");

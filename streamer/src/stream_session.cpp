@@ -420,7 +420,9 @@ StreamResult Session::run() {
   nlohmann::json& report = result_.report;
   report["units"] = {{"time", "seconds"}, {"bytes", "bytes"}, {"bandwidth", "bytes per second (1 KB = 1000 bytes)"}};
   report["source"] = t_.location(core_uri_);
-  report["policy"] = o_.recordedTiles ? "recorded" : policy_name(o_.policy);
+  // The policy that runs: progressive needs the bundle's stream, and runs rd without it.
+  report["policy"] = o_.recordedTiles ? "recorded" : policy_name(o_.policy == SchedulePolicy::Progressive && !progressive_wanted() ? SchedulePolicy::RateDistortion : o_.policy);
+  if (o_.policy == SchedulePolicy::Progressive && !progressive_wanted() && !o_.recordedTiles) report["policyAsked"] = policy_name(o_.policy);
   report["timeLimit"] = o_.timeLimit;
   report["beta0Source"] = o_.bandwidth > 0 ? "given" : "measured on the mesh phase's requests";
   refine_mesh();

@@ -43,7 +43,7 @@ struct StreamOptions {
   std::optional<double> distance;  // viewing distance, model units; default: the model fills the view
   ViewSetup view;
   std::optional<std::size_t> level;  // the level the view asks for, instead of choosing it by distance
-  SchedulePolicy policy = SchedulePolicy::RateDistortion;
+  SchedulePolicy policy = SchedulePolicy::Progressive;  // the bundle's progressive stream, else rd
   // Instead of `policy`: exactly these tiles, in order (a recorded session reproduced; see recorded_tiles.h).
   std::optional<std::vector<RecordedTile>> recordedTiles;
   std::function<bool()> cancelled;   // polled throughout: true ends the transfer, and what arrived is kept
