@@ -89,7 +89,8 @@ Command add_stream_command(CLI::App& app, const GlobalOptions& global) {
             if (!o->tilesFrom.empty()) {
               RecordedTiles recorded = read_recorded_tiles(o->tilesFrom);
               if (!so.level) so.level = recorded.level;
-              so.recordedTiles = std::move(recorded.tiles);
+              if (recorded.streamSteps) so.recordedSteps = recorded.streamSteps;
+              else so.recordedTiles = std::move(recorded.tiles);
             }
             so.cancelled = cancel_requested;
             const auto [base, core] = split_source(o->source);

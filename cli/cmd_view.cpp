@@ -41,7 +41,7 @@ Command add_view_command(CLI::App& app, const GlobalOptions& global) {
     std::string bundle;
     int port = 8080;
     double limit = 10;
-    std::string policy = "rd";
+    std::string policy = "progressive";
     std::string portFile;
     std::string webDir = TEXMESH_WEB_DIR;
     std::string threeDir = TEXMESH_WEB_DIR "/node_modules/three";
@@ -52,8 +52,9 @@ Command add_view_command(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("bundle", o->bundle, "The bundle folder, or its .gltf/.glb (e.g. bundles/statue)")->required();
   sub->add_option("--port", o->port, "Port on 127.0.0.1; 0 picks a free one (e.g. --port 8080)")->check(CLI::Range(0, 65535));
   sub->add_option("--limit", o->limit, "The viewer's time limit in seconds, from the page's load (e.g. --limit 8)")->check(CLI::PositiveNumber);
-  sub->add_option("--policy", o->policy, "The tile scheduler (rd, deadline, paper, smoothed, equal, static)")
-      ->check(CLI::IsMember({"rd", "deadline", "paper", "smoothed", "equal", "static"}));
+  sub->add_option("--policy", o->policy, "The texture's scheduling: progressive (the default: the bundle's stream; without one, rd), rd, deadline, paper, smoothed, "
+                  "equal or static (e.g. --policy rd)")
+      ->check(CLI::IsMember({"progressive", "rd", "deadline", "paper", "smoothed", "equal", "static"}));
   sub->add_option("--port-file", o->portFile, "Write the port to this file once listening (for scripts)");
   sub->add_option("--web-dir", o->webDir, "The browser runtime's folder (its src, dist and viewer)");
   sub->add_option("--three-dir", o->threeDir, "three.js's package folder (npm ci in web/ installs it)");

@@ -144,17 +144,24 @@ std::vector<ByteRange> table_ranges(const CoreDocument& core, std::size_t level,
     if (v.at("buffer").get<int>() != core.ext.tables) throw UserError("a tile table's buffer view is not in the tables buffer");
     views.push_back({v.value("byteOffset", std::uint64_t(0)), v.at("byteLength").get<std::uint64_t>()});
   };
-  // The rd policy plans over the rate-distortion tables only when every texture has them.
-  for (const TiledTexture& t : core.ext.textures) rate_distortion = rate_distortion && t.rateDistortion;
+  // The rd policy plans over the rate-distortion tables only when every texture has them; the stream is
+  // read only when every texture has one.
+  for (const TiledTexture& t : core.ext.textures) {
+    rate_distortion = rate_distortion && t.rateDistortion;
+    progressive = progressive && t.progressive && t.rateDistortion;
+  }
   try {
     for (const TiledTexture& t : core.ext.textures) {
-      add(t.sizes);
       add(t.usedTiles);
+      if (progressive) {  // its steps, and the fallback's distortions their gains start from
+        for (int view : {t.rateDistortion->fallbackDistortions, t.progressive->tileStrips, t.progressive->scanSizes, t.progressive->steps, t.progressive->stepDistortions})
+          add(view);
+        continue;
+      }
+      add(t.sizes);
       if (rate_distortion) {
         const RateDistortion& rd = *t.rateDistortion;
         for (int view : {rd.distortions, rd.fallbackDistortions, rd.lambda.values, rd.lambda.totalSizes, rd.lambda.qualities}) add(view);
-        if (progressive && t.progressive)
-          for (int view : {t.progressive->tileStrips, t.progressive->scanSizes, t.progressive->steps, t.progressive->stepDistortions}) add(view);
       } else if (level < t.scales.size()) {
         add(t.scales[level].featureCounts);
         add(t.scales[level].gamma.totalSizes);

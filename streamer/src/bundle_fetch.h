@@ -53,8 +53,9 @@ MeshStep next_mesh_step(const CoreDocument& core, std::size_t current, std::size
 
 // Byte ranges of the tables buffer that a client of `level` reads: the size and used-tile tables of
 // every texture, and either that level's feature counts and Gamma tables or (`rate_distortion`, when
-// every texture has them) the rate-distortion tables, with `progressive` also the progressive tiles'
-// tables of the textures that have them; neighbours closer than a few KB merged.
+// every texture has them) the rate-distortion tables; with `progressive`, when every texture has the
+// stream, only what its reader uses (the used tiles, the fallback's distortions and the stream's
+// tables); neighbours closer than a few KB merged.
 std::vector<ByteRange> table_ranges(const CoreDocument& core, std::size_t level, bool rate_distortion, bool progressive = false);
 
 // Parses the core with `fetched` (uri -> bytes) for the buffers and images already fetched; every other

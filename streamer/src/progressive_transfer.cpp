@@ -26,7 +26,6 @@ struct StreamState {
   std::vector<std::uint32_t> scans;                   // per tile: scans held
   std::vector<double> error;                          // per tile: its distortion now
   std::vector<bool> broken;                           // per tile: its bytes did not decode (it keeps what it showed)
-  std::vector<bool> inStream;                         // per tile: some step brings it scans
 
   std::size_t stepCount() const { return stepBytes.size(); }
   double gain(std::size_t i) const {
@@ -46,8 +45,6 @@ StreamState start_stream(const TiledTexture& tex, const TileTables& tables) {
   s.data.resize(tiles);
   s.scans.assign(tiles, 0);
   s.broken.assign(tiles, false);
-  s.inStream.assign(tiles, false);
-  for (std::size_t i = 0; i < s.stepBytes.size(); ++i) s.inStream[s.tables->steps[2 * i]] = true;
   s.error.assign(tables.rd->fallbackDistortions.begin(), tables.rd->fallbackDistortions.end());
   return s;
 }
@@ -98,7 +95,7 @@ TextureTransfer transfer_progressive(Transport& transport, const StreamingExtens
     std::size_t which = streams.size();
     for (std::size_t t = 0; t < streams.size(); ++t)
       if (streams[t].next < streams[t].stepCount() && (which == streams.size() || streams[t].gain(streams[t].next) > streams[which].gain(streams[which].next))) which = t;
-    if (which == streams.size()) break;  // every stream has come whole
+    if (which == streams.size() || (o.stepLimit && held >= *o.stepLimit)) break;  // every stream has come whole, or the steps asked for
     StreamState& s = streams[which];
     double rival = -INFINITY;
     for (std::size_t t = 0; t < streams.size(); ++t)
@@ -106,7 +103,8 @@ TextureTransfer transfer_progressive(Transport& transport, const StreamingExtens
     const double budget = link.affordable(std::min(deadline - now, kStreamRunSeconds));
     std::size_t end = s.next;
     std::uint64_t run_bytes = 0;
-    while (end < s.stepCount() && (end == s.next || (double(run_bytes + s.stepBytes[end]) <= budget && s.gain(end) >= rival))) run_bytes += s.stepBytes[end++];
+    const std::size_t last = o.stepLimit ? std::min(s.stepCount(), s.next + (*o.stepLimit - held)) : s.stepCount();
+    while (end < last && (end == s.next || (double(run_bytes + s.stepBytes[end]) <= budget && s.gain(end) >= rival))) run_bytes += s.stepBytes[end++];
     const std::uint64_t from = s.header.empty() ? 0 : s.stepOffsets[s.next];
     const std::uint64_t to = s.stepOffsets[end - 1] + s.stepBytes[end - 1];
     const ProgressiveTiles& p = *s.tex->progressive;
@@ -231,28 +229,7 @@ TextureTransfer transfer_progressive(Transport& transport, const StreamingExtens
   } catch (const Cancelled&) {
     out.interrupted = true;
   }
-  // Per tile of the plan: delivered when some step came, its fallback kept when the stream has no step
-  // for it (nothing beats the fallback), dropped when the deadline came first.
-  std::vector<int> state(out.plan.items.size(), -1);
-  for (std::size_t i = 0; i < out.plan.items.size(); ++i) {
-    const TileItem& it = out.plan.items[i];
-    if (streams[std::size_t(it.texture)].scans[it.tile] > 0) state[i] = it.qualities.back();
-  }
-  out.outcome = summarize_transfer(out.plan, std::move(events), state, o.T0);
-  TransferOutcome& oc = out.outcome;
-  oc.keptFallback = oc.dropped = oc.delivered = 0;
-  for (std::size_t i = 0; i < out.plan.items.size(); ++i) {
-    const TileItem& it = out.plan.items[i];
-    const StreamState& s = streams[std::size_t(it.texture)];
-    if (s.scans[it.tile] > 0) ++oc.delivered;
-    else if (s.inStream[it.tile]) ++oc.dropped;
-    else ++oc.keptFallback;
-  }
-  oc.meanQuality = 0;
-  oc.minQuality = 0;
-  oc.steps = held;
-  oc.stepCount = total_steps;
-  oc.unused = oc.finish < o.T0 && held < total_steps ? (o.T0 - oc.finish) / o.T0 : 0;
+  out.outcome = summarize_stream(out.plan, tables, std::move(events), o.T0);
   return out;
 }
 

@@ -92,13 +92,16 @@ RecordedTiles read_recorded_tiles(const std::string& path) {
       throw UserError(path + ": no texture.tiles list (a report of `stream` or of the browser runtime has one)");
     for (const auto& e : report["texture"]["tiles"]) {
       if (e.contains("fault") || e.value("cancelled", false)) continue;
-      if (e.contains("scans"))  // the stream's steps are its file's prefix: the same trace and limit reproduce it
-        throw UserError(path + ": a session of the progressive stream, whose tiles are steps of one file, not tiles to fetch again (stream with --policy progressive instead)");
+      if (e.contains("scans")) {  // a step of the progressive stream: the steps that came are its first ones
+        out.streamSteps = out.streamSteps.value_or(0) + 1;
+        continue;
+      }
       out.tiles.push_back({e.at("texture").get<int>(), e.at("tile").get<std::uint32_t>(), e.at("quality").get<int>()});
     }
   } catch (const nlohmann::json::exception& e) {
     throw UserError(path + ": malformed report: " + e.what());
   }
+  if (out.streamSteps && !out.tiles.empty()) throw UserError(path + ": lists both steps of the progressive stream and tiles of the ladder");
   return out;
 }
 

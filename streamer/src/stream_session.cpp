@@ -111,7 +111,7 @@ class Session {
   bool fetch_tables();
   // The progressive policy, and every texture has the stream (else that policy runs the ladder).
   bool progressive_wanted() const {
-    if (o_.policy != SchedulePolicy::Progressive || o_.recordedTiles || core_.ext.textures.empty()) return false;
+    if ((o_.policy != SchedulePolicy::Progressive && !o_.recordedSteps) || o_.recordedTiles || core_.ext.textures.empty()) return false;
     for (const TiledTexture& t : core_.ext.textures)
       if (!t.progressive || !t.rateDistortion) return false;
     return true;
@@ -351,6 +351,14 @@ void Session::stream_texture() {
   to.hardDeadline = deadline_;
   to.cancelled = [this] { return cancelled(); };
   if (o_.recordedTiles) to.recorded = &*o_.recordedTiles;
+  if (o_.recordedSteps) {
+    if (!progressive_wanted()) {
+      result_.problems.push_back("no texture tiles: the recording is of a progressive stream, which the bundle does not have");
+      return;
+    }
+    to.policy = SchedulePolicy::Progressive;
+    to.stepLimit = o_.recordedSteps;
+  }
   texture_ = transfer_texture(t_, ext, tables_, result_.level, to, &canvases_, progress_);
   result_.problems.insert(result_.problems.end(), texture_->problems.begin(), texture_->problems.end());
   if (texture_->interrupted) interrupted_ = true;
@@ -364,7 +372,7 @@ void Session::stream_texture() {
     if (!arrived.contains(tile)) source_failed_ = true;
   if (texture_->outcome.dropped > 0)
     result_.problems.push_back(std::to_string(texture_->outcome.dropped) + " of " + std::to_string(texture_->plan.items.size()) +
-                               " tiles keep the fallback texture (" + (o_.recordedTiles ? "not in the recording" : "the time ran out") + ", or they failed 3 times)");
+                               " tiles keep the fallback texture (" + (o_.recordedTiles || o_.recordedSteps ? "not in the recording" : "the time ran out") + ", or they failed 3 times)");
 }
 
 void Session::assemble() {
@@ -421,8 +429,8 @@ StreamResult Session::run() {
   report["units"] = {{"time", "seconds"}, {"bytes", "bytes"}, {"bandwidth", "bytes per second (1 KB = 1000 bytes)"}};
   report["source"] = t_.location(core_uri_);
   // The policy that runs: progressive needs the bundle's stream, and runs rd without it.
-  report["policy"] = o_.recordedTiles ? "recorded" : policy_name(o_.policy == SchedulePolicy::Progressive && !progressive_wanted() ? SchedulePolicy::RateDistortion : o_.policy);
-  if (o_.policy == SchedulePolicy::Progressive && !progressive_wanted() && !o_.recordedTiles) report["policyAsked"] = policy_name(o_.policy);
+  report["policy"] = o_.recordedTiles || o_.recordedSteps ? "recorded" : policy_name(o_.policy == SchedulePolicy::Progressive && !progressive_wanted() ? SchedulePolicy::RateDistortion : o_.policy);
+  if (o_.policy == SchedulePolicy::Progressive && !progressive_wanted() && !o_.recordedTiles && !o_.recordedSteps) report["policyAsked"] = policy_name(o_.policy);
   report["timeLimit"] = o_.timeLimit;
   report["beta0Source"] = o_.bandwidth > 0 ? "given" : "measured on the mesh phase's requests";
   refine_mesh();

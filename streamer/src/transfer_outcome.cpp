@@ -53,6 +53,41 @@ TransferOutcome summarize_transfer(const TilePlan& plan, std::vector<TileEvent> 
   return o;
 }
 
+TransferOutcome summarize_stream(const TilePlan& plan, const std::vector<TileTables>& tables, std::vector<TileEvent> events, double T0) {
+  std::vector<std::vector<std::uint32_t>> scans(tables.size());
+  std::vector<std::vector<bool>> in_stream(tables.size());
+  std::size_t steps = 0, step_count = 0;
+  for (std::size_t t = 0; t < tables.size(); ++t) {
+    const ProgressiveTables& pt = *tables[t].progressive;
+    scans[t].assign(pt.tileStrips.size(), 0);
+    in_stream[t].assign(pt.tileStrips.size(), false);
+    for (std::size_t i = 0; 2 * i + 1 < pt.steps.size(); ++i) in_stream[t][pt.steps[2 * i]] = true;
+    step_count += pt.steps.size() / 2;
+  }
+  for (const TileEvent& e : events)
+    if (e.fault.empty() && !e.cancelled && e.scans && std::size_t(e.texture) < scans.size() && e.tile < scans[std::size_t(e.texture)].size()) {
+      auto& have = scans[std::size_t(e.texture)][e.tile];
+      have = std::max(have, e.scans);
+      ++steps;
+    }
+  std::vector<int> state(plan.items.size(), -1);
+  for (std::size_t i = 0; i < plan.items.size(); ++i)
+    if (scans[std::size_t(plan.items[i].texture)][plan.items[i].tile] > 0) state[i] = 0;
+  TransferOutcome o = summarize_transfer(plan, std::move(events), state, T0);
+  o.keptFallback = o.dropped = o.delivered = 0;
+  for (const TileItem& it : plan.items) {
+    if (scans[std::size_t(it.texture)][it.tile] > 0) ++o.delivered;
+    else if (in_stream[std::size_t(it.texture)][it.tile]) ++o.dropped;
+    else ++o.keptFallback;
+  }
+  o.meanQuality = 0;  // the stream's steps have scans, not ladder qualities
+  o.minQuality = 0;
+  o.steps = steps;
+  o.stepCount = step_count;
+  o.unused = o.finish < T0 && steps < step_count ? (T0 - o.finish) / T0 : 0;
+  return o;
+}
+
 TileEvent start_event(const TilePlan& plan, const TileRequest& request, std::size_t order, double start) {
   const TileItem& item = plan.items[request.item];
   TileEvent e;

@@ -36,9 +36,22 @@ export class TexmeshScheduler {
     );
   }
 
-  /** {uri, byteLength, ranges: [[offset, length]]}: what to fetch of the tables buffer for `level`. */
-  tableRanges(level, rateDistortion) {
-    return this.#json(this.wasm._tm_table_ranges(this.handle, level, rateDistortion ? 1 : 0));
+  /**
+   * {uri, byteLength, ranges: [[offset, length]]}: what to fetch of the tables buffer for `level`;
+   * `progressive`: also the progressive stream's tables, when every texture has the stream.
+   */
+  tableRanges(level, rateDistortion, progressive = false) {
+    return this.#json(this.wasm._tm_table_ranges(this.handle, level, rateDistortion ? 1 : 0, progressive ? 1 : 0));
+  }
+
+  /** The progressive stream of every texture (web/wasm/scheduler_api.cpp, tm_stream_plan), or null without one. */
+  streamPlan() {
+    return this.#json(this.wasm._tm_stream_plan(this.handle));
+  }
+
+  /** The report of a read of the stream, from its events: the fields `texmesh-gltf stream` writes under "texture". */
+  streamReport(level, T0, beta0, events) {
+    return this.#withString(JSON.stringify(events), (e) => this.#json(this.wasm._tm_stream_report(this.handle, level, T0, beta0, e)));
   }
 
   /** The tables buffer at its declared length, the ranges above filled in. */

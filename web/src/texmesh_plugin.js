@@ -6,7 +6,7 @@ import { EXTENSION, TexmeshStream } from './texmesh_stream.js';
 
 const DEFAULTS = {
   timeLimit: 10, // seconds from the plugin's creation (the load's start) to the last texel
-  policy: 'rd', // the CLI's policies: rd, deadline, paper, smoothed, equal, static
+  policy: 'progressive', // the CLI's policies: progressive (the bundle's stream; without one, rd), rd, deadline, paper, smoothed, equal, static
   level: null, // the level to refine to (null: the coarsest whose error projects below pixelThreshold)
   camera: null, // the page's camera, for the level choice (null: a view framing the model)
   pixelThreshold: 1, // pixels of geometric error the view may show

@@ -2,10 +2,12 @@
 // mesh steps toward the level the view needs, the tables' rows, then the tiles. The scheduler (WebAssembly,
 // the CLI's C++) decides every step and which tile at which quality next; the transport fetches by Range
 // or as tile files; the target splices, decodes and copies each tile; the time each request took goes back
-// to the scheduler. Everything ends by the deadline: each request is aborted at its own, and nothing starts
+// to the scheduler (or, for a bundle's progressive stream, progressive_reader.js reads it in runs of steps).
+// Everything ends by the deadline: each request is aborted at its own, and nothing starts
 // after the limit.
 import { loadSchedulerModule, TexmeshScheduler } from './scheduler.js';
 import { LevelRefiner } from './level_refiner.js';
+import { readStream } from './progressive_reader.js';
 import { FetchOutcome, TileTransport } from './tile_transport.js';
 import { TiledTextureTarget, spliceJpeg } from './tiled_texture_target.js';
 
@@ -36,6 +38,10 @@ export class TexmeshStream {
     this.flushes = { count: 0, maxMs: 0, totalMs: 0 };
     this.lag = new MainThreadLag();
     this.flushTimer = null;
+    // The bundle's progressive stream when the policy asks for it and every texture has one (as the CLI
+    // decides); else the tile ladder, under rd for the progressive policy.
+    const textures = this.ext.textures ?? [];
+    this.readsStream = o.policy === 'progressive' && textures.length > 0 && textures.every((t) => t.progressive && t.rateDistortion);
   }
 
   // Bytes per second to plan with: the page's, else what the bundle's files came at so far, else 100 KB/s.
@@ -64,7 +70,8 @@ export class TexmeshStream {
       // The full-size targets cost a frame's worth of GPU work: not made when no tile could follow.
       if ((await this.fetchTables(level)) && this.textureTime() !== null) {
         await this.makeTargets();
-        await this.streamTiles(level);
+        if (this.readsStream) await this.streamProgressive(level, this.scheduler.streamPlan());
+        else await this.streamTiles(level);
       } else {
         this.finish(0);
       }
@@ -201,8 +208,7 @@ export class TexmeshStream {
   // The tables the plan needs: the byte ranges the C++ side names, or the whole file from a host without Range;
   // by the tiles' deadline, since they serve no purpose after it.
   async fetchTables(level) {
-    const rd = this.o.policy === 'rd';
-    const want = this.scheduler.tableRanges(level, rd);
+    const want = this.scheduler.tableRanges(level, this.o.policy === 'rd' || this.o.policy === 'progressive', this.readsStream);
     const buffer = new Uint8Array(want.byteLength);
     let whole = false;
     this.tablesBytes = 0;
@@ -312,6 +318,19 @@ export class TexmeshStream {
     this.finish(T0);
   }
 
+  // The texture phase of the progressive stream (progressive_reader.js), reported as the CLI reports it.
+  async streamProgressive(level, plan) {
+    const T0 = this.textureTime();
+    if (T0 === null) return this.finish(0);
+    const beta0 = this.plannedBeta0();
+    const events = await readStream(this, plan, beta0);
+    if (this.disposed) return;
+    clearTimeout(this.flushTimer);
+    this.flushTimer = null;
+    this.flush();
+    this.finish(T0, this.scheduler.streamReport(level, T0, beta0, events));
+  }
+
   // Tiles go to the GPU in batches, at most one every FLUSH_INTERVAL_MS: each batch rebuilds the mipmaps
   // once, which on a software renderer costs the main thread a few hundred milliseconds.
   scheduleFlush() {
@@ -341,12 +360,12 @@ export class TexmeshStream {
     return this.deadlineMs - Math.max(MIN_FINISH_RESERVE_MS, 1.5 * (this.flushes.maxMs + this.lag.maxMs));
   }
 
-  finish(T0) {
+  finish(T0, streamed = null) {
     this.lag.stop();
-    const texture = T0 > 0 ? this.scheduler.report(T0) : null;
+    const texture = streamed ?? (T0 > 0 ? this.scheduler.report(T0) : null);
     this.report = {
       level: { ...(this.levelReport ?? { wanted: null, reached: this.ext.fallbackLevel }), steps: [...(this.levelReport?.steps ?? [])], triangles: this.refiner?.drawnTriangles() ?? null },
-      policy: this.o.policy,
+      policy: this.o.policy === 'progressive' && !this.readsStream ? 'rd' : this.o.policy, // the policy that ran
       timeLimit: this.o.timeLimit,
       finishedAt: (performance.now() - this.o.startedAt) / 1000,
       tables: { bytes: this.tablesBytes ?? 0, byRange: !this.transport.rangeRefused },

@@ -8,6 +8,7 @@ export const CANCELLED = 'cancelled at the deadline';
 /** One fetched resource: its bytes, or why not, and how long it took. */
 export class FetchOutcome {
   constructor(bytes, seconds, error = null, rangeIgnored = false) {
+    this.cutShort = null; // an answer the deadline cut: the bytes that came (requests with keepPrefix)
     this.bytes = bytes;
     this.seconds = seconds;
     this.error = error;
@@ -33,9 +34,10 @@ export class TileTransport {
 
   /**
    * GET `uri` (optionally bytes [offset, offset + length)), given up at `deadlineMs` (performance.now()).
-   * A range request answered with 200 is aborted at once and reported as rangeIgnored.
+   * A range request answered with 200 is aborted at once and reported as rangeIgnored. `keepPrefix`: the
+   * body is read as it comes, and an answer the deadline cuts short keeps what came (`cutShort`).
    */
-  async get(uri, { offset = null, length = null, deadlineMs = Infinity } = {}) {
+  async get(uri, { offset = null, length = null, deadlineMs = Infinity, keepPrefix = false } = {}) {
     const started = performance.now();
     const controller = new AbortController();
     const wait = deadlineMs - started;
@@ -51,7 +53,8 @@ export class TileTransport {
         return new FetchOutcome(null, (performance.now() - started) / 1000, 'the host ignores Range', true);
       }
       if (!response.ok) return new FetchOutcome(null, (performance.now() - started) / 1000, `HTTP ${response.status}`);
-      const bytes = new Uint8Array(await response.arrayBuffer());
+      const bytes = keepPrefix ? await this.#readKeepingPrefix(response, controller, started) : new Uint8Array(await response.arrayBuffer());
+      if (bytes instanceof FetchOutcome) return bytes;
       this.bytesReceived += bytes.length;
       if (length !== null && bytes.length !== length) {
         return new FetchOutcome(null, (performance.now() - started) / 1000, `${bytes.length} bytes where ${length} were due`);
@@ -63,6 +66,27 @@ export class TileTransport {
     } finally {
       if (timer !== null) clearTimeout(timer);
     }
+  }
+
+  // The body chunk by chunk; at an abort, what came so far, as a failed outcome that keeps it.
+  async #readKeepingPrefix(response, controller, started) {
+    const chunks = [];
+    let size = 0;
+    const reader = response.body.getReader();
+    try {
+      for (;;) {
+        const { done, value } = await reader.read();
+        if (done) break;
+        chunks.push(value);
+        size += value.length;
+      }
+    } catch (e) {
+      const outcome = new FetchOutcome(null, (performance.now() - started) / 1000, controller.signal.aborted ? CANCELLED : String(e.message ?? e));
+      outcome.cutShort = concatenate(chunks, size);
+      this.bytesReceived += size;
+      return outcome;
+    }
+    return concatenate(chunks, size);
   }
 
   /** A tile as the scheduler's request names it: from its pack by Range while the host honours it, else its own file. */
@@ -78,4 +102,11 @@ export class TileTransport {
     got.seconds += spent;
     return got;
   }
+}
+
+function concatenate(chunks, size) {
+  const out = new Uint8Array(size);
+  let at = 0;
+  for (const chunk of chunks) out.set(chunk, at), (at += chunk.length);
+  return out;
 }

@@ -10,6 +10,7 @@
 // --cli) requires the final frame to match, from the same view, a render of what the CLI receives when
 // it fetches the same tiles (`stream --tiles-from` the page's report).
 // Usage: node browser_stream.mjs BUNDLE_DIR CORE_NAME TRACE... --out DIR [--limit S] [--rates 50000,200000] [--cli TEXMESH_GLTF]
+//        [--policy P] [--expect-policy P] (the policy the reports must name: the progressive stream where the bundle has one)
 // Runs alternate between a host that honours Range and one that ignores it (as python3 -m http.server).
 import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
@@ -29,6 +30,8 @@ const out = option('--out', fs.mkdtempSync(path.join(os.tmpdir(), 'browser-strea
 const limit = Number(option('--limit', '10'));
 const rates = option('--rates', '50000,200000').split(',').map(Number);
 const cli = option('--cli', null);
+const policy = option('--policy', null); // the viewer's own default when absent
+const expectPolicy = option('--expect-policy', null);
 if (!bundleDir || !coreName || traces.length === 0) {
   console.error('usage: node browser_stream.mjs BUNDLE_DIR CORE_NAME TRACE... --out DIR [--limit S] [--rates A,B]');
   process.exit(2);
@@ -129,7 +132,7 @@ for (const [traceIndex, trace] of traces.entries()) {
       if (/GL_INVALID|GL ERROR|WebGL: /i.test(m.text()) || (m.type() === 'error' && !/Failed to load resource/.test(m.text()))) pageErrors.push(m.text());
     });
     try {
-      const url = `http://127.0.0.1:${server.port}/web/viewer/index.html?bundle=/bundle/${coreName}&limit=${limit}&size=512x512`;
+      const url = `http://127.0.0.1:${server.port}/web/viewer/index.html?bundle=/bundle/${coreName}&limit=${limit}&size=512x512${policy ? `&policy=${policy}` : ''}`;
       const opened = Date.now();
       await page.goto(url);
       const frames = [];
@@ -148,6 +151,8 @@ for (const [traceIndex, trace] of traces.entries()) {
       const extra = early.filter((p) => !coreFiles.has(p));
       if (extra.length) fail(name, `fetched before the first frame beyond the core: ${extra.join(', ')}`);
       const r = state.report;
+      if (expectPolicy && r.policy !== expectPolicy) fail(name, `the report's policy is ${r.policy}, not ${expectPolicy}`);
+      if (r.policy === 'progressive' && r.texture && !(r.texture.streamSteps > 0 || r.texture.T0 < 0.5)) fail(name, 'no step of the progressive stream arrived');
       fs.writeFileSync(path.join(out, `report-${runIndex}.json`), JSON.stringify(r, null, 1));
       // GLTFLoader fetches the core; what the runtime answers for starts when it has arrived. A core that
       // arrives after the limit leaves the runtime nothing to do but stop at once: late by the page's first

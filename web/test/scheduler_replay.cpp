@@ -13,7 +13,7 @@
 extern "C" {
 const char* tm_last_error();
 int tm_open(const std::uint8_t* bytes, std::size_t length, const char* name);
-const char* tm_table_ranges(int handle, int level, int rate_distortion);
+const char* tm_table_ranges(int handle, int level, int rate_distortion, int progressive);
 int tm_set_tables(int handle, const std::uint8_t* bytes, std::size_t length);
 int tm_start(int handle, int level, const char* policy, double T0, double beta0);
 const char* tm_next(int handle, double elapsed);
@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
     if (!h) return fail(tm_last_error());
     const int level = log.at("level").get<int>();
     const bool rd = log.at("policy").get<std::string>() == "rd";
-    const nlohmann::json ranges = nlohmann::json::parse(tm_table_ranges(h, level, rd ? 1 : 0));
+    const nlohmann::json ranges = nlohmann::json::parse(tm_table_ranges(h, level, rd ? 1 : 0, 0));
     const std::string dir = core_path.substr(0, core_path.find_last_of('/') + 1);
     const auto whole = read_file(dir + ranges.at("uri").get<std::string>());
     std::vector<std::uint8_t> tables(ranges.at("byteLength").get<std::size_t>(), 0);

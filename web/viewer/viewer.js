@@ -1,4 +1,4 @@
-// The viewer page: ?bundle=URL of a .gltf/.glb, &limit=seconds (10), &policy=rd, &size=WxH (the window),
+// The viewer page: ?bundle=URL of a .gltf/.glb, &limit=seconds (10), &policy=progressive, &size=WxH (the window),
 // &beta0=bytes/s, &level=k (refine to this level, not as the camera needs), &view=px,py,pz,tx,ty,tz (the
 // camera's position and target; default: framing the model). Orbit controls, a HUD of level, bytes, tiles and time left. For the tests it keeps what
 // happened in window.texmeshViewer (first frame, events, the report, errors).
@@ -66,7 +66,7 @@ loader.register(
       camera,
       startedAt,
       timeLimit: Number(params.get('limit') ?? 10),
-      policy: params.get('policy') ?? 'rd',
+      policy: params.get('policy') ?? 'progressive',
       beta0: params.has('beta0') ? Number(params.get('beta0')) : null,
       level: params.has('level') ? Number(params.get('level')) : null,
       onProgress: (p) => {

@@ -40,6 +40,7 @@ add_executable(texmesh_scheduler
   ${root}/gltf_ext/src/bundle_uri.cpp
   ${root}/gltf_ext/src/durable_write.cpp
   ${root}/gltf_ext/src/rate_distortion.cpp
+  ${root}/gltf_ext/src/progressive_tile.cpp
   ${root}/gltf_ext/src/tile_addressing.cpp
   ${root}/gltf_ext/src/tile_tables.cpp
   ${root}/streamer/src/bundle_fetch.cpp
@@ -55,7 +56,7 @@ target_include_directories(texmesh_scheduler SYSTEM PRIVATE ${deps})
 target_compile_definitions(texmesh_scheduler PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE)
 target_compile_options(texmesh_scheduler PRIVATE -Wall -Wextra -Wpedantic -Werror -Wshadow -fwasm-exceptions)
 set(exports _tm_last_error _tm_open _tm_close _tm_choose_level _tm_mesh_step _tm_table_ranges _tm_set_tables _tm_start _tm_next
-    _tm_completed _tm_failed _tm_report _malloc _free)
+    _tm_completed _tm_failed _tm_report _tm_stream_plan _tm_stream_report _malloc _free)
 list(JOIN exports "," exports)
 target_link_options(texmesh_scheduler PRIVATE $<$<CONFIG:MinSizeRel>:-Oz> -fwasm-exceptions -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createTexmeshScheduler
   -sALLOW_MEMORY_GROWTH=1 -sENVIRONMENT=web,worker -sFILESYSTEM=0 -sEXPORTED_FUNCTIONS=${exports}

@@ -21,6 +21,7 @@
 #include "bundle_fetch.h"
 #include "stream_report.h"
 #include "texmesh/extension.h"
+#include "texmesh/progressive_tile.h"
 #include "texmesh/level_choice.h"
 #include "texmesh/simulation.h"
 #include "texmesh/tile_addressing.h"
@@ -51,6 +52,7 @@ struct Session {
   std::vector<TileEvent> events;
   std::vector<int> finalQuality;
   std::string out;  // the last JSON handed to the page
+  bool stream = false;  // the page asked for the progressive stream's tables
 };
 
 std::map<int, std::unique_ptr<Session>> sessions;
@@ -147,14 +149,18 @@ TM_EXPORT const char* tm_mesh_step(int handle, int current, int wanted, const ch
       "null");
 }
 
-// What the page must fetch of the tables buffer for `level`: {"uri", "byteLength", "ranges": [[offset, length], ...]}.
-TM_EXPORT const char* tm_table_ranges(int handle, int level, int rate_distortion) {
+// What the page must fetch of the tables buffer for `level`: {"uri", "byteLength", "ranges": [[offset, length], ...]};
+// with `progressive` (when every texture has the stream) also the progressive tiles' tables, which
+// tm_set_tables then reads.
+TM_EXPORT const char* tm_table_ranges(int handle, int level, int rate_distortion, int progressive) {
   Session* s = find(handle);
   if (!s) return "null";
   return guarded(
       [&] {
+        s->stream = progressive != 0 && !s->core.ext.textures.empty();
+        for (const TiledTexture& t : s->core.ext.textures) s->stream = s->stream && t.progressive && t.rateDistortion;
         nlohmann::json ranges = nlohmann::json::array();
-        for (const ByteRange& r : table_ranges(s->core, std::size_t(level), rate_distortion != 0)) ranges.push_back({r.offset, r.length});
+        for (const ByteRange& r : table_ranges(s->core, std::size_t(level), rate_distortion != 0 || s->stream, s->stream)) ranges.push_back({r.offset, r.length});
         const std::string uri = tables_uri(*s);
         return give(*s, {{"uri", uri}, {"byteLength", s->core.bufferLengths[std::size_t(s->core.ext.tables)]}, {"ranges", ranges}});
       },
@@ -174,6 +180,7 @@ TM_EXPORT int tm_set_tables(int handle, const std::uint8_t* bytes, std::size_t l
         for (std::size_t t = 0; t < s->core.ext.textures.size(); ++t) {
           // Tables a server garbled are refused here (the page keeps the fallback texture).
           s->tables.push_back(read_tile_tables(model, s->core.ext.textures[t], t));
+          if (s->stream) s->tables.back().progressive = read_progressive_tables(model, s->core.ext.textures[t], t, s->tables.back().used);
           s->packOffsets.push_back(pack_offsets(s->core.ext.textures[t], s->tables.back()));
         }
         return 1;
@@ -275,6 +282,87 @@ TM_EXPORT const char* tm_report(int handle, double T0) {
         if (!s->scheduler) throw UserError("tm_report before tm_start");
         const TransferOutcome o = summarize_transfer(s->plan, s->events, s->finalQuality, T0);
         return give(*s, texture_outcome_json(o, s->plan, s->core.ext));
+      },
+      "null");
+}
+
+// The progressive stream of every texture, for the page's reader (after tm_set_tables of a session whose
+// tm_table_ranges asked for it), "null" when there is none: per texture {"uri", "byteLength",
+// "headerLength", "strips": [{"frame": [offset, length], "scanMarkers": [[offset, length], ...]}],
+// "tileStrips", "scanSizes" (per tile, per scan), "rects" (per tile: [x0, y0, width, height]), "steps":
+// [[tile, scans after, offset in the file, bytes, gain per byte], ...]}.
+TM_EXPORT const char* tm_stream_plan(int handle) {
+  Session* s = find(handle);
+  if (!s) return "null";
+  return guarded(
+      [&]() -> const char* {
+        if (!s->stream || s->tables.size() != s->core.ext.textures.size()) return "null";
+        nlohmann::json textures = nlohmann::json::array();
+        for (std::size_t t = 0; t < s->tables.size(); ++t) {
+          const TiledTexture& tex = s->core.ext.textures[t];
+          const ProgressiveTiles& p = *tex.progressive;
+          const ProgressiveTables& pt = *s->tables[t].progressive;
+          nlohmann::json strips = nlohmann::json::array();
+          for (const StreamStrip& strip : p.strips) {
+            nlohmann::json markers = nlohmann::json::array();
+            for (const ByteRange& m : strip.scanMarkers) markers.push_back({m.offset, m.length});
+            strips.push_back({{"frame", {strip.frame.offset, strip.frame.length}}, {"scanMarkers", markers}});
+          }
+          nlohmann::json rects = nlohmann::json::array(), sizes = nlohmann::json::array();
+          for (std::uint32_t tile = 0; tile < tex.tileCount(); ++tile) {
+            const TileRect r = tile_rect(tex, tile);
+            rects.push_back({r.x0, r.y0, r.width, r.height});
+            sizes.push_back(std::vector<std::uint32_t>(pt.scanSizes.begin() + std::ptrdiff_t(tile * p.scans), pt.scanSizes.begin() + std::ptrdiff_t((tile + 1) * p.scans)));
+          }
+          std::vector<double> error(s->tables[t].rd->fallbackDistortions.begin(), s->tables[t].rd->fallbackDistortions.end());
+          const std::vector<std::uint64_t> bytes = progressive_step_bytes(pt, p.scans);
+          nlohmann::json steps = nlohmann::json::array();
+          std::uint64_t offset = p.headerLength;
+          for (std::size_t i = 0; i < bytes.size(); ++i) {
+            const std::uint32_t tile = pt.steps[2 * i];
+            const double gain = (error[tile] - pt.stepDistortions[i]) / double(std::max<std::uint64_t>(1, bytes[i]));
+            error[tile] = pt.stepDistortions[i];
+            steps.push_back({tile, pt.steps[2 * i + 1], offset, bytes[i], gain});
+            offset += bytes[i];
+          }
+          textures.push_back({{"uri", p.uri}, {"byteLength", p.byteLength}, {"headerLength", p.headerLength}, {"strips", strips}, {"tileStrips", pt.tileStrips},
+                              {"scanSizes", sizes}, {"rects", rects}, {"steps", steps}});
+        }
+        return give(*s, textures);
+      },
+      "null");
+}
+
+// The report of the page's read of the progressive stream (the fields `texmesh-gltf stream` writes under
+// "texture"), from its events: [{"texture", "tile", "scans" (0 for a failed or cut request), "bytes",
+// "start", "est", "act", "fault"?, "cancelled"?}, ...] in their order.
+TM_EXPORT const char* tm_stream_report(int handle, int level, double T0, double beta0, const char* events_json) {
+  Session* s = find(handle);
+  if (!s) return "null";
+  return guarded(
+      [&] {
+        if (!s->stream) throw UserError("tm_stream_report without the stream's tables");
+        const TilePlan plan = plan_tiles(s->core.ext, s->tables, std::size_t(level), T0, beta0);
+        std::vector<TileEvent> events;
+        for (const auto& j : nlohmann::json::parse(events_json)) {
+          TileEvent e;
+          e.order = events.size();
+          e.texture = j.at("texture").get<int>();
+          e.tile = j.at("tile").get<std::uint32_t>();
+          e.scans = j.value("scans", 0u);
+          e.bytes = j.at("bytes").get<std::uint64_t>();
+          e.start = j.at("start").get<double>();
+          e.est = j.at("est").get<double>();
+          e.act = j.at("act").get<double>();
+          e.deltaT = e.est - e.act;
+          e.fault = j.value("fault", std::string());
+          e.cancelled = j.value("cancelled", false);
+          if (e.texture < 0 || std::size_t(e.texture) >= s->core.ext.textures.size() || e.tile >= s->core.ext.textures[std::size_t(e.texture)].tileCount())
+            throw UserError("an event names a tile the bundle does not have");
+          events.push_back(std::move(e));
+        }
+        const TransferOutcome o = summarize_stream(plan, s->tables, std::move(events), T0);
+        return give(*s, texture_outcome_json(o, plan, s->core.ext));
       },
       "null");
 }

@@ -25,6 +25,9 @@ struct RecordedTile {
 struct RecordedTiles {
   std::optional<std::size_t> level;  // the level the recording reached, when it says
   std::vector<RecordedTile> tiles;   // arrived copies only (failed and cancelled requests left out)
+  // A session of the progressive stream instead: how many of its steps came (its first ones, so the count
+  // says it all); `tiles` is then empty.
+  std::optional<std::size_t> streamSteps;
 };
 
 // Reads the report at `path`. Throws UserError naming the file when it is not such a report.

@@ -9,6 +9,7 @@
 #include "texmesh/bandwidth_trace.h"
 #include "texmesh/tile_plan.h"
 #include "texmesh/tile_scheduler.h"
+#include "texmesh/tile_tables.h"
 
 namespace texmesh {
 
@@ -42,6 +43,12 @@ struct TransferOutcome {
   std::size_t steps = 0, stepCount = 0;  // the progressive stream: steps delivered, of all its steps
   std::vector<TileEvent> events;
 };
+
+// Summarises a transfer of the progressive stream (one event per step that came, and one per failed or
+// cut-short request): each plan item delivered when some step of its tile came, its fallback kept when the
+// stream has no step for it, dropped otherwise. `tables[t].progressive` must be read. Shared by the CLI's
+// client and the browser runtime's.
+TransferOutcome summarize_stream(const TilePlan& plan, const std::vector<TileTables>& tables, std::vector<TileEvent> events, double T0);
 
 // The event of a request as it starts at `start` seconds into the texture phase (act and deltaT to follow).
 TileEvent start_event(const TilePlan& plan, const TileRequest& request, std::size_t order, double start);

@@ -46,6 +46,9 @@ struct StreamOptions {
   SchedulePolicy policy = SchedulePolicy::Progressive;  // the bundle's progressive stream, else rd
   // Instead of `policy`: exactly these tiles, in order (a recorded session reproduced; see recorded_tiles.h).
   std::optional<std::vector<RecordedTile>> recordedTiles;
+  // Instead of `policy`: the first this many steps of the bundle's progressive stream (a recorded session
+  // of the progressive client reproduced).
+  std::optional<std::size_t> recordedSteps;
   std::function<bool()> cancelled;   // polled throughout: true ends the transfer, and what arrived is kept
 };
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "texmesh/extension.h"
@@ -32,6 +33,7 @@ struct TextureTransferOptions {
   double hardDeadline = std::numeric_limits<double>::infinity();
   std::function<bool()> cancelled;  // polled before every request: true ends the loop
   const std::vector<RecordedTile>* recorded = nullptr;  // fetch exactly these, instead of `policy`'s choice
+  std::optional<std::size_t> stepLimit;  // progressive: fetch the stream's first this many steps, no more
 };
 
 struct TextureTransfer {
