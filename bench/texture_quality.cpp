@@ -11,12 +11,13 @@
 // Errors are measured on decoded pixels (the bundle's tile files, spliced and decoded; the fallback
 // scaled up as the client shows it) against the original texture, over the texels the finest level's
 // UVs reach: plain PSNR and PSNR with texels weighted by the surface they cover. The first texture only.
-// With --glbs DIR, the runs of the first policy whose gain at the limit is the median and the least are
-// written as GLBs of the finest level for tests/js/screen_quality.mjs: the original texture, that policy's,
+// With --glbs DIR, the runs of the first policy (or --glbs-policy's, e.g. progressive) whose gain at the
+// limit is the median and the least are written as GLBs of the finest level for
+// tests/js/screen_quality.mjs: the original texture, that policy's,
 // the eq. 5 policy's in the same run, and uniform quality and one whole-image JPEG at the ladder steps
 // just below and just above the run's bytes.
 // Usage: bench_texture_quality BUNDLE.gltf TEXTURE TRACE... [--rate 50000] [--limit 20] [--offsets 3]
-//        [--base-shares 0.3,0] [--seed 11] [--json FILE] [--glbs DIR]
+//        [--base-shares 0.3,0] [--seed 11] [--json FILE] [--glbs DIR] [--glbs-policy NAME]
 // TEXMESH_BENCH_EVENTS=1 prints every run's tile events to stderr (which tile, quality, bytes, when).
 #include <algorithm>
 #include <cmath>
@@ -79,18 +80,36 @@ struct FinalState {
   std::string trace;
   double offset = 0, gain = 0, bytes = 0;
   std::vector<int> ours, paper;  // ladder index per tile, -1 at the fallback
+  std::vector<std::uint32_t> oursScans;  // the progressive policy's: scans per tile (0: see `ours`)
 };
 
-// The texture a client holds with tile t at ladder index have[t] (-1: the fallback it shows).
-Pixels assemble(const StreamingBundle& bundle, const Pixels& ref, const std::vector<std::uint8_t>& shown, const std::vector<int>& have) {
+// The bundle's progressive stream, every tile's scans in order, decoded at any scan count.
+struct StreamTiles {
+  std::vector<std::uint8_t> file;
+  const ProgressiveTiles* record = nullptr;
+  const ProgressiveTables* tables = nullptr;
+  std::vector<std::vector<std::span<const std::uint8_t>>> scans;  // per tile
+
+  std::vector<std::uint8_t> decode(std::uint32_t tile, std::uint32_t n, int channels, int& w, int& h) const {
+    const std::vector<std::span<const std::uint8_t>> first(scans[tile].begin(), scans[tile].begin() + n);
+    return decode_jpeg(progressive_tile_jpeg(std::span<const std::uint8_t>(file).first(std::size_t(record->headerLength)), record->strips[tables->tileStrips[tile]], first),
+                       channels, w, h);
+  }
+};
+
+// The texture a client holds with tile t at ladder index have[t] (-1: the fallback it shows), or after
+// scans[t] scans of the progressive stream when that is not 0.
+Pixels assemble(const StreamingBundle& bundle, const Pixels& ref, const std::vector<std::uint8_t>& shown, const std::vector<int>& have,
+                const std::vector<std::uint32_t>& scans = {}, const StreamTiles* stream = nullptr) {
   const TiledTexture& tex = bundle.ext.textures[0];
   Pixels out{ref.width, ref.height, ref.channels, shown};
   const std::size_t c = std::size_t(ref.channels);
   for (std::uint32_t t = 0; t < tex.tileCount(); ++t) {
-    if (have[t] < 0) continue;
+    const bool streamed = stream && t < scans.size() && scans[t] > 0;
+    if (have[t] < 0 && !streamed) continue;
     const TileRect r = tile_rect(tex, t);
     int w = 0, h = 0;
-    const auto px = bench::decode_stored_tile(bundle, std::size_t(have[t]), t, ref.channels, w, h);
+    const auto px = streamed ? stream->decode(t, scans[t], ref.channels, w, h) : bench::decode_stored_tile(bundle, std::size_t(have[t]), t, ref.channels, w, h);
     for (int y = 0; y < h; ++y)
       std::copy_n(&px[std::size_t(y) * std::size_t(w) * c], std::size_t(w) * c, &out.data[((r.y0 + std::size_t(y)) * std::size_t(ref.width) + r.x0) * c]);
   }
@@ -112,7 +131,7 @@ void write_level_glb(const std::filesystem::path& path, const tinygltf::Model& m
 // The median and the worst run of the first policy, each as five GLBs (see the header).
 void write_glbs(const std::filesystem::path& dir, std::vector<FinalState> finals, const tinygltf::Model& model, const StreamingBundle& bundle,
                 const Pixels& ref, const std::vector<std::uint8_t>& shown, const std::vector<std::pair<double, int>>& uniform_steps,
-                const std::vector<std::pair<double, int>>& whole_steps) {
+                const std::vector<std::pair<double, int>>& whole_steps, const StreamTiles* stream) {
   std::sort(finals.begin(), finals.end(), [](const FinalState& a, const FinalState& b) { return a.gain < b.gain; });
   const TiledTexture& tex = bundle.ext.textures[0];
   for (const auto& [name, run] : {std::pair{"median", finals[finals.size() / 2]}, std::pair{"worst", finals.front()}}) {
@@ -128,7 +147,7 @@ void write_glbs(const std::filesystem::path& dir, std::vector<FinalState> finals
       return qs;
     };
     write_level_glb(d / "reference.glb", model, bundle, ref);
-    write_level_glb(d / "delivered.glb", model, bundle, assemble(bundle, ref, shown, run.ours));
+    write_level_glb(d / "delivered.glb", model, bundle, assemble(bundle, ref, shown, run.ours, run.oursScans, stream));
     write_level_glb(d / "eq5.glb", model, bundle, assemble(bundle, ref, shown, run.paper));
     nlohmann::json info = {{"trace", run.trace}, {"offsetS", run.offset}, {"bytes", run.bytes}, {"gainDb", run.gain}};
     const auto [uniform_below, uniform_above] = steps_around(uniform_steps);
@@ -167,7 +186,7 @@ int main(int argc, char** argv) {
   int offsets = 3;
   unsigned seed = 11;
   std::vector<double> shares{kAnytimeBaseShare};
-  std::string json_path, glb_dir;
+  std::string json_path, glb_dir, glbs_policy;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -181,6 +200,7 @@ int main(int argc, char** argv) {
     else if (a == "--base-shares") shares = parse_list(value());
     else if (a == "--json") json_path = value();
     else if (a == "--glbs") glb_dir = value();
+    else if (a == "--glbs-policy") glbs_policy = value();
     else positional.push_back(a);
   }
   if (positional.size() < 3) {
@@ -258,24 +278,26 @@ int main(int argc, char** argv) {
     // The progressive stream, when the bundle has one: every tile after every scan count a step leaves it
     // at, decoded from the stream file.
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::pair<double, double>> stream_error;  // (tile, scans) -> (plain, surface)
+    StreamTiles stream;
     if (tex.progressive && tables.progressive) {
       const ProgressiveTiles& pg = *tex.progressive;
       const ProgressiveTables& pt = *tables.progressive;
-      const std::vector<std::uint8_t> file = bench::read_file(bundle.folder / pg.uri);
-      if (file.size() != pg.byteLength) throw std::runtime_error(pg.uri + ": not the size the bundle declares");
+      stream.file = bench::read_file(bundle.folder / pg.uri);
+      stream.record = &pg;
+      stream.tables = &pt;
+      stream.scans.resize(tiles);
+      if (stream.file.size() != pg.byteLength) throw std::runtime_error(pg.uri + ": not the size the bundle declares");
       const std::vector<std::uint64_t> step_bytes = progressive_step_bytes(pt, pg.scans);
-      std::vector<std::vector<std::span<const std::uint8_t>>> scans_of(tiles);
       std::uint64_t at = pg.headerLength;
       for (std::size_t i = 0; i < step_bytes.size(); ++i) {
         const std::uint32_t t = pt.steps[2 * i], n = pt.steps[2 * i + 1];
-        for (std::size_t k = scans_of[t].size(); k < n; ++k) {
-          scans_of[t].push_back(std::span<const std::uint8_t>(file).subspan(std::size_t(at), pt.scanSizes[t * pg.scans + k]));
+        for (std::size_t k = stream.scans[t].size(); k < n; ++k) {
+          stream.scans[t].push_back(std::span<const std::uint8_t>(stream.file).subspan(std::size_t(at), pt.scanSizes[t * pg.scans + k]));
           at += pt.scanSizes[t * pg.scans + k];
         }
         const TileRect r = tile_rect(tex, t);
         int w = 0, h = 0;
-        const std::vector<std::uint8_t> px =
-            decode_jpeg(progressive_tile_jpeg(std::span<const std::uint8_t>(file).first(std::size_t(pg.headerLength)), pg.strips[pt.tileStrips[t]], scans_of[t]), ref.channels, w, h);
+        const std::vector<std::uint8_t> px = stream.decode(t, n, ref.channels, w, h);
         stream_error[{t, n}] = {weighted_squared_error(px.data(), ref, e.plainWeights, int(r.x0), int(r.y0), w, h),
                                 weighted_squared_error(px.data(), ref, e.surfaceWeights, int(r.x0), int(r.y0), w, h)};
       }
@@ -290,6 +312,9 @@ int main(int argc, char** argv) {
     for (double share : shares) configs.push_back({"rd(base " + std::to_string(int(std::lround(share * 100))) + "%)", SchedulePolicy::RateDistortion, share});
     configs.push_back({"deadline(eq.5)", SchedulePolicy::Deadline, 0});
     if (!stream_error.empty()) configs.push_back({"progressive", SchedulePolicy::Progressive, 0});
+    if (glbs_policy.empty()) glbs_policy = configs.front().name;
+    if (std::none_of(configs.begin(), configs.end(), [&](const Config& c) { return c.name == glbs_policy; }))
+      throw std::runtime_error("--glbs-policy: no policy '" + glbs_policy + "' in this run (a stream-less bundle has no 'progressive')");
     const std::vector<double> cuts{0.25, 0.5, 0.75, 1.0};
 
     nlohmann::json report;
@@ -351,7 +376,10 @@ int main(int argc, char** argv) {
             }
             const Point got{bytes, psnr(plain, e.plainTotal), psnr(surface, e.surfaceTotal)};
             const Point uni = at_bytes(uniform, bytes), jpg = at_bytes(whole, bytes);
-            if (cut == 1.0 && &c == &configs.front()) final_state = {trace.name(), offset, got.plain - uni.plain, bytes, have, {}};
+            if (cut == 1.0 && c.name == glbs_policy) {
+              final_state.trace = trace.name(), final_state.offset = offset, final_state.gain = got.plain - uni.plain, final_state.bytes = bytes;
+              final_state.ours = have, final_state.oursScans = scans;
+            }
             if (cut == 1.0 && c.policy == SchedulePolicy::Deadline) final_state.paper = have;
             gain_plain[{c.name, cut}].push_back(got.plain - uni.plain);
             gain_surface[{c.name, cut}].push_back(got.surface - uni.surface);
@@ -366,7 +394,7 @@ int main(int argc, char** argv) {
         finals.push_back(final_state);
       }
     }
-    if (!glb_dir.empty() && !finals.empty()) write_glbs(glb_dir, finals, model, bundle, ref, shown, uniform_steps, whole_steps);
+    if (!glb_dir.empty() && !finals.empty()) write_glbs(glb_dir, finals, model, bundle, ref, shown, uniform_steps, whole_steps, stream.record ? &stream : nullptr);
     std::printf("\nGain in dB over uniform quality at equal bytes (plain covered texels; surface-weighted), and over one whole-image JPEG\n");
     std::printf("%-16s %5s %5s %22s %22s %22s\n", "policy", "cut", "runs", "plain min/median", "surface min/median", "vs whole min/median");
     for (const auto& [key, v] : gain_plain) {

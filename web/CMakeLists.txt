@@ -24,6 +24,9 @@ if(TEXMESH_BUILD_TESTS AND TEXMESH_WASM)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/wasm_agrees.sh $<TARGET_FILE:scheduler_replay> ${CMAKE_BINARY_DIR}/test-bundles
             ${PROJECT_SOURCE_DIR}/../shared/data/traces)
   set_tests_properties(wasm_agrees PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js" TIMEOUT 300)
+  add_test(NAME stream_plan_agrees
+    COMMAND sh -c "[ -f ${CMAKE_BINARY_DIR}/test-bundles/Maria-glb/Maria.glb ] || { echo 'SKIP: no Maria bundle (the shared test data is absent)'; exit 77; }; for core in Maria-glb/Maria.glb usnm_1145291-glb/usnm_1145291.glb; do node ${CMAKE_CURRENT_SOURCE_DIR}/test/stream_plan_agrees.mjs ${CMAKE_BINARY_DIR}/test-bundles/$core || exit 1; done")
+  set_tests_properties(stream_plan_agrees PROPERTIES FIXTURES_REQUIRED scan_bundles SKIP_RETURN_CODE 77 LABELS "integration;js" TIMEOUT 300)
   add_test(NAME browser_stream
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/browser_stream.sh ${CMAKE_BINARY_DIR}/test-bundles ${PROJECT_SOURCE_DIR}/../shared/data/traces
             ${CMAKE_BINARY_DIR}/test-browser-stream $<TARGET_FILE:texmesh-gltf>)

@@ -100,7 +100,8 @@ TextureTransfer transfer_progressive(Transport& transport, const StreamingExtens
     double rival = -INFINITY;
     for (std::size_t t = 0; t < streams.size(); ++t)
       if (t != which && streams[t].next < streams[t].stepCount()) rival = std::max(rival, streams[t].gain(streams[t].next));
-    const double budget = link.affordable(std::min(deadline - now, kStreamRunSeconds));
+    // A run long against its request's overhead (a slow round trip makes runs longer), never past the time left.
+    const double budget = link.affordable(std::min(deadline - now, std::max(kStreamRunSeconds, 4 * link.overhead())));
     std::size_t end = s.next;
     std::uint64_t run_bytes = 0;
     const std::size_t last = o.stepLimit ? std::min(s.stepCount(), s.next + (*o.stepLimit - held)) : s.stepCount();

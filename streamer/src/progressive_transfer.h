@@ -1,7 +1,8 @@
 // The client of the progressive stream (spec/README.md, "ProgressiveTiles"): the texture loop of the
 // `progressive` policy. The stream file is already in the order that gains the most per byte, so the
 // client has nothing to choose, only how much to ask for: runs of whole steps, each sized to about
-// kStreamRunSeconds of the link as measured so far (the first with the file's header), from the start of
+// kStreamRunSeconds of the link as measured so far (longer where a request's overhead is more than a
+// quarter of that; the first run with the file's header), from the start of
 // the file until the deadline. The run the deadline cuts short keeps the whole steps that came. After
 // each run the tiles it reached are decoded afresh from all the scans they hold. A host that ignores
 // Range requests gets one plain request for the file, cut at the deadline the same way.

@@ -98,5 +98,22 @@ TEST(RecordedTiles, ReadsArrivedTilesAndTheLevelFromAReport) {
   std::filesystem::remove(path);
 }
 
+TEST(RecordedTiles, ASessionOfTheProgressiveStreamIsTheCountOfItsStepsThatCame) {
+  const auto path = std::filesystem::temp_directory_path() / "texmesh_recorded_steps_test.json";
+  std::ofstream(path) << R"({"level": {"reached": 2}, "texture": {"tiles": [
+      {"texture": 0, "tile": 4, "quality": 0, "scans": 2},
+      {"texture": 0, "tile": 9, "quality": 0, "scans": 1},
+      {"texture": 0, "tile": 4, "quality": 0, "scans": 5, "upgrade": true},
+      {"texture": 0, "tile": 6, "quality": 0, "cancelled": true, "fault": "cancelled at the deadline"}]}})";
+  const RecordedTiles got = read_recorded_tiles(path.string());
+  ASSERT_TRUE(got.streamSteps);
+  EXPECT_EQ(*got.streamSteps, 3u) << "the cut request's partial step is not one that came";
+  EXPECT_TRUE(got.tiles.empty());
+  // Steps and ladder tiles in one report: no session makes both.
+  std::ofstream(path) << R"({"texture": {"tiles": [{"texture": 0, "tile": 4, "quality": 0, "scans": 2}, {"texture": 0, "tile": 5, "quality": 70}]}})";
+  EXPECT_THROW(read_recorded_tiles(path.string()), UserError);
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace texmesh
