@@ -78,13 +78,14 @@ TextureTransfer transfer_progressive(Transport& transport, const StreamingExtens
   JpegDecoder decoder;
   std::vector<TileEvent> events;
   std::size_t held = 0, failures = 0;
-  bool plain = false;  // the host ignores Range: the one plain request has been made
+  bool plain = false;  // the host ignores Range: plain requests for the whole file from now on
+  bool done = false;   // a plain request brought what it could
   try {
     progress.begin("texture stream", total_steps);
   } catch (const Cancelled&) {
     out.interrupted = true;
   }
-  while (!out.interrupted && !plain) {
+  while (!out.interrupted && !done) {
     if (o.cancelled && o.cancelled()) {
       out.interrupted = true;
       break;
@@ -110,11 +111,14 @@ TextureTransfer transfer_progressive(Transport& transport, const StreamingExtens
     const std::uint64_t to = s.stepOffsets[end - 1] + s.stepBytes[end - 1];
     const ProgressiveTiles& p = *s.tex->progressive;
     const double estimate = link.seconds(double(to - from), 1);
-    FetchResult r = transport.fetch(p.uri, ByteRange{from, to - from}, deadline, 0, false);
+    FetchResult r;
+    double spent = 0;
+    if (!plain) {
+      r = transport.fetch(p.uri, ByteRange{from, to - from}, deadline, 0, false);
+      if (!r.ok && !r.rangeHonoured) out.packsRefused = plain = true, spent = r.seconds;
+    }
     std::uint64_t got_from = from;
-    if (!r.ok && !r.rangeHonoured) {  // one plain request for the whole file, kept as far as it comes
-      out.packsRefused = plain = true;
-      const double spent = r.seconds;
+    if (plain) {  // the whole file, kept as far as it comes
       r = transport.fetch(p.uri, std::nullopt, deadline, p.byteLength, false);
       r.seconds += spent;
       got_from = 0;
@@ -155,7 +159,7 @@ TextureTransfer transfer_progressive(Transport& transport, const StreamingExtens
       }
     }
     std::map<std::uint32_t, bool> reached;  // tiles to decode afresh
-    const std::size_t first = s.next;
+    const std::size_t first = s.next, first_event = events.size();
     while (s.next < s.stepCount() && s.stepOffsets[s.next] >= at && s.stepOffsets[s.next] + s.stepBytes[s.next] <= got_from + got.size()) {
       const std::size_t i = s.next++;
       const std::uint32_t tile = s.tables->steps[2 * i];
@@ -199,6 +203,9 @@ TextureTransfer transfer_progressive(Transport& transport, const StreamingExtens
         (*canvases)[which].paste(int(rect.x0), int(rect.y0), int(rect.width), int(rect.height), rgb);
       } catch (const std::exception& e) {
         s.broken[tile] = true;
+        ++out.corruptTiles;
+        for (std::size_t k = first_event; k < events.size(); ++k)  // its steps of this run did not arrive as a picture
+          if (events[k].tile == tile && events[k].texture == int(which)) events[k].fault = std::string("corrupt: ") + e.what();
         out.problems.push_back("tile " + std::to_string(tile) + " of texture " + std::to_string(which) + " after " + std::to_string(s.scans[tile]) +
                                " scans: " + e.what() + " (it keeps what it showed)");
       }
@@ -208,6 +215,7 @@ TextureTransfer transfer_progressive(Transport& transport, const StreamingExtens
     } catch (const Cancelled&) {  // the user's stop ends the loop; what arrived is kept
       out.interrupted = true;
     }
+    done = plain;
     if (!r.ok) {  // cut short: the deadline, the user or the source ended it; a step begun is lost
       TileEvent e;
       e.order = events.size();

@@ -370,6 +370,7 @@ void Session::stream_texture() {
   }
   for (const auto& tile : faulty)
     if (!arrived.contains(tile)) source_failed_ = true;
+  if (texture_->corruptTiles > 0) source_failed_ = true;  // bytes of the stream that do not decode: the source's fault
   if (texture_->outcome.dropped > 0)
     result_.problems.push_back(std::to_string(texture_->outcome.dropped) + " of " + std::to_string(texture_->plan.items.size()) +
                                " tiles keep the fallback texture (" + (o_.recordedTiles || o_.recordedSteps ? "not in the recording" : "the time ran out") + ", or they failed 3 times)");

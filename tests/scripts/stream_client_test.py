@@ -139,6 +139,29 @@ for fault, args, message, recovers in FAULTS:
         c.expect(0 < t["dropped"] < t["tilesInPlan"] and len(faults) >= 3 * t["dropped"],
                  f"fault {fault}: permanent faults fall back after 3 attempts each ({t['dropped']} dropped, {len(faults)} faults)")
 
+# Faults of the progressive stream's file (this server ignores Range: the client reads the file whole):
+# a fault the retry gets past costs nothing (a reset or stall of the first answer, a 200 to a Range
+# request, is its refusal: the plain request follows); a permanent one or bytes that do not decode leave
+# the tiles at the fallback (or where they were), exit 4, the deadline kept.
+STREAM_FAULTS = [("500", ["--once"], True), ("500", [], False), ("reset", ["--once"], True), ("stall", ["--once"], True),
+                 ("truncate", [], False), ("corrupt", [], False), ("endless", [], False)]
+for fault, args, recovers in STREAM_FAULTS:
+    label = f"progressive stream, {fault}{' once' if '--once' in args else ''}"
+    with fault_server(bundles, fault, ["--fault-path", "/Maria-glb/tiles/0/stream.bin", *args]) as port:
+        code, err, r = stream(cli, f"http://127.0.0.1:{port}/Maria-glb/Maria.glb", path(f"stream-fault-{fault}{len(args)}.glb"), path(f"stream-fault-{fault}{len(args)}.json"),
+                              ["--time-limit", f"{LIMIT}s", "--stall-timeout", "1"], timeout=60, ok_codes=(4,))
+    want = 0 if recovers else 4
+    if not c.expect(code == want and r is not None, f"{label}: exit {want}, no crash or hang ({code}: {err})"):
+        continue
+    check_report(c, r, label, LIMIT)
+    t = r["texture"]
+    c.expect(r["total"]["seconds"] <= LIMIT * 1.02, f"{label}: the transfer kept the time limit ({r['total']['seconds']:.2f} s)")
+    if recovers:
+        c.expect(t["streamSteps"] == t["streamStepCount"], f"{label}: the whole stream after the retry ({t['streamSteps']} of {t['streamStepCount']} steps, {len(t['faults'])} fault(s))")
+    else:
+        c.expect(r["status"] == "source failed" and r["problems"], f"{label}: the source's failure reported ({r['status']}: {r['problems'][:1]})")
+        c.expect(t["delivered"] == 0 and len(t["faults"]) > 0, f"{label}: no tile counted as delivered ({t['delivered']}), the faults listed ({len(t['faults'])})")
+
 with fault_server(bundles, "500", ["--fault-path", "/Maria-gltf/Maria.bin", "--once"]) as port:
     code, err, r = stream(cli, f"http://127.0.0.1:{port}/Maria-gltf/Maria.gltf", path("mesh-500.glb"), path("mesh-500.json"), ["--time-limit", f"{LIMIT}s"])
 c.expect(code == 0 and r is not None and any(q.get("fault") == "HTTP 500" for q in r["mesh"]["requests"]), f"a mesh buffer's 500 is retried and reported ({err})")

@@ -48,9 +48,11 @@ export async function readStream(stream, plan, beta0) {
   const chains = new Map(); // tile key -> its last decode: a tile's states land in their order
   const decodes = [];
   const startMs = performance.now();
-  let bytesSeen = 0, secondsSeen = 0, failures = 0, plain = false;
+  let bytesSeen = 0, secondsSeen = 0, failures = 0;
+  let plain = false; // the host ignores Range: plain requests for the whole file from now on
+  let done = false; // a plain request brought what it could
   const rate = () => (secondsSeen > 0 ? bytesSeen / secondsSeen : beta0);
-  while (!stream.disposed && !plain) {
+  while (!stream.disposed && !done) {
     const now = performance.now();
     const deadlineMs = stream.tileDeadlineMs();
     if (now >= deadlineMs) break;
@@ -70,9 +72,9 @@ export async function readStream(stream, plan, beta0) {
     const to = steps[end - 1][2] + steps[end - 1][3];
     const estimate = (to - from) / rate();
     const began = performance.now();
-    let got = await stream.transport.get(s.texture.uri, { offset: from, length: to - from, deadlineMs, keepPrefix: true });
+    let got = plain ? null : await stream.transport.get(s.texture.uri, { offset: from, length: to - from, deadlineMs, keepPrefix: true });
     let gotFrom = from;
-    if (got.rangeIgnored) {
+    if (plain || got.rangeIgnored) {
       plain = true;
       got = await stream.transport.get(s.texture.uri, { deadlineMs, keepPrefix: true });
       gotFrom = 0;
@@ -100,6 +102,7 @@ export async function readStream(stream, plan, beta0) {
       }
     }
     const reached = new Set();
+    const runEvents = events.length;
     while (s.next < steps.length && steps[s.next][2] >= at && steps[s.next][2] + steps[s.next][3] <= gotFrom + bytes.length) {
       const [tile, scans, offset, length] = steps[s.next++];
       const data = bytes.subarray(offset - gotFrom, offset - gotFrom + length);
@@ -120,15 +123,21 @@ export async function readStream(stream, plan, beta0) {
       const [x0, y0, width, height] = s.texture.rects[tile];
       const jpeg = progressiveTileJpeg(s.header, s.texture.strips[s.texture.tileStrips[tile]], s.data[tile]);
       const key = `${which}/${tile}`;
+      const mine = events.slice(runEvents).filter((e) => e.tile === tile && !e.fault);
       const decoded = (chains.get(key) ?? Promise.resolve()).then(() =>
         target.decode(jpeg, { x0, y0, width, height }).then(
           (d) => (stream.disposed ? d.bitmap.close() : target.add(d)),
-          () => ++stream.decodeFailures, // bytes that do not decode keep what was there
+          (e) => {
+            // Bytes that do not decode keep what was there; the run's steps of the tile did not arrive as a picture.
+            ++stream.decodeFailures;
+            for (const event of mine) event.fault = `corrupt: ${e?.message ?? e}`;
+          },
         ),
       );
       chains.set(key, decoded);
       decodes.push(decoded);
     }
+    done = plain;
     stream.scheduleFlush();
     stream.o.onProgress?.({ bytes: stream.transport.bytesReceived, tiles: streams.reduce((n, o) => n + o.scans.filter((c) => c > 0).length, 0), timeLeft: Math.max(0, stream.secondsLeft()) });
     if (!got.bytes) {

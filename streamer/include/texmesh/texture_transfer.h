@@ -42,6 +42,7 @@ struct TextureTransfer {
   std::uint64_t wireBytes = 0;   // every byte that crossed the link, tables and failed tiles included
   bool packsRefused = false;     // the server answered a Range request with the whole file
   bool interrupted = false;      // `cancelled` said stop
+  std::size_t corruptTiles = 0;  // the progressive stream: tiles whose bytes did not decode (they keep what they showed)
   std::vector<std::string> problems;  // recorded tiles that the plan does not have
 };
 
