@@ -171,9 +171,9 @@ TextureTransfer transfer_progressive(Transport& transport, const StreamingExtens
       e.tile = tile;
       e.scans = s.tables->steps[2 * i + 1];
       e.bytes = s.stepBytes[i];
-      e.start = run_start;
-      // Each step's share of its run's estimate and time, by its bytes.
-      const double share = double(s.stepBytes[i]) / double(std::max<std::size_t>(1, got.size()));
+      // The answer's bytes came in order over the run's time: each step when its bytes did.
+      const double size = double(std::max<std::size_t>(1, got.size())), share = double(s.stepBytes[i]) / size;
+      e.start = run_start + run_seconds * double(s.stepOffsets[i] - got_from) / size;
       e.est = estimate * share;
       e.act = run_seconds * share;
       e.deltaT = e.est - e.act;
@@ -222,7 +222,7 @@ TextureTransfer transfer_progressive(Transport& transport, const StreamingExtens
       e.texture = int(which);
       e.tile = s.next < s.stepCount() ? s.tables->steps[2 * s.next] : 0;
       e.bytes = got_from + got.size() - (s.next < s.stepCount() ? s.stepOffsets[s.next] : got_from + got.size());
-      e.start = run_start;
+      e.start = run_start + run_seconds * double(got.size() - e.bytes) / double(got.size());
       e.act = run_seconds * double(e.bytes) / double(got.size());
       e.est = estimate * double(e.bytes) / double(to - from);
       e.deltaT = e.est - e.act;

@@ -113,8 +113,9 @@ export async function readStream(stream, plan, beta0) {
         s.data[tile].push(data.subarray(cut, cut + size));
         cut += size;
       }
+      // The answer's bytes came in order over the run's time: each step when its bytes did.
       const share = length / bytes.length;
-      event(tile, { scans, bytes: length, est: estimate * share, act: seconds * share, upgrade: s.scans[tile] > 0 });
+      event(tile, { scans, bytes: length, start: runStart + (seconds * (offset - gotFrom)) / bytes.length, est: estimate * share, act: seconds * share, upgrade: s.scans[tile] > 0 });
       s.scans[tile] = scans;
       reached.add(tile);
     }
@@ -143,7 +144,14 @@ export async function readStream(stream, plan, beta0) {
     if (!got.bytes) {
       // Cut short: what came of the step begun is lost.
       const left = gotFrom + bytes.length - (s.next < steps.length ? steps[s.next][2] : gotFrom + bytes.length);
-      event(s.next < steps.length ? steps[s.next][0] : 0, { bytes: Math.max(0, left), est: (estimate * Math.max(0, left)) / (to - from), act: (seconds * Math.max(0, left)) / bytes.length, fault: CANCELLED, cancelled: true });
+      event(s.next < steps.length ? steps[s.next][0] : 0, {
+        bytes: Math.max(0, left),
+        start: runStart + (seconds * (bytes.length - Math.max(0, left))) / bytes.length,
+        est: (estimate * Math.max(0, left)) / (to - from),
+        act: (seconds * Math.max(0, left)) / bytes.length,
+        fault: CANCELLED,
+        cancelled: true,
+      });
       break;
     }
   }
