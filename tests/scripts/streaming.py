@@ -55,6 +55,8 @@ def check_report(c, r, label, time_limit):
     c.expect(total["seconds"] <= total["deadline"] + 1e-6, f"{label}: the transfer ended by the deadline ({total['seconds']:.3f} of {total['deadline']:.3f} s)")
     c.expect([e["order"] for e in tiles] == list(range(len(tiles))), f"{label}: tiles in transmission order")
     c.expect(all(close(e["deltaT"], e["est"] - e["act"]) for e in tiles), f"{label}: deltaT = est - act per tile (eq. 10)")
+    # One request after another (a stream's steps one after another within their run): none starts before the last ended.
+    c.expect(all(b["start"] >= a["start"] + a["act"] - 1e-6 for a, b in zip(tiles, tiles[1:])), f"{label}: each record starts when the one before ended")
     finish = max((e["start"] + e["act"] for e in tiles), default=0.0)
     c.expect(close(t["finish"], finish), f"{label}: finish = last tile's end")
     c.expect(close(t["Pi"], t["T0"] - finish), f"{label}: Pi = T0 - finish")
