@@ -118,11 +118,15 @@ Command add_simulate_command(CLI::App& app, const GlobalOptions&) {
               return 0;
             }
             std::printf("%zu traces x %d starts; overrun and unused time as %% of T0 (median / p95 / max); KB = 1000 bytes\n", traces.size(), ro.offsetsPerTrace);
-            std::printf("%6s %-10s %-9s %6s %26s %26s %8s %10s %8s\n", "T0 s", "policy", "runs", "", "overrun %", "unused %", "quality", "KB", "dropped");
-            for (const PolicySummary& s : summary)
-              std::printf("%6.0f %-10s %-9s %6zu %8.2f / %6.2f / %6.2f %8.2f / %6.2f / %6.2f %8.1f %10.1f %8.1f\n", s.T0, policy_name(s.policy),
+            std::printf("%6s %-11s %-9s %6s %26s %26s %8s %10s %8s\n", "T0 s", "policy", "runs", "", "overrun %", "unused %", "quality", "KB", "dropped");
+            for (const PolicySummary& s : summary) {
+              // The stream's tiles have scans, not a ladder quality.
+              char quality[16];
+              std::snprintf(quality, sizeof quality, s.policy == SchedulePolicy::Progressive ? "-" : "%.1f", s.meanQuality);
+              std::printf("%6.0f %-11s %-9s %6zu %8.2f / %6.2f / %6.2f %8.2f / %6.2f / %6.2f %8s %10.1f %8.1f\n", s.T0, policy_name(s.policy),
                           s.feasibleOnly ? "feasible" : "all", s.runs, s.overrun.median, s.overrun.p95, s.overrun.max, s.unused.median, s.unused.p95,
-                          s.unused.max, s.meanQuality, s.meanBytes / 1000, s.meanDropped);
+                          s.unused.max, quality, s.meanBytes / 1000, s.meanDropped);
+            }
             return 0;
           }};
 }
