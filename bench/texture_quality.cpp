@@ -287,9 +287,9 @@ int main(int argc, char** argv) {
       stream.tables = &pt;
       stream.scans.resize(tiles);
       if (stream.file.size() != pg.byteLength) throw std::runtime_error(pg.uri + ": not the size the bundle declares");
-      const std::vector<std::uint64_t> step_bytes = progressive_step_bytes(pt, pg.scans);
+      const std::size_t step_count = pt.steps.size() / 2;
       std::uint64_t at = pg.headerLength;
-      for (std::size_t i = 0; i < step_bytes.size(); ++i) {
+      for (std::size_t i = 0; i < step_count; ++i) {
         const std::uint32_t t = pt.steps[2 * i], n = pt.steps[2 * i + 1];
         for (std::size_t k = stream.scans[t].size(); k < n; ++k) {
           stream.scans[t].push_back(std::span<const std::uint8_t>(stream.file).subspan(std::size_t(at), pt.scanSizes[t * pg.scans + k]));

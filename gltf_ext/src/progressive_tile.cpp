@@ -1,16 +1,24 @@
 #include "texmesh/progressive_tile.h"
 
+#include <algorithm>
+
 namespace texmesh {
 
-std::vector<std::uint64_t> progressive_step_bytes(const ProgressiveTables& tables, std::uint32_t scans) {
-  std::vector<std::uint64_t> out;
+std::vector<StreamStepPlace> progressive_step_places(const ProgressiveTiles& record, const ProgressiveTables& tables,
+                                                     const std::vector<float>& fallback_distortions) {
+  std::vector<StreamStepPlace> out;
   std::vector<std::uint32_t> have(tables.tileStrips.size(), 0);
+  std::vector<double> error(fallback_distortions.begin(), fallback_distortions.end());
+  std::uint64_t offset = record.headerLength;
   for (std::size_t i = 0; 2 * i + 1 < tables.steps.size(); ++i) {
     const std::size_t t = tables.steps[2 * i], n = tables.steps[2 * i + 1];
-    std::uint64_t bytes = 0;
-    for (std::size_t k = have[t]; k < n; ++k) bytes += tables.scanSizes[t * scans + k];
+    StreamStepPlace step{offset, 0, 0};
+    for (std::size_t k = have[t]; k < n; ++k) step.bytes += tables.scanSizes[t * record.scans + k];
     have[t] = std::uint32_t(n);
-    out.push_back(bytes);
+    step.gain = (error[t] - tables.stepDistortions[i]) / double(std::max<std::uint64_t>(1, step.bytes));
+    error[t] = tables.stepDistortions[i];
+    offset += step.bytes;
+    out.push_back(step);
   }
   return out;
 }

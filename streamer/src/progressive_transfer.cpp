@@ -19,33 +19,26 @@ constexpr double kFirstBackoff = 0.1;  // a failed request is tried again after 
 struct StreamState {
   const TiledTexture* tex = nullptr;
   const ProgressiveTables* tables = nullptr;
-  std::vector<std::uint64_t> stepBytes, stepOffsets;  // per step: its data's size and place in the file
+  std::vector<StreamStepPlace> steps;                 // per step: its data's place in the file and its gain
   std::vector<std::uint8_t> header;                   // empty until the first run brought it
   std::size_t next = 0;                               // the first step not held
   std::vector<std::vector<std::uint8_t>> data;        // per tile: its scans' data, first scan first
   std::vector<std::uint32_t> scans;                   // per tile: scans held
-  std::vector<double> error;                          // per tile: its distortion now
   std::vector<bool> broken;                           // per tile: its bytes did not decode (it keeps what it showed)
 
-  std::size_t stepCount() const { return stepBytes.size(); }
-  double gain(std::size_t i) const {
-    const std::size_t t = tables->steps[2 * i];
-    return (error[t] - tables->stepDistortions[i]) / double(std::max<std::uint64_t>(1, stepBytes[i]));
-  }
+  std::size_t stepCount() const { return steps.size(); }
+  double gain(std::size_t i) const { return steps[i].gain; }
 };
 
 StreamState start_stream(const TiledTexture& tex, const TileTables& tables) {
   StreamState s;
   s.tex = &tex;
   s.tables = &*tables.progressive;
-  s.stepBytes = progressive_step_bytes(*s.tables, tex.progressive->scans);
-  std::uint64_t offset = tex.progressive->headerLength;
-  for (std::uint64_t b : s.stepBytes) s.stepOffsets.push_back(offset), offset += b;
+  s.steps = progressive_step_places(*tex.progressive, *s.tables, tables.rd->fallbackDistortions);
   const std::size_t tiles = tex.tileCount();
   s.data.resize(tiles);
   s.scans.assign(tiles, 0);
   s.broken.assign(tiles, false);
-  s.error.assign(tables.rd->fallbackDistortions.begin(), tables.rd->fallbackDistortions.end());
   return s;
 }
 
@@ -106,9 +99,9 @@ TextureTransfer transfer_progressive(Transport& transport, const StreamingExtens
     std::size_t end = s.next;
     std::uint64_t run_bytes = 0;
     const std::size_t last = o.stepLimit ? std::min(s.stepCount(), s.next + (*o.stepLimit - held)) : s.stepCount();
-    while (end < last && (end == s.next || (double(run_bytes + s.stepBytes[end]) <= budget && s.gain(end) >= rival))) run_bytes += s.stepBytes[end++];
-    const std::uint64_t from = s.header.empty() ? 0 : s.stepOffsets[s.next];
-    const std::uint64_t to = s.stepOffsets[end - 1] + s.stepBytes[end - 1];
+    while (end < last && (end == s.next || (double(run_bytes + s.steps[end].bytes) <= budget && s.gain(end) >= rival))) run_bytes += s.steps[end++].bytes;
+    const std::uint64_t from = s.header.empty() ? 0 : s.steps[s.next].offset;
+    const std::uint64_t to = s.steps[end - 1].offset + s.steps[end - 1].bytes;
     const ProgressiveTiles& p = *s.tex->progressive;
     const double estimate = link.seconds(double(to - from), 1);
     FetchResult r;
@@ -160,27 +153,26 @@ TextureTransfer transfer_progressive(Transport& transport, const StreamingExtens
     }
     std::map<std::uint32_t, bool> reached;  // tiles to decode afresh
     const std::size_t first = s.next, first_event = events.size();
-    while (s.next < s.stepCount() && s.stepOffsets[s.next] >= at && s.stepOffsets[s.next] + s.stepBytes[s.next] <= got_from + got.size()) {
+    while (s.next < s.stepCount() && s.steps[s.next].offset >= at && s.steps[s.next].offset + s.steps[s.next].bytes <= got_from + got.size()) {
       const std::size_t i = s.next++;
       const std::uint32_t tile = s.tables->steps[2 * i];
-      const auto begin = got.begin() + std::ptrdiff_t(s.stepOffsets[i] - got_from);
-      s.data[tile].insert(s.data[tile].end(), begin, begin + std::ptrdiff_t(s.stepBytes[i]));
+      const auto begin = got.begin() + std::ptrdiff_t(s.steps[i].offset - got_from);
+      s.data[tile].insert(s.data[tile].end(), begin, begin + std::ptrdiff_t(s.steps[i].bytes));
       TileEvent e;
       e.order = events.size();
       e.texture = int(which);
       e.tile = tile;
       e.scans = s.tables->steps[2 * i + 1];
-      e.bytes = s.stepBytes[i];
+      e.bytes = s.steps[i].bytes;
       // The answer's bytes came in order over the run's time: each step when its bytes did.
-      const double size = double(std::max<std::size_t>(1, got.size())), share = double(s.stepBytes[i]) / size;
-      e.start = run_start + run_seconds * double(s.stepOffsets[i] - got_from) / size;
+      const double size = double(std::max<std::size_t>(1, got.size())), share = double(s.steps[i].bytes) / size;
+      e.start = run_start + run_seconds * double(s.steps[i].offset - got_from) / size;
       e.est = estimate * share;
       e.act = run_seconds * share;
       e.deltaT = e.est - e.act;
       e.upgrade = s.scans[tile] > 0;
       events.push_back(e);
       s.scans[tile] = e.scans;
-      s.error[tile] = s.tables->stepDistortions[i];
       reached[tile] = true;
     }
     held += s.next - first;
@@ -221,7 +213,7 @@ TextureTransfer transfer_progressive(Transport& transport, const StreamingExtens
       e.order = events.size();
       e.texture = int(which);
       e.tile = s.next < s.stepCount() ? s.tables->steps[2 * s.next] : 0;
-      e.bytes = got_from + got.size() - (s.next < s.stepCount() ? s.stepOffsets[s.next] : got_from + got.size());
+      e.bytes = got_from + got.size() - (s.next < s.stepCount() ? s.steps[s.next].offset : got_from + got.size());
       e.start = run_start + run_seconds * double(got.size() - e.bytes) / double(got.size());
       e.act = run_seconds * double(e.bytes) / double(got.size());
       e.est = estimate * double(e.bytes) / double(to - from);

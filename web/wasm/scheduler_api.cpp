@@ -314,17 +314,9 @@ TM_EXPORT const char* tm_stream_plan(int handle) {
             rects.push_back({r.x0, r.y0, r.width, r.height});
             sizes.push_back(std::vector<std::uint32_t>(pt.scanSizes.begin() + std::ptrdiff_t(tile * p.scans), pt.scanSizes.begin() + std::ptrdiff_t((tile + 1) * p.scans)));
           }
-          std::vector<double> error(s->tables[t].rd->fallbackDistortions.begin(), s->tables[t].rd->fallbackDistortions.end());
-          const std::vector<std::uint64_t> bytes = progressive_step_bytes(pt, p.scans);
+          const std::vector<StreamStepPlace> places = progressive_step_places(p, pt, s->tables[t].rd->fallbackDistortions);
           nlohmann::json steps = nlohmann::json::array();
-          std::uint64_t offset = p.headerLength;
-          for (std::size_t i = 0; i < bytes.size(); ++i) {
-            const std::uint32_t tile = pt.steps[2 * i];
-            const double gain = (error[tile] - pt.stepDistortions[i]) / double(std::max<std::uint64_t>(1, bytes[i]));
-            error[tile] = pt.stepDistortions[i];
-            steps.push_back({tile, pt.steps[2 * i + 1], offset, bytes[i], gain});
-            offset += bytes[i];
-          }
+          for (std::size_t i = 0; i < places.size(); ++i) steps.push_back({pt.steps[2 * i], pt.steps[2 * i + 1], places[i].offset, places[i].bytes, places[i].gain});
           textures.push_back({{"uri", p.uri}, {"byteLength", p.byteLength}, {"headerLength", p.headerLength}, {"strips", strips}, {"tileStrips", pt.tileStrips},
                               {"scanSizes", sizes}, {"rects", rects}, {"steps", steps}});
         }

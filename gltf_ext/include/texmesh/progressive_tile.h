@@ -11,9 +11,18 @@
 
 namespace texmesh {
 
-// Bytes of each step: the data of the scans it adds to its tile. Needs tables whose values were checked
-// (read_progressive_tables with check_values).
-std::vector<std::uint64_t> progressive_step_bytes(const ProgressiveTables& tables, std::uint32_t scans);
+// One step of the stream as the file lays it out: where its data (the scans it adds to its tile) lies, how
+// long it is, and what it gains per byte: its tile's distortion before it (the fallback's at its first)
+// less after it, over its bytes. The order's own figures, from the tables alone.
+struct StreamStepPlace {
+  std::uint64_t offset = 0;
+  std::uint64_t bytes = 0;
+  double gain = 0;
+};
+
+// Every step's place. Needs tables whose values were checked (read_progressive_tables with check_values).
+std::vector<StreamStepPlace> progressive_step_places(const ProgressiveTiles& record, const ProgressiveTables& tables,
+                                                     const std::vector<float>& fallback_distortions);
 
 // A tile's JPEG after the scans in `scans` (its data in each, first scan first): the strip's frame and,
 // per scan, the strip's markers and the data, then EOI. `header`: the stream file's first headerLength
