@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <csetjmp>
 #include <cstdlib>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 
@@ -141,12 +142,9 @@ ProgressiveStrip encode_progressive_strip(const std::vector<const std::uint8_t*>
   if (channels == 3 && coding.fullChroma) c.comp_info[0].h_samp_factor = c.comp_info[0].v_samp_factor = 1;
   // One tile's MCUs: in a scan of one component a tile is then a whole number of intervals too.
   c.restart_interval = alone ? 0 : unsigned((width / mcu) * (height / mcu));
-  if (coding.script.empty()) {
-    jpeg_simple_progression(&c);
-  } else {
-    c.scan_info = coding.script.data();
-    c.num_scans = int(coding.script.size());
-  }
+  const std::vector<jpeg_scan_info> script = strip_script(coding, channels);
+  c.scan_info = script.data();
+  c.num_scans = int(script.size());
   jpeg_start_compress(&c, TRUE);
   while (c.next_scanline < c.image_height) {
     const int y = int(c.next_scanline);
@@ -174,6 +172,51 @@ std::vector<std::uint8_t> progressive_prefix(const ProgressiveStrip& strip, std:
   }
   out.insert(out.end(), {0xFF, 0xD9});
   return out;
+}
+
+namespace {
+
+jpeg_scan_info scan(std::initializer_list<int> components, int first, int last, int high, int low) {
+  jpeg_scan_info s{};
+  s.comps_in_scan = int(components.size());
+  int k = 0;
+  for (int c : components) s.component_index[k++] = c;
+  s.Ss = first;
+  s.Se = last;
+  s.Ah = high;
+  s.Al = low;
+  return s;
+}
+
+}  // namespace
+
+std::vector<jpeg_scan_info> strip_script(const StripCoding& coding, int channels) {
+  return coding.script.empty() ? low_frequencies_first_script(channels) : coding.script;
+}
+
+std::vector<jpeg_scan_info> low_frequencies_first_script(int channels) {
+  // Luma in three bands of the zigzag order, each starting a bit plane coarser than the one before (as a
+  // JPEG quantisation table coarsens towards high frequencies), every band refined a plane at a time.
+  const jpeg_scan_info low = scan({0}, 1, 5, 0, 1), mid = scan({0}, 6, 20, 0, 2), high = scan({0}, 21, 63, 0, 3);
+  const jpeg_scan_info low_0 = scan({0}, 1, 5, 1, 0), mid_1 = scan({0}, 6, 20, 2, 1), mid_0 = scan({0}, 6, 20, 1, 0);
+  const jpeg_scan_info high_2 = scan({0}, 21, 63, 3, 2), high_1 = scan({0}, 21, 63, 2, 1), high_0 = scan({0}, 21, 63, 1, 0);
+  if (channels == 1) return {scan({0}, 0, 0, 0, 0), low, mid, high, low_0, mid_1, high_2, mid_0, high_1, high_0};
+  return {scan({0, 1, 2}, 0, 0, 0, 0), low, scan({1}, 1, 63, 0, 1), scan({2}, 1, 63, 0, 1), mid, high, low_0, mid_1, high_2,
+          scan({1}, 1, 63, 1, 0), scan({2}, 1, 63, 1, 0), mid_0, high_1, high_0};
+}
+
+std::vector<jpeg_scan_info> libjpeg_simple_script(int channels) {
+  jpeg_compress_struct c{};
+  jpeg_error_mgr err{};
+  c.err = jpeg_std_error(&err);
+  jpeg_create_compress(&c);
+  c.input_components = channels;
+  c.in_color_space = channels == 1 ? JCS_GRAYSCALE : JCS_RGB;
+  jpeg_set_defaults(&c);
+  jpeg_simple_progression(&c);  // into memory libjpeg owns until the struct is destroyed
+  std::vector<jpeg_scan_info> script(c.scan_info, c.scan_info + c.num_scans);
+  jpeg_destroy_compress(&c);
+  return script;
 }
 
 std::vector<jpeg_scan_info> bit_plane_script(int channels, int top) {

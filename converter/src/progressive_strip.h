@@ -34,7 +34,7 @@ std::vector<QuantTable> jpeg_quant_tables(const std::vector<std::uint8_t>& jpeg)
 struct StripCoding {
   int quality = 100;               // IJG quality of the tables, unless `tables` are given
   std::vector<QuantTable> tables;  // slot 0 luma, 1 chroma (a source JPEG's own: its cliff kept)
-  std::vector<jpeg_scan_info> script;  // empty: libjpeg's jpeg_simple_progression
+  std::vector<jpeg_scan_info> script;  // empty: low_frequencies_first_script
   bool fullChroma = false;         // 4:4:4 instead of 4:2:0
 };
 
@@ -44,6 +44,21 @@ ProgressiveStrip encode_progressive_strip(const std::vector<const std::uint8_t*>
 
 // Tile `tile`'s first `scans` scans as a JPEG file any decoder reads.
 std::vector<std::uint8_t> progressive_prefix(const ProgressiveStrip& strip, std::size_t tile, std::size_t scans);
+
+// The scan script a coding uses for `channels` (1 or 3) components.
+std::vector<jpeg_scan_info> strip_script(const StripCoding& coding, int channels);
+
+// The stream's scan script, so that every prefix serves every viewing distance: the DC exact in the first
+// scan; then the luma's lowest frequencies (zigzag 1 to 5) at half precision, the next (6 to 20) at a
+// quarter, the rest at an eighth, the chroma at half; then refinements a bit plane at a time, lower bands
+// first. Each prefix is then quantised like a JPEG table (coarser towards high frequencies) rather than
+// flat, and a view several texels to a pixel, which sees the low frequencies only, gets them early;
+// libjpeg's simple progression holds the DC at half precision until its seventh scan and spends early
+// bytes alike on frequencies such a view filters away (docs/streaming.md, "The scan script").
+std::vector<jpeg_scan_info> low_frequencies_first_script(int channels);
+
+// libjpeg's jpeg_simple_progression script, for comparison.
+std::vector<jpeg_scan_info> libjpeg_simple_script(int channels);
 
 // A scan script of successive approximation alone: DC in full, then each component's AC coefficients a
 // bit plane at a time from bit `top` down, luma first at each plane (the chroma planes a step behind).

@@ -49,12 +49,9 @@ std::vector<std::uint8_t> encode_alone(const std::uint8_t* origin, int w, int h,
   jpeg_set_defaults(&c);
   jpeg_set_quality(&c, coding.quality, TRUE);
   if (channels == 3 && coding.fullChroma) c.comp_info[0].h_samp_factor = c.comp_info[0].v_samp_factor = 1;
-  if (coding.script.empty()) {
-    jpeg_simple_progression(&c);
-  } else {
-    c.scan_info = coding.script.data();
-    c.num_scans = int(coding.script.size());
-  }
+  const std::vector<jpeg_scan_info> script = strip_script(coding, channels);
+  c.scan_info = script.data();
+  c.num_scans = int(script.size());
   jpeg_start_compress(&c, TRUE);
   while (c.next_scanline < c.image_height) {
     JSAMPROW row = const_cast<JSAMPROW>(origin + std::size_t(c.next_scanline) * std::size_t(pitch));
@@ -114,9 +111,26 @@ TEST(ProgressiveStrip, EveryPrefixOfEveryTileDecodesAsTheTileAlone) {
   expect_prefixes_as_alone(3, 48, 32, {90, {}, {}, false});  // 4:2:0: a luma scan is 6 restart intervals a tile
 }
 
-TEST(ProgressiveStrip, HoldsForFullChromaBitPlanesAndGrey) {
+TEST(ProgressiveStrip, HoldsForFullChromaBitPlanesLibjpegsScriptAndGrey) {
   expect_prefixes_as_alone(3, 32, 16, {100, {}, bit_plane_script(3, 7), true});
   expect_prefixes_as_alone(1, 16, 48, {75, {}, bit_plane_script(1, 5), false});
+  expect_prefixes_as_alone(3, 32, 32, {95, {}, libjpeg_simple_script(3), false});
+  expect_prefixes_as_alone(1, 16, 16, {95, {}, {}, false});
+}
+
+// The stream's script (the default) ends where libjpeg's does: once every scan is in, the same quantised
+// coefficients, so the same pixels.
+TEST(ProgressiveStrip, TheStreamsScriptEndsAsLibjpegsDoes) {
+  for (int channels : {1, 3}) {
+    const Image im = pattern(64, 64, channels);
+    const int pitch = 64 * channels;
+    const ProgressiveStrip ours = encode_progressive_strip({im.px.data()}, 64, 64, pitch, channels, {90, {}, {}, false});
+    const ProgressiveStrip libjpegs = encode_progressive_strip({im.px.data()}, 64, 64, pitch, channels, {90, {}, libjpeg_simple_script(channels), false});
+    EXPECT_EQ(decoded(progressive_prefix(ours, 0, ours.scanMarkers.size()), channels, 64, 64),
+              decoded(progressive_prefix(libjpegs, 0, libjpegs.scanMarkers.size()), channels, 64, 64))
+        << channels << " channels";
+    EXPECT_NE(ours.data, libjpegs.data) << channels << " channels: a script of its own";
+  }
 }
 
 TEST(ProgressiveStrip, ASourcesQuantisationIsKept) {
