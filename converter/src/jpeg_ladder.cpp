@@ -81,7 +81,7 @@ JpegParts encode_tile(JpegEncoder& encoder, JpegDecoder& decoder, const LadderJo
     const std::vector<std::uint8_t> stream = splice_jpeg_tables(parts.tables, parts.tile);
     int dw = 0, dh = 0;
     const std::vector<std::uint8_t>& decoded = decoder.decode(stream, job.pixels->channels, dw, dh);
-    *measured->distortion = weighted_squared_error(decoded.data(), *job.pixels, *job.weights, job.grid.x0(x), job.grid.y0(y), dw, dh);
+    *measured->distortion = multiscale_squared_error(decoded.data(), *job.pixels, *job.weights, job.grid.x0(x), job.grid.y0(y), dw, dh);
     *measured->fingerprint = stream_fingerprint(stream);
   }
   return parts;

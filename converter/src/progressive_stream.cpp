@@ -50,10 +50,14 @@ std::vector<StreamStep> stream_order(const std::vector<std::vector<std::uint32_t
       double bytes, error;
       std::uint32_t scans;
     };
-    std::vector<Point> hull{{0.0, fallback[t], 0}};
+    // Errors as the tables store them (float32), so that a reader's gains, computed from the tables,
+    // fall in this order exactly: a step's gain is a difference of two errors, which rounding can move
+    // by far more than the errors' own relative precision.
+    auto stored = [](double e) { return double(float(e)); };
+    std::vector<Point> hull{{0.0, stored(fallback[t]), 0}};
     auto gain = [](const Point& a, const Point& b) { return (a.error - b.error) / (b.bytes - a.bytes); };
     for (std::size_t k = 0; k < prefix_bytes[t].size(); ++k) {
-      const Point q{double(prefix_bytes[t][k]), prefix_errors[t][k], std::uint32_t(k + 1)};
+      const Point q{double(prefix_bytes[t][k]), stored(prefix_errors[t][k]), std::uint32_t(k + 1)};
       if (q.error >= hull.back().error || q.bytes <= hull.back().bytes) continue;
       while (hull.size() >= 2 && gain(hull[hull.size() - 2], hull.back()) <= gain(hull.back(), q)) hull.pop_back();
       hull.push_back(q);
@@ -119,7 +123,7 @@ ProgressiveStream build_progressive_stream(const StreamJob& job) {
         const std::vector<std::uint8_t>& decoded = decoder.decode(s.tile_prefix(t, std::uint32_t(k + 1)), px.channels, w, h);
         if (w != job.grid.w(x) || h != job.grid.h(y)) throw std::runtime_error("a progressive tile decoded to the wrong size");
         s.prefixBytes[t].push_back(bytes);
-        s.prefixErrors[t].push_back(weighted_squared_error(decoded.data(), px, *job.weights, job.grid.x0(x), job.grid.y0(y), w, h));
+        s.prefixErrors[t].push_back(multiscale_squared_error(decoded.data(), px, *job.weights, job.grid.x0(x), job.grid.y0(y), w, h));
       }
     }
   });

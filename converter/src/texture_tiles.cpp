@@ -104,7 +104,7 @@ std::vector<double> fallback_distortions(const TextureDraft& d, const TileOption
       const int x = int(t % std::size_t(grid.columns)), y = int(t / std::size_t(grid.columns));
       const std::vector<std::uint8_t> shown =
           scale_bilinear_rect(d.fallbackShown, d.fallbackWidth, d.fallbackHeight, px.channels, px.width, px.height, grid.x0(x), grid.y0(y), grid.w(x), grid.h(y));
-      fallback[t] = weighted_squared_error(shown.data(), px, d.weights, grid.x0(x), grid.y0(y), grid.w(x), grid.h(y));
+      fallback[t] = multiscale_squared_error(shown.data(), px, d.weights, grid.x0(x), grid.y0(y), grid.w(x), grid.h(y));
     }
   });
   return fallback;
@@ -278,6 +278,7 @@ TextureTiling finish_texture(TextureDraft d, const LodSet& lods, const std::vect
   out.tables.rd = rate_distortion_tables(out.tables.sizes, d.ladder.distortions, d.fallbackDistortions, out.tables.used, ladder.size(), o.lambdaCount);
   RateDistortion rd;
   rd.weighting = o.surfaceWeights ? "surface" : "texel";
+  rd.mipLevels = kDistortionMipLevels;
   for (float w : d.weights) rd.coveredTexels += w > 0;
   rd.lambda.count = std::uint32_t(out.tables.rd->lambdas.size());
   rec.rateDistortion = rd;

@@ -70,7 +70,7 @@ TEST(ProgressiveStream, EveryUsedTileInItsOrderAndDecodable) {
   const std::vector<std::uint8_t> grey(90 * 64 * 3, 128);
   for (int t = 0; t < 6; ++t) {
     const int x = t % 3, y = t / 3;
-    job.fallbackDistortions.push_back(weighted_squared_error(grey.data(), px, weights, job.grid.x0(x), job.grid.y0(y), job.grid.w(x), job.grid.h(y), 90));
+    job.fallbackDistortions.push_back(multiscale_squared_error(grey.data(), px, weights, job.grid.x0(x), job.grid.y0(y), job.grid.w(x), job.grid.h(y), 90));
   }
   job.coding = {90, {}, {}, false};
   job.threads = 2;
@@ -83,13 +83,15 @@ TEST(ProgressiveStream, EveryUsedTileInItsOrderAndDecodable) {
   for (const StreamStep& step : s.steps) {
     ASSERT_TRUE(job.used[step.tile]);
     EXPECT_GT(step.scans, scans_so_far[step.tile]);
-    EXPECT_EQ(step.distortion, s.prefixErrors[step.tile][step.scans - 1]);
+    // Distortions as the tables store them (float32), so a reader's gains fall in the very order.
+    auto stored = [](double e) { return double(float(e)); };
+    EXPECT_EQ(step.distortion, stored(s.prefixErrors[step.tile][step.scans - 1]));
     bytes_so_far[step.tile] += step.bytes;
     EXPECT_EQ(bytes_so_far[step.tile], s.prefixBytes[step.tile][step.scans - 1]);
-    const double before = error_now.count(step.tile) ? error_now[step.tile] : job.fallbackDistortions[step.tile];
+    const double before = error_now.count(step.tile) ? error_now[step.tile] : stored(job.fallbackDistortions[step.tile]);
     EXPECT_LT(step.distortion, before);
     const double gain = (before - step.distortion) / step.bytes;
-    EXPECT_LE(gain, last_gain * (1 + 1e-12));
+    EXPECT_LE(gain, last_gain);
     last_gain = gain;
     scans_so_far[step.tile] = step.scans;
     error_now[step.tile] = step.distortion;

@@ -60,6 +60,7 @@ Value rate_distortion_value(const RateDistortion& r) {
   Value::Object o;
   o["weighting"] = string(r.weighting);
   o["coveredTexels"] = integer(std::int64_t(r.coveredTexels));
+  o["mipLevels"] = integer(r.mipLevels);
   o["distortions"] = integer(r.distortions);
   o["fallbackDistortions"] = integer(r.fallbackDistortions);
   o["lambda"] = Value(Value::Object{{"count", integer(r.lambda.count)},
@@ -231,6 +232,7 @@ RateDistortion read_rate_distortion(const Value& v, const std::string& at) {
   r.weighting = Reader::get_string(v, "weighting", at);
   if (r.weighting != "surface" && r.weighting != "texel") Reader::fail(at + "/weighting", "must be \"surface\" or \"texel\"");
   r.coveredTexels = static_cast<std::uint64_t>(Reader::get_integer(v, "coveredTexels", at, 0, std::int64_t(1) << 32));
+  if (v.Has("mipLevels")) r.mipLevels = static_cast<int>(Reader::get_integer(v, "mipLevels", at, 1, 16));
   r.distortions = Reader::get_index(v, "distortions", at);
   r.fallbackDistortions = Reader::get_index(v, "fallbackDistortions", at);
   const Value& l = Reader::member(v, "lambda", at);

@@ -148,6 +148,7 @@ BundleSummary summarize_bundle(const fs::path& path) {
         row.hasRateDistortion = true;
         row.weighting = t.rateDistortion->weighting;
         row.coveredTexels = t.rateDistortion->coveredTexels;
+        row.mipLevels = t.rateDistortion->mipLevels;
         // PSNR of a total squared error over the covered texels (99 dB for none).
         auto psnr = [&](double se) { return se > 0 ? 10 * std::log10(255.0 * 255.0 * double(row.coveredTexels) / se) : 99.0; };
         double fallback = 0;
@@ -248,7 +249,7 @@ nlohmann::json to_json(const BundleSummary& s) {
       if (t.hasRateDistortion) {
         json rows = json::array();
         for (const auto& r : t.rateDistortion) rows.push_back({{"lambda", r.lambda}, {"bytes", r.bytes}, {"psnr", r.psnr}, {"keptFallback", r.keptFallback}});
-        row["rateDistortion"] = {{"weighting", t.weighting}, {"coveredTexels", t.coveredTexels}, {"fallbackPsnr", t.fallbackPsnr},
+        row["rateDistortion"] = {{"weighting", t.weighting}, {"coveredTexels", t.coveredTexels}, {"mipLevels", t.mipLevels}, {"fallbackPsnr", t.fallbackPsnr},
                                  {"psnrPerQuality", t.psnrPerQuality}, {"rows", rows}};
       }
       if (t.hasProgressive) {
@@ -323,8 +324,8 @@ std::string to_text(const BundleSummary& s) {
     }
     if (!t.hasRateDistortion || t.rateDistortion.empty()) continue;
     // Equal bytes, two choices: the equal-slope row against every tile at one quality.
-    std::snprintf(line, sizeof line, "  rate-distortion (%s-weighted PSNR over %llu texels): fallback %.2f dB; %zu slopes\n", t.weighting.c_str(),
-                  static_cast<unsigned long long>(t.coveredTexels), t.fallbackPsnr, t.rateDistortion.size());
+    std::snprintf(line, sizeof line, "  rate-distortion (%s-weighted PSNR over %llu texels, %d mip level%s): fallback %.2f dB; %zu slopes\n",
+                  t.weighting.c_str(), static_cast<unsigned long long>(t.coveredTexels), t.mipLevels, t.mipLevels == 1 ? "" : "s", t.fallbackPsnr, t.rateDistortion.size());
     o << line;
     std::snprintf(line, sizeof line, "  %8s %10s %9s %9s %8s\n", "quality", "bytes", "uniform", "equal-slope", "kept");
     o << line;

@@ -142,11 +142,39 @@ TEST_P(TilesOfScan, UniformQualityReassemblyMatchesTheTextureWithinJpegError) {
     EXPECT_LT(mean_inside, q == 90 ? 3.0 : 8.0) << "q" << q << ": more than JPEG's own error";
     EXPECT_LT(mean_border, 1.5 * mean_inside + 0.5) << "q" << q << ": a seam at tile borders";
     // The distortion table says the same within what its weighting (reached texels only, by surface)
-    // can change: its mean squared error and this one over every texel of the used tiles.
+    // can change: its mean squared error and this one over every texel of the used tiles, across the
+    // mip levels it counts as the spec defines them (RateDistortion: each level's blocks' mean errors,
+    // 4^m times, averaged over the levels).
     ASSERT_TRUE(tables_.rd && tex_.rateDistortion);
+    const int levels = tex_.rateDistortion->mipLevels;
+    EXPECT_EQ(levels, 3) << "the writer counts full resolution and two mip levels below it";
+    double multiscale = squared;
+    for (int m = 1; m < levels; ++m) {
+      const int b = 1 << m;
+      double level = 0;
+      for (std::uint32_t t = 0; t < tex_.tileCount(); ++t) {
+        if (!tables_.used[t]) continue;
+        const int tx0 = int(t % tex_.columns * tex_.tileWidth), ty0 = int(t / tex_.columns * tex_.tileHeight);
+        const int tx1 = std::min(W, tx0 + int(tex_.tileWidth)), ty1 = std::min(H, ty0 + int(tex_.tileHeight));
+        for (int by = ty0; by < ty1; by += b)
+          for (int bx = tx0; bx < tx1; bx += b) {
+            double n = 0, sq = 0;
+            double sums[3] = {0, 0, 0};
+            for (int y = by; y < std::min(ty1, by + b); ++y)
+              for (int x = bx; x < std::min(tx1, bx + b); ++x, n += 1)
+                for (int k = 0; k < std::min(c, 3); ++k)
+                  sums[k] += source.data[(std::size_t(y) * std::size_t(W) + std::size_t(x)) * std::size_t(c) + std::size_t(k)] -
+                             double(whole[(std::size_t(y) * std::size_t(W) + std::size_t(x)) * 3 + std::size_t(k)]);
+            for (int k = 0; k < std::min(c, 3); ++k) sq += (sums[k] / n) * (sums[k] / n);
+            level += n * sq / std::min(c, 3);
+          }
+      }
+      multiscale += double(1 << (2 * m)) * level;
+    }
+    multiscale /= levels;
     double table_se = 0;
     for (std::size_t t = 0; t < tex_.tileCount(); ++t) table_se += tables_.rd->distortions[qi * tex_.tileCount() + t];
-    const double table_mse = table_se / double(tex_.rateDistortion->coveredTexels), measured_mse = squared / double(nb + ni);
+    const double table_mse = table_se / double(tex_.rateDistortion->coveredTexels), measured_mse = multiscale / double(nb + ni);
     EXPECT_GT(table_mse, measured_mse / 3) << "q" << q;
     EXPECT_LT(table_mse, measured_mse * 3) << "q" << q;
   }

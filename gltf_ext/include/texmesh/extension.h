@@ -71,6 +71,7 @@ struct LambdaTable {
 struct RateDistortion {
   std::string weighting = "surface";  // "surface": texels weighted by the model surface they cover; "texel": 1 each
   std::uint64_t coveredTexels = 0;    // texels the UVs reach; the weights sum to it
+  int mipLevels = 1;                  // mip levels the distortions count (1: full resolution only)
   int distortions = -1;               // buffer view: float32[qualities][tiles], weighted squared error
   int fallbackDistortions = -1;       // buffer view: float32[tiles], the same for the fallback image scaled up
   LambdaTable lambda;

@@ -78,6 +78,7 @@ struct BundleSummary {
     bool hasRateDistortion = false;
     std::string weighting;
     std::uint64_t coveredTexels = 0;
+    int mipLevels = 1;  // the mip levels the distortions count
     double fallbackPsnr = 0;
     std::vector<double> psnrPerQuality;
     std::vector<RateDistortionRow> rateDistortion;
