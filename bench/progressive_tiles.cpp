@@ -1,7 +1,7 @@
 // Progressive JPEG tiles against the baseline ladder (issue 11, point 3): does appending scans beat
 // fetching a tile again at a higher quality?
-// Every used tile is encoded as a progressive JPEG (libjpeg's scan script, or a bit-plane one) at each
-// top quality given, three ways: each tile on its own with its own per-scan Huffman tables (counted in
+// Every used tile is encoded as a progressive JPEG (the converter's scan script, libjpeg's simple
+// progression beside it, or a bit-plane one) at each top quality given, three ways: each tile on its own with its own per-scan Huffman tables (counted in
 // its bytes); cut from a strip of tiles that shares them (progressive_strip.h; the tables counted once);
 // the same in 4:4:4; and, for a JPEG source, with the source's own quantisation tables. Each scan prefix,
 // ended with EOI, is decoded and its error measured against the original texture over the texels the UVs
@@ -11,7 +11,11 @@
 //  - anytime: every tile's prefixes as one stream, the next scans of whichever tile gains the most per
 //    byte first, from the fallback; cut anywhere, against uniform quality at those bytes. This is what a
 //    client fetching scans would hold at every moment, whatever the link does.
-// Usage: bench_progressive_tiles BUNDLE.gltf TEXTURE [--top 90,95,100] [--planes N: a bit-plane script]
+// With --mip M every error is measured at mip level M instead: the mean of each 2^M x 2^M block of texels
+// (weighted by the blocks' weights), what a view that shows the texture M mip levels down sees; the
+// shared-table streams keep the converter's order (by full-resolution error) as a client receives them,
+// while a tile alone is ordered by the error measured.
+// Usage: bench_progressive_tiles BUNDLE.gltf TEXTURE [--top 90,95,100] [--planes N: a bit-plane script] [--mip M]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -46,14 +50,44 @@ struct Prefixes {
   double seconds = 0;             // to build the converter's stream (wall, both cores)
 };
 
+// The weighted squared error of a w x h rectangle at (x0, y0) at mip level `mip`: per 2^mip block wholly
+// inside it, the blocks' summed weight times the mean over channels of its squared mean difference.
+double mip_squared_error(const std::uint8_t* decoded, int pitch, const Pixels& ref, const std::vector<float>& weights, int x0, int y0, int w, int h, int mip) {
+  if (mip == 0) return weighted_squared_error(decoded, ref, weights, x0, y0, w, h, pitch);
+  const int b = 1 << mip;
+  const std::size_t c = std::size_t(ref.channels), stride = std::size_t(pitch > 0 ? pitch : w) * c;
+  double total = 0;
+  for (int by = 0; by + b <= h; by += b)
+    for (int bx = 0; bx + b <= w; bx += b) {
+      double weight = 0;
+      std::vector<double> diff(c, 0.0);
+      for (int y = by; y < by + b; ++y) {
+        const std::size_t row = std::size_t(y0 + y) * std::size_t(ref.width) + std::size_t(x0 + bx);
+        for (int x = 0; x < b; ++x) {
+          weight += weights[row + std::size_t(x)];
+          for (std::size_t k = 0; k < c; ++k)
+            diff[k] += double(decoded[std::size_t(y) * stride + (std::size_t(bx + x)) * c + k]) - double(ref.data[(row + std::size_t(x)) * c + k]);
+        }
+      }
+      double e = 0;
+      for (double d : diff) e += (d / (b * b)) * (d / (b * b));
+      total += weight * e / double(c);
+    }
+  return total;
+}
+
 struct Measure {
   const Pixels& ref;
   const std::vector<float>& weights;
+  int mip = 0;
+  double of(const std::uint8_t* px, int pitch, const TileRect& r) const {
+    return mip_squared_error(px, pitch, ref, weights, int(r.x0), int(r.y0), int(r.width), int(r.height), mip);
+  }
   double error(const std::vector<std::uint8_t>& jpeg, const TileRect& r) const {
     int w = 0, h = 0;
     const auto px = decode_jpeg(jpeg, ref.channels, w, h);
     if (w != int(r.width) || h != int(r.height)) throw std::runtime_error("a prefix decoded to the wrong size");
-    return weighted_squared_error(px.data(), ref, weights, int(r.x0), int(r.y0), w, h);
+    return of(px.data(), 0, r);
   }
   const std::uint8_t* origin(const TileRect& r) const { return ref.data.data() + (std::size_t(r.y0) * std::size_t(ref.width) + r.x0) * std::size_t(ref.channels); }
 };
@@ -80,6 +114,7 @@ Prefixes own_tables(const TiledTexture& tex, const std::vector<std::uint8_t>& us
 }
 
 // The converter's stream (progressive_stream.h): strips of equal-sized tiles sharing their tables.
+// `fallback`: the tiles' fallback distortions as the converter measures them (its E), for its order.
 Prefixes shared_tables(const TiledTexture& tex, const std::vector<std::uint8_t>& used, const Measure& m, const std::vector<double>& fallback,
                        const StripCoding& coding) {
   StreamJob job;
@@ -97,6 +132,10 @@ Prefixes shared_tables(const TiledTexture& tex, const std::vector<std::uint8_t>&
   p.bytes = stream.prefixBytes;
   p.errors = stream.prefixErrors;
   p.steps = stream.steps;
+  // The converter's order (by the distortion tables' E), measured as this benchmark measures.
+  for (std::uint32_t t = 0; t < p.errors.size(); ++t)
+    for (std::size_t k = 0; k < p.errors[t].size(); ++k) p.errors[t][k] = m.error(stream.tile_prefix(t, std::uint32_t(k + 1)), tile_rect(tex, t));
+  for (StreamStep& s : p.steps) s.distortion = p.errors[s.tile][s.scans - 1];
   return p;
 }
 
@@ -166,7 +205,7 @@ double anytime_at(const Curve& c, double budget) {
 
 int main(int argc, char** argv) {
   std::vector<int> tops{90, 95, 100};
-  int planes = 0;
+  int planes = 0, mip = 0;
   std::vector<std::string> positional;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -176,12 +215,14 @@ int main(int argc, char** argv) {
       for (std::string q; std::getline(in, q, ',');) tops.push_back(std::stoi(q));
     } else if (a == "--planes" && i + 1 < argc) {
       planes = std::stoi(argv[++i]);
+    } else if (a == "--mip" && i + 1 < argc) {
+      mip = std::stoi(argv[++i]);
     } else {
       positional.push_back(a);
     }
   }
   if (positional.size() != 2) {
-    std::fprintf(stderr, "usage: bench_progressive_tiles BUNDLE.gltf TEXTURE [--top 90,95,100] [--planes N]\n");
+    std::fprintf(stderr, "usage: bench_progressive_tiles BUNDLE.gltf TEXTURE [--top 90,95,100] [--planes N] [--mip M]\n");
     return 2;
   }
   try {
@@ -194,7 +235,8 @@ int main(int argc, char** argv) {
     const LevelGeometry finest = read_level_geometry(model, bundle.ext, bundle.ext.levels.size() - 1);
     const std::vector<std::uint32_t> triangles = bench::all_triangles(finest);
     const std::vector<float> weights = texel_weights(ref.width, ref.height, finest.texcoords, finest.positions, triangles, false);
-    const Measure measure{ref, weights};
+    if (mip < 0 || mip > 4) throw std::runtime_error("--mip: 0 to 4");
+    const Measure measure{ref, weights, mip};
     double covered = 0;
     for (float w : weights) covered += w;
     auto psnr = [&](double se) { return 10 * std::log10(255.0 * 255.0 * covered / se); };
@@ -207,15 +249,16 @@ int main(int argc, char** argv) {
         int w = 0, h = 0;
         const auto px = bench::decode_stored_tile(bundle, k, t, ref.channels, w, h);
         const TileRect r = tile_rect(tex, t);
-        base_d[k * tiles + t] = float(weighted_squared_error(px.data(), ref, weights, int(r.x0), int(r.y0), w, h));
+        base_d[k * tiles + t] = float(measure.of(px.data(), 0, r));
       }
     }
     const std::vector<std::uint8_t> shown = bench::fallback_shown(bundle, model, ref);
-    std::vector<double> fallback(tiles, 0);
+    std::vector<double> fallback(tiles, 0), fallback_tables(tiles, 0);  // as measured here; as the converter measures (its order's)
     for (std::uint32_t t = 0; t < tiles; ++t) {
       const TileRect r = tile_rect(tex, t);
       const std::uint8_t* at = &shown[(std::size_t(r.y0) * tex.width + r.x0) * std::size_t(ref.channels)];
-      fallback[t] = weighted_squared_error(at, ref, weights, int(r.x0), int(r.y0), int(r.width), int(r.height), ref.width);
+      fallback[t] = measure.of(at, ref.width, r);
+      fallback_tables[t] = multiscale_squared_error(at, ref, weights, int(r.x0), int(r.y0), int(r.width), int(r.height), ref.width);
     }
     // Uniform quality: every used tile at one ladder step, linear in PSNR between steps (the fallback at 0).
     std::vector<std::pair<double, double>> uniform{{0.0, 0.0}};  // (bytes, PSNR)
@@ -240,21 +283,29 @@ int main(int argc, char** argv) {
     };
     const std::vector<double> budgets_kb{100, 200, 350, 500, 750, 1000, 1500};
     std::vector<std::pair<std::string, Prefixes>> variants;
+    // The converter's script (empty: its default), libjpeg's beside it, or the bit planes asked for.
     const auto script = planes > 0 ? bit_plane_script(ref.channels, planes - 1) : std::vector<jpeg_scan_info>{};
-    const std::string script_name = planes > 0 ? std::to_string(planes) + " planes" : "simple";
+    const std::string script_name = planes > 0 ? std::to_string(planes) + " planes" : "low-first";
+    const std::vector<jpeg_scan_info> libjpegs = libjpeg_simple_script(ref.channels);
     for (int top : tops) {
       const std::string name = "q" + std::to_string(top) + " " + script_name;
       variants.emplace_back(name + ", own tables", own_tables(tex, tables.used, measure, {top, {}, script, false}));
       Prefixes& own = variants.back().second;
       own.steps = stream_order(own.bytes, own.errors, fallback, tables.used);
-      variants.emplace_back(name + ", shared", shared_tables(tex, tables.used, measure, fallback, {top, {}, script, false}));
-      variants.emplace_back(name + ", shared 4:4:4", shared_tables(tex, tables.used, measure, fallback, {top, {}, script, true}));
+      variants.emplace_back(name + ", shared", shared_tables(tex, tables.used, measure, fallback_tables, {top, {}, script, false}));
+      variants.emplace_back(name + ", shared 4:4:4", shared_tables(tex, tables.used, measure, fallback_tables, {top, {}, script, true}));
+      variants.emplace_back("q" + std::to_string(top) + " libjpeg's, shared", shared_tables(tex, tables.used, measure, fallback_tables, {top, {}, libjpegs, false}));
     }
     // A JPEG source's own quantisation: its top scan re-quantises nothing.
     const std::vector<std::uint8_t> source = bench::read_file(positional[1]);
-    if (source.size() > 2 && source[0] == 0xFF && source[1] == 0xD8)
-      variants.emplace_back("source tables " + script_name + ", shared", shared_tables(tex, tables.used, measure, fallback, {100, jpeg_quant_tables(source), script, false}));
-    std::printf("texture %ux%u, %zu tiles; PSNR over the %.0f covered texels\n\n", tex.width, tex.height, tiles, covered);
+    if (source.size() > 2 && source[0] == 0xFF && source[1] == 0xD8) {
+      const std::vector<QuantTable> own_quantisation = jpeg_quant_tables(source);
+      variants.emplace_back("source tables " + script_name + ", shared", shared_tables(tex, tables.used, measure, fallback_tables, {100, own_quantisation, script, false}));
+      variants.emplace_back("source tables libjpeg's, shared", shared_tables(tex, tables.used, measure, fallback_tables, {100, own_quantisation, libjpegs, false}));
+    }
+    std::printf("texture %ux%u, %zu tiles; PSNR over the %.0f covered texels", tex.width, tex.height, tiles, covered);
+    if (mip > 0) std::printf(", at mip level %d (%dx%d blocks)", mip, 1 << mip, 1 << mip);
+    std::printf("\n\n");
     std::printf("Fetched once, each tile at its equal-slope choice (no fallback):\n%-34s", "KB");
     for (double kb : budgets_kb) std::printf(" %6.0f", kb);
     std::printf("\n");

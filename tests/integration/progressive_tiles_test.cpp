@@ -5,6 +5,7 @@
 #include <turbojpeg.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "../../converter/test/test_files.h"
 #include "texmesh/convert.h"
@@ -166,6 +167,7 @@ TEST_P(ProgressiveTilesOfScan, AtEveryCutTheTextureIsAtLeastAsGoodAsUniformQuali
     }
     now[t] = pt.stepDistortions[i];
   }
+  std::printf("least margin over uniform quality: %+.2f dB at %.0f bytes\n", worst, worst_at);
   EXPECT_GT(worst, -0.05) << "dB against uniform quality at " << worst_at << " bytes";
 }
 

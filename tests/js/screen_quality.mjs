@@ -120,7 +120,7 @@ try {
       const result = await page.evaluate((names) => window.run(names), variants);
       for (const v of variants) {
         const r = result[v];
-        console.log(`| ${dir} | ${v.replace('.glb', '')} | ${r.psnr.toFixed(2)} | ${r.ssim.toFixed(4)} | ${r.minSsim.toFixed(4)} | ${(100 * r.coverage).toFixed(1)}% |`);
+        console.log(`| ${dir} | ${v.replace('.glb', '')} | ${r.psnr.toFixed(2)} | ${r.ssim.toFixed(5)} | ${r.minSsim.toFixed(4)} | ${(100 * r.coverage).toFixed(1)}% |`);
       }
       await page.close();
     } finally {
