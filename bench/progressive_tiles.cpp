@@ -1,8 +1,9 @@
 // Progressive JPEG tiles against the baseline ladder (issue 11, point 3): does appending scans beat
 // fetching a tile again at a higher quality?
 // Every used tile is encoded as a progressive JPEG (the converter's scan script, libjpeg's simple
-// progression beside it, or a bit-plane one) at each top quality given, three ways: each tile on its own with its own per-scan Huffman tables (counted in
-// its bytes); cut from a strip of tiles that shares them (progressive_strip.h; the tables counted once);
+// progression beside it, or a bit-plane one) at each top quality given, three ways: each tile on its own
+// with its own per-scan Huffman tables (counted in its bytes); cut from a strip of tiles that shares them
+// (progressive_strip.h; the tables counted once);
 // the same in 4:4:4; and, for a JPEG source, with the source's own quantisation tables. Each scan prefix,
 // ended with EOI, is decoded and its error measured against the original texture over the texels the UVs
 // reach. Two views:
@@ -12,9 +13,9 @@
 //    byte first, from the fallback; cut anywhere, against uniform quality at those bytes. This is what a
 //    client fetching scans would hold at every moment, whatever the link does.
 // With --mip M every error is measured at mip level M instead: the mean of each 2^M x 2^M block of texels
-// (weighted by the blocks' weights), what a view that shows the texture M mip levels down sees; the
-// shared-table streams keep the converter's order (by full-resolution error) as a client receives them,
-// while a tile alone is ordered by the error measured.
+// (weighted by the blocks' weights), what a view that shows the texture M mip levels down sees. The
+// shared-table streams keep the converter's order (by the distortion tables' E, across mip levels 0-2)
+// as a client receives them, measured this way; tiles on their own are ordered by the error measured.
 // Usage: bench_progressive_tiles BUNDLE.gltf TEXTURE [--top 90,95,100] [--planes N: a bit-plane script] [--mip M]
 #include <algorithm>
 #include <chrono>
