@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "instruction_sets.h"
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -166,13 +168,7 @@ template <std::size_t c>
 
 }  // namespace
 
-// On x86-64, one version for AVX2 (about 1.5x as fast: twice the lanes) and one for any x86-64, chosen
-// at load time.
-#if defined(__x86_64__)
-#define TEXMESH_FOR_EACH_X86_LEVEL __attribute__((target_clones("avx2", "default")))
-#else
-#define TEXMESH_FOR_EACH_X86_LEVEL
-#endif
+// instruction_sets.h: an AVX2 version (about 1.5x as fast) and one for any x86-64.
 TEXMESH_FOR_EACH_X86_LEVEL void reduce_cubic(const Pixels& in, Pixels& out, const std::function<void(int rows_done, int rows)>& progress) {
   switch (in.channels) {
     case 1: return reduce<1>(in, out, progress);

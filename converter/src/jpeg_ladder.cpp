@@ -66,10 +66,12 @@ JpegImage tile_image(const LadderJob& job, const std::vector<std::uint8_t>& flat
   return image;
 }
 
-// Where a measured tile's figures go: its distortion and the fingerprint of the stream it was measured on.
+// Where a measured tile's figures go: its distortion and the fingerprint of the stream it was measured on;
+// and the worker's meter, its rectangle the tile's.
 struct Measured {
   double* distortion;
   std::uint64_t* fingerprint;
+  RectangleError* error;
 };
 
 // The tile whose planes the encoder holds (load_planes) at one quality, split from its tables. With
@@ -81,16 +83,18 @@ JpegParts encode_tile(JpegEncoder& encoder, JpegDecoder& decoder, const LadderJo
     const std::vector<std::uint8_t> stream = splice_jpeg_tables(parts.tables, parts.tile);
     int dw = 0, dh = 0;
     const std::vector<std::uint8_t>& decoded = decoder.decode(stream, job.pixels->channels, dw, dh);
-    *measured->distortion = multiscale_squared_error(decoded.data(), *job.pixels, *job.weights, job.grid.x0(x), job.grid.y0(y), dw, dh);
+    if (dw != job.grid.w(x) || dh != job.grid.h(y)) throw std::runtime_error("a tile decoded to the wrong size");
+    *measured->distortion = (*measured->error)(decoded.data());
     *measured->fingerprint = stream_fingerprint(stream);
   }
   return parts;
 }
 
 // The slots of tile t at quality index qi when it is measured: used, and the job has weights.
-std::optional<Measured> measured_slots(const LadderJob& job, LadderResult& result, std::size_t qi, std::size_t t, std::size_t tiles) {
+std::optional<Measured> measured_slots(const LadderJob& job, LadderResult& result, std::size_t qi, std::size_t t, std::size_t tiles,
+                                       std::optional<RectangleError>& error) {
   if (!job.weights || !job.used[t]) return std::nullopt;
-  return Measured{&result.distortions[qi * tiles + t], &result.decodedStreams[qi * tiles + t]};
+  return Measured{&result.distortions[qi * tiles + t], &result.decodedStreams[qi * tiles + t], &*error};
 }
 
 // Every file goes where the bundle's URI templates say a client will look for it.
@@ -147,6 +151,8 @@ LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
     try {
       JpegEncoder encoder;
       JpegDecoder decoder;
+      std::optional<RectangleError> tile_error;
+      if (job.weights) tile_error.emplace(px, *job.weights);
       std::vector<std::vector<std::uint8_t>> row_bytes(qualities);
       for (;;) {
         const WorkerTurn turn(job.limit);  // taken before the row, so that a waiting worker holds none back
@@ -156,9 +162,10 @@ LadderResult encode_ladder(const LadderJob& job, Progress& progress) {
         for (int x = 0; x < g.columns && !stop; ++x) {
           const std::size_t t = std::size_t(y * g.columns + x);
           encoder.load_planes(tile_image(job, flat[t], x, y));
+          if (tile_error && job.used[t]) tile_error->select(g.x0(x), g.y0(y), g.w(x), g.h(y));
           for (std::size_t qi = 0; qi < qualities; ++qi) {
             const int q = job.qualities[qi];
-            const JpegParts parts = encode_tile(encoder, decoder, job, x, y, q, measured_slots(job, result, qi, t, tiles));
+            const JpegParts parts = encode_tile(encoder, decoder, job, x, y, q, measured_slots(job, result, qi, t, tiles, tile_error));
             {
               std::lock_guard<std::mutex> guard(packs[qi].lock);
               if (packs[qi].tables.empty()) {
@@ -237,6 +244,8 @@ void encode_more_tiles(const LadderJob& job, const std::vector<std::size_t>& now
   progress.begin("encoding tiles (coarser levels)", now_used.size() * job.qualities.size());
   JpegEncoder encoder;
   JpegDecoder decoder;
+  std::optional<RectangleError> tile_error;
+  if (job.weights) tile_error.emplace(*job.pixels, *job.weights);
   const std::vector<std::uint32_t> old_sizes = result.sizes;
   std::uint64_t done = 0;
   for (std::size_t qi = 0; qi < job.qualities.size(); ++qi) {
@@ -246,7 +255,8 @@ void encode_more_tiles(const LadderJob& job, const std::vector<std::size_t>& now
     for (std::size_t t : now_used) {
       const int x = int(t % std::size_t(g.columns)), y = int(t / std::size_t(g.columns));
       encoder.load_planes(tile_image(job, {}, x, y));
-      JpegParts parts = encode_tile(encoder, decoder, job, x, y, q, measured_slots(job, result, qi, t, tiles));
+      if (tile_error && job.used[t]) tile_error->select(g.x0(x), g.y0(y), g.w(x), g.h(y));
+      JpegParts parts = encode_tile(encoder, decoder, job, x, y, q, measured_slots(job, result, qi, t, tiles, tile_error));
       if (parts.tables != tables) throw UserError("encoding tiles: tiles of quality " + std::to_string(q) + " do not share their JPEG tables");
       if (job.separateFiles) write_file(place(job, job.tileUri, q, x, y), parts.tile);
       result.sizes[qi * tiles + t] = static_cast<std::uint32_t>(parts.tile.size());

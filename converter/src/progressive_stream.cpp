@@ -112,10 +112,12 @@ ProgressiveStream build_progressive_stream(const StreamJob& job) {
   next = 0;
   run_side_by_side(std::size_t(threads), [&](std::size_t) {
     JpegDecoder decoder;
+    RectangleError error(px, *job.weights);
     for (std::size_t i; (i = next++) < order.size();) {
       const std::uint32_t t = order[i];
       const ProgressiveStrip& strip = s.strips[s.stripOf[t]];
       const int x = int(t) % job.grid.columns, y = int(t) / job.grid.columns;
+      error.select(job.grid.x0(x), job.grid.y0(y), job.grid.w(x), job.grid.h(y));
       std::uint32_t bytes = 0;
       for (std::size_t k = 0; k < strip.scanMarkers.size(); ++k) {
         bytes += std::uint32_t(strip.data[s.slotOf[t]][k].size());
@@ -123,7 +125,7 @@ ProgressiveStream build_progressive_stream(const StreamJob& job) {
         const std::vector<std::uint8_t>& decoded = decoder.decode(s.tile_prefix(t, std::uint32_t(k + 1)), px.channels, w, h);
         if (w != job.grid.w(x) || h != job.grid.h(y)) throw std::runtime_error("a progressive tile decoded to the wrong size");
         s.prefixBytes[t].push_back(bytes);
-        s.prefixErrors[t].push_back(multiscale_squared_error(decoded.data(), px, *job.weights, job.grid.x0(x), job.grid.y0(y), w, h));
+        s.prefixErrors[t].push_back(error(decoded.data()));
       }
     }
   });

@@ -99,12 +99,14 @@ std::vector<double> fallback_distortions(const TextureDraft& d, const TileOption
   std::vector<double> fallback(std::size_t(grid.count()), 0.0);
   std::atomic<std::size_t> next_tile{0};
   run_side_by_side(std::size_t(hardware_threads(o.threads)), [&](std::size_t) {
+    RectangleError error(px, d.weights);
     for (std::size_t t; (t = next_tile++) < fallback.size();) {
       if (!d.used[t]) continue;
       const int x = int(t % std::size_t(grid.columns)), y = int(t / std::size_t(grid.columns));
       const std::vector<std::uint8_t> shown =
           scale_bilinear_rect(d.fallbackShown, d.fallbackWidth, d.fallbackHeight, px.channels, px.width, px.height, grid.x0(x), grid.y0(y), grid.w(x), grid.h(y));
-      fallback[t] = multiscale_squared_error(shown.data(), px, d.weights, grid.x0(x), grid.y0(y), grid.w(x), grid.h(y));
+      error.select(grid.x0(x), grid.y0(y), grid.w(x), grid.h(y));
+      fallback[t] = error(shown.data());
     }
   });
   return fallback;

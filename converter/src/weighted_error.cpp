@@ -1,8 +1,12 @@
 #include "weighted_error.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
+
+#include "instruction_sets.h"
 
 namespace texmesh {
 namespace {
@@ -56,132 +60,134 @@ double weighted_squared_error(const std::uint8_t* decoded, const Pixels& px, con
 
 namespace {
 
-// Level 1's blocks of the rectangle: per 2x2 block (clipped at odd edges) the sums of the differences
-// (per channel), of the weights and of the texels; returns level 0's error (as weighted_squared_error,
-// times C) from the same pass over the texels. Whole blocks are read two rows at a time and written once;
-// the texels of an odd last column or row are added after.
-template <std::size_t C>
-double first_level_sums(const std::uint8_t* decoded, std::size_t stride, const Pixels& px, const std::vector<float>& weights, int x0, int y0, int w, int h,
-                        int bw, std::vector<std::int32_t>& diff, std::vector<float>& weight, std::vector<float>& count) {
-  const std::size_t width = std::size_t(px.width);
-  auto source_row = [&](int y) { return &px.data[(std::size_t(y0 + y) * width + std::size_t(x0)) * C]; };
-  auto weight_row = [&](int y) { return &weights[std::size_t(y0 + y) * width + std::size_t(x0)]; };
-  double level0 = 0;
-  const int whole_w = w / 2, whole_h = h / 2;
-  for (int by = 0; by < whole_h; ++by) {
-    const std::uint8_t *a0 = source_row(2 * by), *a1 = source_row(2 * by + 1);
-    const std::uint8_t *b0 = &decoded[std::size_t(2 * by) * stride], *b1 = b0 + stride;
-    const float *w0 = weight_row(2 * by), *w1 = weight_row(2 * by + 1);
-    std::int32_t* d = &diff[std::size_t(by) * std::size_t(bw) * C];
-    float* ws = &weight[std::size_t(by) * std::size_t(bw)];
-    float* n = &count[std::size_t(by) * std::size_t(bw)];
-    float row_error = 0;
-    for (int bx = 0; bx < whole_w; ++bx) {
-      const std::size_t i = std::size_t(2 * bx) * C, x = std::size_t(2 * bx);
-      int sq00 = 0, sq01 = 0, sq10 = 0, sq11 = 0;
-      for (std::size_t k = 0; k < C; ++k) {
-        const int e00 = int(b0[i + k]) - int(a0[i + k]), e01 = int(b0[i + C + k]) - int(a0[i + C + k]);
-        const int e10 = int(b1[i + k]) - int(a1[i + k]), e11 = int(b1[i + C + k]) - int(a1[i + C + k]);
-        sq00 += e00 * e00, sq01 += e01 * e01, sq10 += e10 * e10, sq11 += e11 * e11;
-        d[std::size_t(bx) * C + k] = e00 + e01 + e10 + e11;
-      }
-      row_error += w0[x] * float(sq00) + w0[x + 1] * float(sq01) + w1[x] * float(sq10) + w1[x + 1] * float(sq11);
-      ws[bx] = w0[x] + w0[x + 1] + w1[x] + w1[x + 1];
-      n[bx] = 4.0f;
+// Sum over a row of weight * value^2, in eight float lanes (as row_error) and then double. Inlined into
+// each version of the measurement below, so it is built for each instruction set.
+[[gnu::always_inline]] inline double weighted_squares(const float* weight, const std::int32_t* value, std::size_t n) {
+  constexpr std::size_t kLanes = 8;
+  float lanes[kLanes] = {};
+  std::size_t i = 0;
+  for (; i + kLanes <= n; i += kLanes)
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const float v = float(value[i + l]);
+      lanes[l] += weight[i + l] * v * v;
     }
-    level0 += double(row_error);
-  }
-  // An odd last column (beside the whole blocks' rows) and an odd last row, texel by texel.
-  auto add = [&](int x, int y) {
-    const std::size_t block = std::size_t(y / 2) * std::size_t(bw) + std::size_t(x / 2), i = std::size_t(x) * C;
-    const std::uint8_t* a = source_row(y);
-    const std::uint8_t* b = &decoded[std::size_t(y) * stride];
-    int sq = 0;
-    for (std::size_t k = 0; k < C; ++k) {
-      const int e = int(b[i + k]) - int(a[i + k]);
-      diff[block * C + k] += e;
-      sq += e * e;
-    }
-    const float wt = weight_row(y)[x];
-    level0 += double(wt * float(sq));
-    weight[block] += wt;
-    count[block] += 1.0f;
-  };
-  if (w % 2)
-    for (int y = 0; y < 2 * whole_h; ++y) add(w - 1, y);
-  if (h % 2)
-    for (int x = 0; x < w; ++x) add(x, h - 1);
-  return level0;
+  double total = 0;
+  for (; i < n; ++i) total += double(weight[i] * float(value[i]) * float(value[i]));
+  for (float lane : lanes) total += double(lane);
+  return total;
 }
 
 }  // namespace
 
+RectangleError::RectangleError(const Pixels& source, const std::vector<float>& weights, int levels)
+    : source_(source), texel_weights_(weights), levels_(std::max(levels, 1)) {}
+
+void RectangleError::select(int x0, int y0, int w, int h) {
+  // Sums of differences are int32: at most 255 a texel.
+  if (w <= 0 || h <= 0 || double(w) * double(h) * 255.0 > 2147483647.0) throw std::invalid_argument("RectangleError: rectangle size out of range");
+  x0_ = x0, y0_ = y0, w_ = w, h_ = h;
+  // Levels past the first whose block covers the whole rectangle repeat that single block.
+  int whole = 0;
+  while ((1 << whole) < std::max(w, h)) ++whole;
+  measured_ = std::min(levels_, whole + 1);
+  band_ = 1 << (measured_ - 1);
+  const int padded_w = (w + band_ - 1) / band_ * band_, padded_h = (h + band_ - 1) / band_ * band_;
+  const std::size_t c = std::size_t(source_.channels);
+  row_ = std::size_t(padded_w) * c;
+  // Each level's blocks, compact (bw x bh): summed weight and texel count, from the level before.
+  int bw = padded_w, bh = padded_h;
+  block_weight_.assign(std::size_t(bw) * std::size_t(bh), 0.0f);
+  count_.assign(block_weight_.size(), 0.0f);
+  for (int y = 0; y < h; ++y) {
+    const float* in = &texel_weights_[std::size_t(y0 + y) * std::size_t(source_.width) + std::size_t(x0)];
+    std::copy(in, in + w, &block_weight_[std::size_t(y) * std::size_t(bw)]);
+    std::fill_n(&count_[std::size_t(y) * std::size_t(bw)], w, 1.0f);
+  }
+  weights_.resize(std::size_t(measured_));
+  level_factors_.resize(std::size_t(measured_));
+  for (int m = 0; m < measured_; ++m) {
+    if (m > 0) {
+      const int nw = bw / 2, nh = bh / 2;
+      next_weight_.resize(std::size_t(nw) * std::size_t(nh));
+      next_count_.resize(next_weight_.size());
+      for (int y = 0; y < nh; ++y)
+        for (int x = 0; x < nw; ++x) {
+          const std::size_t to = std::size_t(y) * std::size_t(nw) + std::size_t(x), from = std::size_t(2 * y) * std::size_t(bw) + std::size_t(2 * x),
+                            below = from + std::size_t(bw);
+          next_weight_[to] = (block_weight_[from] + block_weight_[from + 1]) + (block_weight_[below] + block_weight_[below + 1]);
+          next_count_[to] = (count_[from] + count_[from + 1]) + (count_[below] + count_[below + 1]);
+        }
+      block_weight_.swap(next_weight_), count_.swap(next_count_), bw = nw, bh = nh;
+    }
+    // The level's term: 4^m over the channels and the levels (every level of the definition past the last
+    // measured one adds its 4^m too), times each block's weight over its texel count squared (its mean
+    // difference, squared). Kept apart so the float weights round only where a count is not a power of 2.
+    double factor = std::ldexp(1.0, 2 * m);
+    if (m == measured_ - 1)
+      for (int more = measured_; more < levels_; ++more) factor += std::ldexp(1.0, 2 * more);
+    level_factors_[std::size_t(m)] = factor / (double(c) * double(levels_));
+    // Laid out as the sums will be: block (x, y) at texel x * 2^m of row y, zeros between.
+    std::vector<float>& out = weights_[std::size_t(m)];
+    out.assign(std::size_t(bh) * row_, 0.0f);
+    const std::size_t step = std::size_t(1 << m) * c;
+    for (int y = 0; y < bh; ++y)
+      for (int x = 0; x < bw; ++x) {
+        const float n = count_[std::size_t(y) * std::size_t(bw) + std::size_t(x)];
+        if (n == 0) continue;
+        const float f = float(double(block_weight_[std::size_t(y) * std::size_t(bw) + std::size_t(x)]) / (double(n) * double(n)));
+        std::fill_n(&out[std::size_t(y) * row_ + std::size_t(x) * step], c, f);
+      }
+  }
+  sums_.assign(std::size_t(2 * band_) * row_, 0);  // band_ rows of level 0, band_ / 2 of level 1, ...
+}
+
+// instruction_sets.h: an AVX2 version (twice as fast: twice the lanes) and one for any x86-64.
+TEXMESH_FOR_EACH_X86_LEVEL double RectangleError::operator()(const std::uint8_t* decoded, int pitch) {
+  const std::size_t c = std::size_t(source_.channels), stride = std::size_t(pitch > 0 ? pitch : w_) * c, used = std::size_t(w_) * c;
+  if (w_ <= 0) throw std::logic_error("RectangleError: no rectangle selected");
+  level_sums_.assign(std::size_t(measured_), 0.0);
+  for (int band = 0; band * band_ < h_; ++band) {
+    // Level 0: the band's differences (zero beyond the rectangle), each row weighted as it comes.
+    for (int r = 0; r < band_; ++r) {
+      std::int32_t* e = &sums_[std::size_t(r) * row_];
+      const int y = band * band_ + r;
+      if (y >= h_) {
+        std::fill(e, e + row_, 0);
+        continue;
+      }
+      const std::uint8_t* a = &source_.data[(std::size_t(y0_ + y) * std::size_t(source_.width) + std::size_t(x0_)) * c];
+      const std::uint8_t* b = &decoded[std::size_t(y) * stride];
+      for (std::size_t i = 0; i < used; ++i) e[i] = std::int32_t(b[i]) - std::int32_t(a[i]);
+      std::fill(e + used, e + row_, 0);
+      level_sums_[0] += weighted_squares(&weights_[0][std::size_t(y) * row_], e, used);
+    }
+    // Level m: each block's sums are its four blocks' of level m-1, the ones below and half a block right.
+    std::int32_t* previous = sums_.data();
+    for (int m = 1, rows = band_ / 2; m < measured_; ++m, rows /= 2) {
+      std::int32_t* current = previous + std::size_t(2 * rows) * row_;
+      const std::size_t half = std::size_t(1 << (m - 1)) * c, n = row_ - half;
+      for (int j = 0; j < rows; ++j) {
+        const std::int32_t* p0 = previous + std::size_t(2 * j) * row_;
+        const std::int32_t* p1 = p0 + row_;
+        std::int32_t* s = current + std::size_t(j) * row_;
+        for (std::size_t i = 0; i < n; ++i) s[i] = (p0[i] + p0[i + half]) + (p1[i] + p1[i + half]);
+        std::fill(s + n, s + row_, 0);
+        level_sums_[std::size_t(m)] += weighted_squares(&weights_[std::size_t(m)][(std::size_t(band) * std::size_t(rows) + std::size_t(j)) * row_], s, n);
+      }
+      previous = current;
+    }
+  }
+  double total = 0;
+  for (std::size_t m = 0; m < level_sums_.size(); ++m) total += level_factors_[m] * level_sums_[m];
+  return total;
+}
+
 double multiscale_squared_error(const std::uint8_t* decoded, const Pixels& px, const std::vector<float>& weights, int x0, int y0, int w, int h, int pitch,
                                 int levels) {
   if (levels <= 1 || w <= 0 || h <= 0) return weighted_squared_error(decoded, px, weights, x0, y0, w, h, pitch);
-  const std::size_t c = std::size_t(px.channels), stride = std::size_t(pitch > 0 ? pitch : w) * c;
-  int bw = (w + 1) / 2, bh = (h + 1) / 2;
-  double total = 0;
-  thread_local std::vector<std::int32_t> diff;
-  thread_local std::vector<float> weight, count;
-  diff.assign(std::size_t(bw) * std::size_t(bh) * c, 0);
-  weight.assign(std::size_t(bw) * std::size_t(bh), 0.0f);
-  count.assign(std::size_t(bw) * std::size_t(bh), 0.0f);
-  switch (c) {
-    case 1: total = first_level_sums<1>(decoded, stride, px, weights, x0, y0, w, h, bw, diff, weight, count); break;
-    case 2: total = first_level_sums<2>(decoded, stride, px, weights, x0, y0, w, h, bw, diff, weight, count); break;
-    case 3: total = first_level_sums<3>(decoded, stride, px, weights, x0, y0, w, h, bw, diff, weight, count); break;
-    default: total = first_level_sums<4>(decoded, stride, px, weights, x0, y0, w, h, bw, diff, weight, count); break;
-  }
-  total /= double(c);
-  for (int level = 1;; ++level) {
-    // Blocks with no weight add 0: no branch for them.
-    double e = 0;
-    for (int y = 0; y < bh; ++y) {
-      float row = 0;
-      for (int x = 0; x < bw; ++x) {
-        const std::size_t block = std::size_t(y) * std::size_t(bw) + std::size_t(x);
-        float sq = 0;
-        for (std::size_t k = 0; k < c; ++k) sq += float(diff[block * c + k]) * float(diff[block * c + k]);
-        row += weight[block] * sq / (count[block] * count[block]);
-      }
-      e += double(row);
-    }
-    total += double(1 << (2 * level)) * e / double(c);
-    if (level + 1 >= levels) break;
-    // The next level sums 2x2 blocks of this one, in place: block `to` lies before every block a later
-    // one still reads.
-    const int nw = (bw + 1) / 2, nh = (bh + 1) / 2;
-    for (int y = 0; y < nh; ++y)
-      for (int x = 0; x < nw; ++x) {
-        const std::size_t to = std::size_t(y) * std::size_t(nw) + std::size_t(x);
-        if (2 * x + 1 < bw && 2 * y + 1 < bh) {  // whole: four blocks, unrolled
-          const std::size_t f0 = std::size_t(2 * y) * std::size_t(bw) + std::size_t(2 * x), f1 = f0 + std::size_t(bw);
-          weight[to] = weight[f0] + weight[f0 + 1] + weight[f1] + weight[f1 + 1];
-          count[to] = count[f0] + count[f0 + 1] + count[f1] + count[f1 + 1];
-          for (std::size_t k = 0; k < c; ++k)
-            diff[to * c + k] = diff[f0 * c + k] + diff[(f0 + 1) * c + k] + diff[f1 * c + k] + diff[(f1 + 1) * c + k];
-          continue;
-        }
-        float ws = 0, n = 0;
-        std::int32_t sums[4] = {0, 0, 0, 0};
-        for (int fy = 2 * y; fy < std::min(bh, 2 * y + 2); ++fy)
-          for (int fx = 2 * x; fx < std::min(bw, 2 * x + 2); ++fx) {
-            const std::size_t from = std::size_t(fy) * std::size_t(bw) + std::size_t(fx);
-            ws += weight[from];
-            n += count[from];
-            for (std::size_t k = 0; k < c; ++k) sums[k] += diff[from * c + k];
-          }
-        weight[to] = ws;
-        count[to] = n;
-        for (std::size_t k = 0; k < c; ++k) diff[to * c + k] = sums[k];
-      }
-    bw = nw, bh = nh;
-    weight.resize(std::size_t(bw) * std::size_t(bh));
-    count.resize(weight.size());
-    diff.resize(weight.size() * c);
-  }
-  return total / double(levels);
+  RectangleError error(px, weights, levels);
+  error.select(x0, y0, w, h);
+  return error(decoded, pitch);
 }
 
 }  // namespace texmesh

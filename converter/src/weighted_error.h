@@ -3,6 +3,7 @@
 // one of the converter's inner loops.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "texmesh/image_io.h"
@@ -28,5 +29,35 @@ constexpr int kDistortionMipLevels = 3;
 // fallback's blur, a bias) counts up to 4^m times more at level m.
 double multiscale_squared_error(const std::uint8_t* decoded, const Pixels& source, const std::vector<float>& weights, int x0, int y0, int w, int h,
                                 int pitch = 0, int levels = kDistortionMipLevels);
+
+// multiscale_squared_error of many decodings of one rectangle (every ladder quality of a tile, every
+// prefix of its progressive scans). Each level's block weights are laid out once per rectangle, at full
+// resolution with zeros between block origins, so a measurement is a few passes of contiguous arithmetic
+// that the compiler vectorises: the rectangle's differences, then each level's block sums from the level
+// before (two rows added, then each element and the one half a block to its right), squared and weighted.
+// One per thread, reused from rectangle to rectangle (it keeps its buffers); the source and weights must
+// outlive it.
+class RectangleError {
+ public:
+  RectangleError(const Pixels& source, const std::vector<float>& weights, int levels = kDistortionMipLevels);
+  // The rectangle the next measurements are of (inside the source).
+  void select(int x0, int y0, int w, int h);
+  // E of `decoded`: the selected rectangle's texels, `pitch` texels a row (0: its width).
+  double operator()(const std::uint8_t* decoded, int pitch = 0);
+
+ private:
+  const Pixels& source_;
+  const std::vector<float>& texel_weights_;
+  int levels_;            // of the definition
+  int x0_ = 0, y0_ = 0, w_ = 0, h_ = 0;
+  int measured_ = 0;      // levels measured block by block; those past it repeat the last one's single block
+  int band_ = 1;          // rows measured together: one block of the last measured level
+  std::size_t row_ = 0;   // elements of a padded row (whole blocks of the last measured level, times channels)
+  std::vector<std::vector<float>> weights_;  // per level m, its rows y % 2^m == 0: at each block's origin, weight / count^2
+  std::vector<double> level_factors_;        // per level: 4^m over channels and levels
+  std::vector<double> level_sums_;
+  std::vector<float> block_weight_, count_, next_weight_, next_count_;
+  std::vector<std::int32_t> sums_;           // a band's rows at every level
+};
 
 }  // namespace texmesh
