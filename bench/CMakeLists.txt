@@ -21,7 +21,7 @@ target_include_directories(bench_streamer PRIVATE ${PROJECT_SOURCE_DIR}/streamer
 
 add_custom_target(bench
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_all.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}/../shared/data
-  DEPENDS bench_ingest bench_lod bench_tiles bench_streamer bench_resize make_test_scan texmesh-gltf
+  DEPENDS bench_ingest bench_lod bench_tiles bench_streamer bench_resize bench_startup_trivial bench_startup_linked make_test_scan texmesh-gltf
   USES_TERMINAL)
 
 # Start-up (bench/startup.py): a libc-only reference and the version line with the image stack linked.

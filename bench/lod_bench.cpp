@@ -7,6 +7,7 @@
 // (conversion_heap.h: transparent huge pages, freed memory kept); gltfpack runs as its users run it, with
 // the environment this benchmark was started with, and once more per round on huge pages too.
 // Usage: bench_lod [--gltfpack PATH] [--threads N] [--repeat N] FILE.obj...
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -51,7 +52,8 @@ class StageTimer final : public texmesh::Progress {
 constexpr const char* kStartTunables = "TEXMESH_BENCH_START_TUNABLES";
 
 // Runs argv with GLIBC_TUNABLES set to `tunables` (empty: unset); its wall time, or -1 when it failed.
-double run_process(const std::vector<std::string>& argv, const std::string& tunables) {
+// `peak_rss_mb`, when given, gets the child's peak RSS.
+double run_process(const std::vector<std::string>& argv, const std::string& tunables, double* peak_rss_mb = nullptr) {
   std::fflush(stdout);  // a forked child would print what is still buffered a second time
   const auto t0 = Clock::now();
   const pid_t pid = fork();
@@ -67,7 +69,9 @@ double run_process(const std::vector<std::string>& argv, const std::string& tuna
     _exit(127);
   }
   int status = 0;
-  waitpid(pid, &status, 0);
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  if (peak_rss_mb) *peak_rss_mb = double(usage.ru_maxrss) / 1024.0;
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -128,6 +132,7 @@ int main(int argc, char** argv) {
       texmesh::SilentProgress p;
       texmesh::build_lods(scan.mesh, options, p);
     });
+    const double rss_before_chain = texmesh::bench::child_peak_rss_mb([] {});  // the process with the mesh read
 
     // The original as a plain glTF for gltfpack (no levels, float positions).
     const auto dir = std::filesystem::temp_directory_path() / ("texmesh-bench-lod-" + std::to_string(getpid()));
@@ -151,6 +156,7 @@ int main(int argc, char** argv) {
     std::printf("| target | texmesh triangles | texmesh RMS | texmesh max | gltfpack triangles | gltfpack RMS | gltfpack max | gltfpack s | RMS ratio |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|\n");
     bool gltfpack_ran = true;
+    double gltfpack_peak_rss = 0;
     for (double target : targets) {
       // Our level closest to the target, measured again with this meter (the chain's own measure agrees).
       const texmesh::LodLevelInfo* ours = nullptr;
@@ -165,7 +171,9 @@ int main(int argc, char** argv) {
       const auto out = dir / ("gltfpack-" + std::to_string(int(target * 100)) + ".glb");
       char ratio[32];
       std::snprintf(ratio, sizeof ratio, "%g", target);
-      const double seconds = run_process({gltfpack, "-i", core.string(), "-o", out.string(), "-si", ratio, "-noq"}, start_tunables);
+      double gltfpack_rss = 0;
+      const double seconds = run_process({gltfpack, "-i", core.string(), "-o", out.string(), "-si", ratio, "-noq"}, start_tunables, &gltfpack_rss);
+      gltfpack_peak_rss = std::max(gltfpack_peak_rss, gltfpack_rss);
       if (seconds < 0) {
         gltfpack_ran = false;
         std::printf("| %g | %u | %.3g | %.3g | gltfpack failed | | | | |\n", target, ours->triangleCount, mine.rms, mine.max);
@@ -201,6 +209,11 @@ int main(int argc, char** argv) {
         std::printf("- one gltfpack run at 5%% %s (GLIBC_TUNABLES=%s) median %.3f s (fastest %.3f): the chain takes %.2fx the time\n",
                     i == 1 ? "as started" : "on huge pages too", (i == 1 ? start_tunables : huge_tunables).c_str(), m[i].medianSeconds,
                     m[i].minSeconds, m[0].medianSeconds / m[i].medianSeconds);
+    const double per_triangle = (rss - rss_before_chain) * 1024 * 1024 / double(scan.mesh.triangleCount());
+    std::printf("- memory: the chain's peak RSS %.0f MB, %.0f MB above the process with the mesh read (%.0f bytes a triangle); "
+                "gltfpack's peak RSS %.0f MB (the chain %.0f bytes a triangle above it)\n",
+                rss, rss - rss_before_chain, per_triangle, gltfpack_peak_rss,
+                (rss - gltfpack_peak_rss) * 1024 * 1024 / double(scan.mesh.triangleCount()));
     std::filesystem::remove_all(dir);
     std::fflush(stdout);
   }

@@ -13,9 +13,13 @@ fi
 echo "## Ingestion ($(date -u +%Y-%m-%d), $(nproc) cores)"
 "$build/bench/bench_ingest" --repetitions 5 "${inputs[@]}"
 
-echo
-echo "## Levels of detail ($(date -u +%Y-%m-%d), $(nproc) cores)"
-"$build/bench/bench_lod" "${inputs[@]}"
+if [ -z "$data" ] || [ ! -f "$data/meshes/smithsonian_usnm_1145291/usnm_1145291.obj" ]; then
+  # Without the shared scans, the level chain on the generated scan only; with them, below, every item
+  # of issue 14 (conversion_speed.py).
+  echo
+  echo "## Levels of detail ($(date -u +%Y-%m-%d), $(nproc) cores)"
+  "$build/bench/bench_lod" "${inputs[@]}"
+fi
 
 echo
 echo "## Codec sizes (bytes)"
@@ -33,15 +37,10 @@ else
 fi
 
 echo
-echo "## The core texture's reduction"
-if [ -n "$data" ] && [ -f "$data/meshes/ycb_banana/texture_map.png" ]; then
-  for side in 1024 1000; do
-    "$build/bench/bench_resize" "$side" "$data/meshes/smithsonian_usnm_1145291/usnm_1145291_diffuse.jpg" "$data/meshes/ycb_banana/texture_map.png"
-  done
+if [ -n "$data" ] && [ -f "$data/meshes/smithsonian_usnm_1145291/usnm_1145291.obj" ]; then
+  # Levels beside gltfpack, the whole conversion, the core texture's reduction, the ladder, start-up.
+  python3 "$(dirname "$0")/conversion_speed.py" "$build" "$data"
 else
-  echo "(needs ../shared/data: the Smithsonian and ycb_banana textures)"
+  echo "## Start-up"
+  python3 "$(dirname "$0")/startup.py" "$build"
 fi
-
-echo
-echo "## Start-up"
-python3 "$(dirname "$0")/startup.py" "$build"
