@@ -103,7 +103,7 @@ void RectangleError::select(int x0, int y0, int w, int h) {
     std::copy(in, in + w, &block_weight_[std::size_t(y) * std::size_t(bw)]);
     std::fill_n(&count_[std::size_t(y) * std::size_t(bw)], w, 1.0f);
   }
-  weights_.resize(std::size_t(measured_));
+  level_weights_.resize(std::size_t(measured_));
   level_factors_.resize(std::size_t(measured_));
   for (int m = 0; m < measured_; ++m) {
     if (m > 0) {
@@ -127,7 +127,7 @@ void RectangleError::select(int x0, int y0, int w, int h) {
       for (int more = measured_; more < levels_; ++more) factor += std::ldexp(1.0, 2 * more);
     level_factors_[std::size_t(m)] = factor / (double(c) * double(levels_));
     // Laid out as the sums will be: block (x, y) at texel x * 2^m of row y, zeros between.
-    std::vector<float>& out = weights_[std::size_t(m)];
+    std::vector<float>& out = level_weights_[std::size_t(m)];
     out.assign(std::size_t(bh) * row_, 0.0f);
     const std::size_t step = std::size_t(1 << m) * c;
     for (int y = 0; y < bh; ++y)
@@ -159,7 +159,7 @@ TEXMESH_FOR_EACH_X86_LEVEL double RectangleError::operator()(const std::uint8_t*
       const std::uint8_t* b = &decoded[std::size_t(y) * stride];
       for (std::size_t i = 0; i < used; ++i) e[i] = std::int32_t(b[i]) - std::int32_t(a[i]);
       std::fill(e + used, e + row_, 0);
-      level_sums_[0] += weighted_squares(&weights_[0][std::size_t(y) * row_], e, used);
+      level_sums_[0] += weighted_squares(&level_weights_[0][std::size_t(y) * row_], e, used);
     }
     // Level m: each block's sums are its four blocks' of level m-1, the ones below and half a block right.
     std::int32_t* previous = sums_.data();
@@ -172,7 +172,7 @@ TEXMESH_FOR_EACH_X86_LEVEL double RectangleError::operator()(const std::uint8_t*
         std::int32_t* s = current + std::size_t(j) * row_;
         for (std::size_t i = 0; i < n; ++i) s[i] = (p0[i] + p0[i + half]) + (p1[i] + p1[i + half]);
         std::fill(s + n, s + row_, 0);
-        level_sums_[std::size_t(m)] += weighted_squares(&weights_[std::size_t(m)][(std::size_t(band) * std::size_t(rows) + std::size_t(j)) * row_], s, n);
+        level_sums_[std::size_t(m)] += weighted_squares(&level_weights_[std::size_t(m)][(std::size_t(band) * std::size_t(rows) + std::size_t(j)) * row_], s, n);
       }
       previous = current;
     }

@@ -53,7 +53,7 @@ class RectangleError {
   int measured_ = 0;      // levels measured block by block; those past it repeat the last one's single block
   int band_ = 1;          // rows measured together: one block of the last measured level
   std::size_t row_ = 0;   // elements of a padded row (whole blocks of the last measured level, times channels)
-  std::vector<std::vector<float>> weights_;  // per level m, its rows y % 2^m == 0: at each block's origin, weight / count^2
+  std::vector<std::vector<float>> level_weights_;  // per level m, its rows y % 2^m == 0: at each block's origin, weight / count^2
   std::vector<double> level_factors_;        // per level: 4^m over channels and levels
   std::vector<double> level_sums_;
   std::vector<float> block_weight_, count_, next_weight_, next_count_;
