@@ -29,6 +29,8 @@ ladder_image = os.path.join(data, "images", "NE2_ps_bath.jpg")
 for f in (usnm, banana_texture, spot_texture, ladder_image):
     if not os.path.isfile(f):
         sys.exit(f"conversion_speed: {f} is missing (needs ../shared/data)")
+if not shutil.which("gltfpack"):
+    sys.exit("conversion_speed: gltfpack is not installed (scripts/install-deps.sh installs it)")
 gen = os.path.join(build, "bench-data")
 vase = os.path.join(gen, "vase1m-4096", "vase.obj")  # issue 14's 1M-triangle scan with a 4096^2 texture
 if not os.path.isfile(vase):
@@ -58,15 +60,23 @@ def timed_convert(obj, flags=(), convert_flags=()):
     return seconds, usage.ru_maxrss / 1024, err
 
 
+def figure(pattern, text, what):
+    """The number a benchmark printed, or a clear exit when it printed none."""
+    found = re.search(pattern, text)
+    if not found:
+        sys.exit(f"conversion_speed: no {what} in the benchmark's output (see above)")
+    return float(found.group(1))
+
+
 print(f"# Conversion speed ({time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, {os.cpu_count()} cores)\n")
 
 print("## 1. The level chain beside gltfpack -si 0.05\n")
 lod = run([os.path.join(build, "bench", "bench_lod"), "--repeat", "5", usnm, vase])
 for name, block in zip(("usnm_1145291", "vase (1M)"), lod.split("### ")[1:]):
-    started = float(re.search(r"as started .*?takes ([\d.]+)x", block).group(1))
-    huge = float(re.search(r"huge pages too .*?takes ([\d.]+)x", block).group(1))
-    above_mesh = float(re.search(r"\(([-\d]+) bytes a triangle\)", block).group(1))
-    above_gltfpack = float(re.search(r"the chain ([-\d]+) bytes a triangle above it", block).group(1))
+    started = figure(r"as started .*?takes ([\d.]+)x", block, "ratio to gltfpack")
+    huge = figure(r"huge pages too .*?takes ([\d.]+)x", block, "ratio to gltfpack on huge pages")
+    above_mesh = figure(r"\(([-\d]+) bytes a triangle\)", block, "chain memory")
+    above_gltfpack = figure(r"the chain ([-\d]+) bytes a triangle above it", block, "chain memory against gltfpack")
     summary.append((f"1. level chain, {name}", "<= 3x gltfpack", f"{started:.2f}x as each tool starts; {huge:.2f}x with both on huge pages",
                     started <= 3))
     # The baseline is gltfpack's run, the item's reference; above the process that has read the mesh
@@ -118,8 +128,8 @@ for label, rows in ratios.items():
 
 print("## 5. Start-up\n")
 text = run([sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)), "startup.py"), build, "60"])
-version = float(re.search(r"\| texmesh-gltf --version \| [\d.]+ \| ([\d.]+)x", text).group(1))
-stream = float(re.search(r"\| texmesh-gltf stream [^|]* \| [\d.]+ \| ([\d.]+)x", text).group(1))
+version = figure(r"\| texmesh-gltf --version \| [\d.]+ \| ([\d.]+)x", text, "start-up of --version")
+stream = figure(r"\| texmesh-gltf stream [^|]* \| [\d.]+ \| ([\d.]+)x", text, "start-up of stream")
 summary.append(("5. start-up", "<= 3x a libc-only program", f"--version {version:.1f}x, stream {stream:.1f}x", version <= 3))
 
 print("## 6. A level that cannot reach its target\n")

@@ -141,7 +141,7 @@ void RectangleError::select(int x0, int y0, int w, int h) {
   sums_.assign(std::size_t(2 * band_) * row_, 0);  // band_ rows of level 0, band_ / 2 of level 1, ...
 }
 
-// instruction_sets.h: an AVX2 version (twice as fast: twice the lanes) and one for any x86-64.
+// instruction_sets.h: an AVX2 version (about 1.6x as fast: twice the lanes) and one for any x86-64.
 TEXMESH_FOR_EACH_X86_LEVEL double RectangleError::operator()(const std::uint8_t* decoded, int pitch) {
   const std::size_t c = std::size_t(source_.channels), stride = std::size_t(pitch > 0 ? pitch : w_) * c, used = std::size_t(w_) * c;
   if (w_ <= 0) throw std::logic_error("RectangleError: no rectangle selected");
