@@ -201,6 +201,7 @@ ConvertResult write_bundle(StagedDirectory& staged, const Scan& scan, const Conv
   std::vector<TextureDraft> drafts(scan.textures.size());
   const int cores = hardware_threads(options.tiles.threads);
   WorkerLimit ladder_workers(1);
+  const bool texture_beside = !scan.textures.empty() && cores > 1;  // else decimation gets every core
   auto draft_textures = [&](Progress& to, WorkerLimit* limit) {
     for (std::size_t t = 0; t < scan.textures.size(); ++t)
       drafts[t] = draft_texture(scan.textures[t], scan.mesh, uses[t].primitives, uses[t].blended, options.tiles, staged.path(), stems[t],
@@ -213,9 +214,9 @@ ConvertResult write_bundle(StagedDirectory& staged, const Scan& scan, const Conv
     lods = build_lods_beside(
         scan.mesh, options.lod, progress,
         [&] {
-          if (!scan.textures.empty() && cores > 1) drafting.start([&] { draft_textures(beside, &ladder_workers); });
+          if (texture_beside) drafting.start([&] { draft_textures(beside, &ladder_workers); });
         },
-        &ladder_workers);
+        texture_beside ? &ladder_workers : nullptr);
     if (drafting.started()) {
       ladder_workers.set(cores);
       progress.begin("waiting for the texture work beside the levels", 0);

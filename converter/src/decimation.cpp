@@ -3,7 +3,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <thread>
+#include <utility>
+#include <cstdio>
+
+#include "parallel.h"
+#include "work_crew.h"
+#include "worker_limit.h"
 
 namespace texmesh {
 namespace {
@@ -37,6 +45,25 @@ struct Quadric {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+
+// A removal: its cost, the neighbour it goes into and how v's copies map onto u's.
+struct Candidate {
+  double cost = kInfinity;
+  std::uint32_t target = kNone;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> remap;  // v's mesh vertex -> u's mesh vertex
+};
+
+// What one worker writes besides the mesh's state: its scratch lists, the cheapest removal it deferred
+// and the triangles it removed, merged by the pass when the worker's share ends.
+struct Worker {
+  std::vector<std::uint32_t> nv, nu, shared, opposite;
+  std::vector<std::array<std::uint32_t, 3>> u_faces;  // check(): u's triangles' corners, each sorted
+  std::vector<std::uint64_t> touched;
+  std::vector<std::pair<double, std::uint32_t>> by_cost;
+  Candidate best;
+  double cheapest_deferred = kInfinity;
+  std::size_t removed = 0;  // triangles
+};
 
 class Decimator {
  public:
@@ -86,6 +113,7 @@ class Decimator {
       }
     build_quadrics();
     look_at_every_vertex();
+    cut_into_slabs();
   }
 
   // The decimator's number of surface vertex sv.
@@ -93,20 +121,35 @@ class Decimator {
   std::size_t alive_triangles() const { return alive_tris_; }
   std::size_t initial_triangles() const { return tri_.size(); }
 
-  // Tries to remove v under `bound`; returns true when it did.
-  bool try_remove(std::uint32_t v, double bound) {
+  // Whether a pass could still remove v: once dead (or never removable), it never is again.
+  bool removable(std::uint32_t v) const { return alive_[v] && !non_manifold_[v]; }
+
+  // Tries to remove v under `bound`; returns true when it did. `when` orders the removal among all
+  // others (the passes' positions, increasing): the mesh vertices it frees get it as their last use.
+  bool try_remove(std::uint32_t v, double bound, std::uint64_t when, Worker& w) {
     if (!alive_[v] || non_manifold_[v]) return false;
     if (dirty_[v] || cost_[v] <= bound) {
-      Candidate best = evaluate(v, bound);
-      cost_[v] = best.cost;
+      evaluate(v, bound, w);
+      cost_[v] = w.best.cost;
       dirty_[v] = 0;
-      if (best.target != kNone && best.cost <= bound) {
-        collapse(v, best);
+      if (w.best.target != kNone && w.best.cost <= bound) {
+        collapse(v, w.best, when, w);
         return true;
       }
     }
-    cheapest_deferred_ = std::min(cheapest_deferred_, cost_[v]);
+    w.cheapest_deferred = std::min(w.cheapest_deferred, cost_[v]);
     return false;
+  }
+
+  // The slab v lies in, and whether a removal of v could reach another slab's vertices (see decimate()).
+  std::uint8_t slab(std::uint32_t v) const { return slab_[v]; }
+  bool on_slab_border(std::uint32_t v) const { return slab_border_[v]; }
+  std::uint8_t slab_count() const { return slab_count_; }
+
+  // Takes what a worker removed into the mesh's count.
+  void settle(Worker& w) {
+    alive_tris_ -= w.removed;
+    w.removed = 0;
   }
 
   // A pass visits the vertices in rank order, far apart in memory. Two looks ahead hide most of the
@@ -124,12 +167,6 @@ class Decimator {
     for (std::uint32_t t : incident_[v]) __builtin_prefetch(&corners_[t]);
   }
 
-  // The least cost among the removals deferred since the last call: the next bound worth a pass.
-  double take_cheapest_deferred() {
-    const double c = cheapest_deferred_;
-    cheapest_deferred_ = kInfinity;
-    return c;
-  }
 
   // The alive triangles per primitive, in mesh vertex indices.
   DecimatedLevel snapshot(double target, double bound) const {
@@ -152,18 +189,13 @@ class Decimator {
   }
 
   std::vector<std::uint64_t> last_use() const {
-    std::vector<std::uint64_t> out = last_use_;
+    std::vector<std::uint64_t> out = last_use_;  // 0: freed by no removal (never used)
     for (std::size_t a = 0; a < refcount_.size(); ++a)
       if (refcount_[a] > 0) out[a] = std::numeric_limits<std::uint64_t>::max();
     return out;
   }
 
  private:
-  struct Candidate {
-    double cost = kInfinity;
-    std::uint32_t target = kNone;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> remap;  // v's mesh vertex -> u's mesh vertex
-  };
 
   std::uint32_t surface(std::uint32_t mesh_vertex) const { return surface_of_[mesh_vertex]; }
   Vec3 position(std::uint32_t mesh_vertex) const {
@@ -237,6 +269,39 @@ class Decimator {
       }
   }
 
+  // Slabs of equal vertex counts across the longest side of the bounding box, and their borders: the
+  // corners of every triangle whose corners lie in more than one slab. A mesh too small to be worth
+  // sharing out is one slab, without a border.
+  void cut_into_slabs() {
+    constexpr std::size_t kSlabs = 8, kLeastVerticesPerSlab = 12288;
+    const std::size_t nv = alive_.size();
+    slab_.assign(nv, 0);
+    slab_border_.assign(nv, 0);
+    slab_count_ = static_cast<std::uint8_t>(std::clamp<std::size_t>(nv / kLeastVerticesPerSlab, 1, kSlabs));
+    if (slab_count_ == 1) return;
+    std::array<float, 3> lo{}, hi{};
+    for (std::size_t d = 0; d < 3; ++d) lo[d] = hi[d] = positions_[d];
+    for (std::size_t i = 0; i < nv; ++i)
+      for (std::size_t d = 0; d < 3; ++d) lo[d] = std::min(lo[d], positions_[3 * i + d]), hi[d] = std::max(hi[d], positions_[3 * i + d]);
+    std::size_t axis = 0;
+    for (std::size_t d = 1; d < 3; ++d)
+      if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
+    std::vector<float> along(nv), cuts;
+    for (std::size_t i = 0; i < nv; ++i) along[i] = positions_[3 * i + axis];
+    auto from = along.begin();
+    for (std::size_t k = 1; k < slab_count_; ++k) {
+      const auto cut = along.begin() + std::ptrdiff_t(k * nv / slab_count_);
+      std::nth_element(from, cut, along.end());
+      cuts.push_back(*cut);
+      from = cut;
+    }
+    for (std::size_t i = 0; i < nv; ++i)
+      slab_[i] = static_cast<std::uint8_t>(std::upper_bound(cuts.begin(), cuts.end(), positions_[3 * i + axis]) - cuts.begin());
+    for (const auto& c : corners_)
+      if (slab_[c[0]] != slab_[c[1]] || slab_[c[0]] != slab_[c[2]])
+        for (std::uint32_t a : c) slab_border_[a] = 1;
+  }
+
   // Incident lists hold live triangles only: collapse() takes dead ones out.
   const std::vector<std::uint32_t>& live_incident(std::uint32_t v) const { return incident_[v]; }
 
@@ -266,48 +331,50 @@ class Decimator {
   // The cheapest valid removal of v, checking candidates in order of cost and stopping at the first
   // valid one; candidates dearer than `bound` are not checked at all (their cost is only a lower bound
   // for later passes, kept until v's neighbourhood changes).
-  Candidate evaluate(std::uint32_t v, double bound) {
-    Candidate best;
+  void evaluate(std::uint32_t v, double bound, Worker& w) {
+    Candidate& best = w.best;
+    best.cost = kInfinity;
+    best.target = kNone;
     const auto& tv = live_incident(v);
-    const double cheapest = cheapest_removal(v);
-    if (tv.empty()) return best;
+    const double cheapest = cheapest_removal(v, w);
+    if (tv.empty()) return;
     // Most looks find nothing under the bound: the cheapest cost is all they need to keep.
     if (cheapest > bound) {
       best.cost = cheapest;
-      return best;
+      return;
     }
     // Equal costs in the surface's order, as before the renumbering.
-    std::sort(by_cost_.begin(), by_cost_.end(), [&](const auto& a, const auto& b) {
+    std::sort(w.by_cost.begin(), w.by_cost.end(), [&](const auto& a, const auto& b) {
       return a.first != b.first ? a.first < b.first : outer_[a.second] < outer_[b.second];
     });
-    for (const auto& [cost, u] : by_cost_) {
+    for (const auto& [cost, u] : w.by_cost) {
       if (cost > bound) {
         best.cost = cost;  // a lower bound: nothing cheaper is valid
-        return best;
+        return;
       }
-      if (check(v, u, tv, best)) {
+      if (check(v, u, tv, w)) {
         best.cost = cost;
         best.target = u;
-        return best;
+        return;
       }
     }
-    return best;  // nothing valid at all
+    // nothing valid at all: best stays infinite
   }
 
-  // The cost of removing v into each live neighbour (into by_cost_, the one-ring into nv_), and the
+  // The cost of removing v into each live neighbour (into w.by_cost, the one-ring into w.nv), and the
   // cheapest, kept as v's cheapest_ and cheapest_to_ and returned; infinite for a vertex with no triangle.
-  double cheapest_removal(std::uint32_t v) {
+  double cheapest_removal(std::uint32_t v, Worker& w) {
     cheapest_[v] = kInfinity;
     cheapest_to_[v] = kNone;
-    by_cost_.clear();
+    w.by_cost.clear();
     const auto& tv = live_incident(v);
     if (tv.empty()) return kInfinity;
-    neighbours(v, tv, nv_);
+    neighbours(v, tv, w.nv);
     double cheapest = kInfinity;
-    for (std::uint32_t u : nv_)
+    for (std::uint32_t u : w.nv)
       if (alive_[u]) {
-        by_cost_.push_back({std::sqrt(quadric_[v].mean_error(surface_position(u))), u});
-        if (by_cost_.back().first < cheapest) cheapest = by_cost_.back().first, cheapest_to_[v] = u;
+        w.by_cost.push_back({std::sqrt(quadric_[v].mean_error(surface_position(u))), u});
+        if (w.by_cost.back().first < cheapest) cheapest = w.by_cost.back().first, cheapest_to_[v] = u;
       }
     cheapest_[v] = cheapest;
     return cheapest;
@@ -321,15 +388,19 @@ class Decimator {
   // of a vertex whose ring changes up to date as they do for any vertex looked at. The same removals in
   // the same order as looking at each in the first pass.
   void look_at_every_vertex() {
+    Worker w;
     for (std::uint32_t v = 0; v < alive_.size(); ++v) {
       if (!alive_[v] || non_manifold_[v]) continue;  // never looked at
-      cost_[v] = cheapest_removal(v);
+      cost_[v] = cheapest_removal(v, w);
       dirty_[v] = 0;
     }
   }
 
   // Whether removing v into u passes every check; fills `c.remap` when it does.
-  bool check(std::uint32_t v, std::uint32_t u, const std::vector<std::uint32_t>& tv, Candidate& c) {
+  bool check(std::uint32_t v, std::uint32_t u, const std::vector<std::uint32_t>& tv, Worker& w) {
+    Candidate& c = w.best;
+    auto& shared_ = w.shared;
+    auto& u_faces_ = w.u_faces;
     const Vec3 pu = surface_position(u);
     const bool uv = !mesh_.texcoords.empty();
     shared_.clear();
@@ -395,31 +466,30 @@ class Decimator {
     }
     // Link condition (last: it is the dearest check): v and u may share no neighbour but the apexes of
     // the triangles on edge (v, u), or the collapse would pinch the surface into a non-manifold edge.
-    opposite_.clear();
+    w.opposite.clear();
     for (std::uint32_t t : shared_)
       for (std::uint32_t a : corners_[t])
-        if (a != v && a != u) opposite_.push_back(a);
-    neighbours(u, tu, nu_);
-    for (std::uint32_t x : nv_)
-      if (x != u && std::find(nu_.begin(), nu_.end(), x) != nu_.end() && std::find(opposite_.begin(), opposite_.end(), x) == opposite_.end())
+        if (a != v && a != u) w.opposite.push_back(a);
+    neighbours(u, tu, w.nu);
+    for (std::uint32_t x : w.nv)
+      if (x != u && std::find(w.nu.begin(), w.nu.end(), x) != w.nu.end() && std::find(w.opposite.begin(), w.opposite.end(), x) == w.opposite.end())
         return false;
     return true;
   }
 
-  void collapse(std::uint32_t v, const Candidate& c) {
+  void collapse(std::uint32_t v, const Candidate& c, std::uint64_t when, Worker& worker) {
     const std::uint32_t u = c.target;
-    ++clock_;
     // The vertices whose ring changes, each with whether a triangle that stays has it beside u.
-    std::vector<std::uint64_t>& touched = touched_;
+    std::vector<std::uint64_t>& touched = worker.touched;
     touched.clear();
     for (std::uint32_t t : incident_[v]) {
       const bool stays = corner_of(t, u) < 0;
       for (std::uint32_t sv : corners_[t]) touched.push_back(std::uint64_t(sv) << 1 | std::uint64_t(stays));
       if (!stays) {
         tri_alive_[t] = 0;
-        --alive_tris_;
+        ++worker.removed;
         for (std::size_t j = 0; j < 3; ++j) {
-          release(tri_[t][j]);
+          release(tri_[t][j], when);
           if (corners_[t][j] != v) unlink(corners_[t][j], t);
         }
         continue;
@@ -430,7 +500,7 @@ class Decimator {
       tri_[t][std::size_t(k)] = m->second;
       corners_[t][std::size_t(k)] = u;
       ++refcount_[m->second];
-      release(from);
+      release(from, when);
       incident_[u].push_back(t);
     }
     incident_[v].clear();
@@ -443,7 +513,11 @@ class Decimator {
     for (std::size_t j = 0; j < touched.size(); ++j) {
       const auto w = std::uint32_t(touched[j] >> 1);
       if (j + 1 < touched.size() && std::uint32_t(touched[j + 1] >> 1) == w) continue;  // its last entry has the flag if any does
-      if (w != v && w != u) ring_changed(w, u, v, touched[j] & 1);
+      if (w == v || w == u) continue;
+      ring_changed(w, u, v, touched[j] & 1);
+      // u is now beside each of v's neighbours: where those lie in another slab, both are on its border.
+      // (Never so for a removal off the border, the only ones made beside other slabs' removals.)
+      if (slab_[w] != slab_[u]) slab_border_[w] = slab_border_[u] = 1;
     }
   }
 
@@ -467,8 +541,8 @@ class Decimator {
     cost_[w] = cheapest_[w];
   }
 
-  void release(std::uint32_t a) {
-    if (--refcount_[a] == 0) last_use_[a] = clock_;
+  void release(std::uint32_t a, std::uint64_t when) {
+    if (--refcount_[a] == 0) last_use_[a] = when;
   }
 
   const TriangleMesh& mesh_;
@@ -492,18 +566,71 @@ class Decimator {
   std::vector<std::uint32_t> refcount_;
   std::vector<std::uint64_t> last_use_;
   std::vector<std::uint8_t> uv_orientations_;  // per mesh vertex: bit 0 a positive, bit 1 a negative UV triangle in the input
-  std::uint64_t clock_ = 0;
-  double cheapest_deferred_ = kInfinity;
-  std::vector<std::uint32_t> nv_, nu_, shared_, opposite_;  // scratch
-  std::vector<std::array<std::uint32_t, 3>> u_faces_;         // scratch of check()
-  std::vector<std::uint64_t> touched_;
-  std::vector<std::pair<double, std::uint32_t>> by_cost_;
+  std::vector<std::uint8_t> slab_, slab_border_;  // per vertex (see decimate())
+  std::uint8_t slab_count_ = 1;
+};
+
+// The slabs' workers: threads beside the caller's that take slabs of whatever sweep is running, until
+// the decimation ends (or throws: they are joined either way). A helper joins a sweep only with a spare
+// turn of `cores` (when given): work that shares those cores never waits for it.
+class SlabCrew {
+ public:
+  SlabCrew(int helpers, WorkerLimit* cores) {
+    for (int i = 0; i < helpers; ++i)
+      threads_.emplace_back([this, cores] {
+        while (crew_.wait_for_loop(std::chrono::milliseconds(100))) {
+          const WorkerTurn turn(cores, Turn::Spare);
+          crew_.help(std::chrono::milliseconds(0));
+        }
+      });
+  }
+  ~SlabCrew() {
+    crew_.close();
+    for (auto& t : threads_) t.join();
+  }
+  SlabCrew(const SlabCrew&) = delete;
+  SlabCrew& operator=(const SlabCrew&) = delete;
+
+  // fn(slab) for every slab, on this thread and the helpers; rethrows the first slab's exception.
+  template <typename Fn>
+  void for_each_slab(std::size_t slabs, Fn&& fn) {
+    std::vector<std::exception_ptr> failed(slabs);
+    crew_.run(slabs, 1, [&](std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k) try {
+          fn(k);
+        } catch (...) {
+          failed[k] = std::current_exception();
+        }
+    });
+    for (const auto& f : failed)
+      if (f) std::rethrow_exception(f);
+  }
+
+ private:
+  WorkCrew crew_;
+  std::vector<std::thread> threads_;
+};
+
+struct Visit {
+  std::uint32_t position;  // in the pass's order
+  std::uint32_t vertex;
 };
 
 }  // namespace
 
+// Each pass visits the vertices in rank order. Slabs of the surface go to the cores: a removal of a
+// vertex off its slab's border reads and writes only its own slab's vertices and triangles (its ring
+// lies in its slab, and so does every triangle it changes), so such removals in different slabs can
+// run at once and the result is what visiting them one after another in rank order gives. The border's
+// vertices are visited after the pass's others, in rank order, one at a time (a removal there can join
+// two slabs: both ends of every edge it makes between slabs join the border). The cut into slabs does
+// not depend on the number of threads, so neither does the result. A level is taken after the removal
+// that reaches its target, as on one core: slabs share out only stretches of the pass too short to
+// remove the triangles left to the target (a removal takes at most 2), and the last ones before it are
+// visited one at a time.
 Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, const std::vector<std::uint32_t>& priority,
-                    const DecimationOptions& options, Progress& progress, const std::function<void(std::size_t, DecimatedLevel&)>& level_saved) {
+                    const DecimationOptions& options, Progress& progress, const std::function<void(std::size_t, DecimatedLevel&)>& level_saved,
+                    WorkerLimit* shared_cores) {
   Decimation out;
   DecimatedLevel finest;
   finest.target = 1;
@@ -525,25 +652,83 @@ Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, co
   std::size_t next = 0;
   std::vector<std::uint32_t> order(priority.size());
   for (std::size_t i = 0; i < priority.size(); ++i) order[i] = d.inner(priority[i]);
-  constexpr std::size_t kPrefetchAhead = 16;
-  while (next < targets.size()) {
-    for (std::size_t i = 0; i < order.size(); ++i) {
-      if (i + 2 * kPrefetchAhead < order.size()) d.prefetch_far(order[i + 2 * kPrefetchAhead]);
-      if (i + kPrefetchAhead < order.size()) d.prefetch_ring(order[i + kPrefetchAhead], bound);
-      if (!d.try_remove(order[i], bound)) continue;
-      if (double(d.alive_triangles()) <= targets[next] * initial) {
-        DecimatedLevel level = d.snapshot(targets[next], bound);
-        if (level.triangles < out.levels.back().triangles) {
-          d.mark_used(out.levelsUsed, static_cast<std::uint32_t>(out.levels.size() + 1));
-          out.levels.push_back(std::move(level));
-          if (level_saved) level_saved(out.levels.size() - 1, out.levels.back());
-        }
-        if (++next == targets.size()) break;
+
+  const std::size_t slabs = d.slab_count();
+  std::vector<Worker> workers(slabs);
+  SlabCrew crew(std::min(hardware_threads(options.threads), int(slabs)) - 1, shared_cores);
+  std::vector<std::vector<Visit>> slab_visits(slabs);
+  std::vector<std::size_t> cursor(slabs);
+  std::vector<Visit> border_visits;
+  // A removal's time: positions of the passes one after another, the border's after its pass's others.
+  std::uint64_t pass_start = 1;
+
+  // After a removal: takes the level whose target it reached; true once every target is.
+  auto removed = [&](Worker& w) {
+    d.settle(w);
+    if (double(d.alive_triangles()) <= targets[next] * initial) {
+      DecimatedLevel level = d.snapshot(targets[next], bound);
+      if (level.triangles < out.levels.back().triangles) {
+        d.mark_used(out.levelsUsed, static_cast<std::uint32_t>(out.levels.size() + 1));
+        out.levels.push_back(std::move(level));
+        if (level_saved) level_saved(out.levels.size() - 1, out.levels.back());
       }
-      if ((d.alive_triangles() & 0xFFF) == 0) progress.advance(d.initial_triangles() - d.alive_triangles());
+      ++next;
     }
+    return next == targets.size();
+  };
+  constexpr std::size_t kPrefetchAhead = 16, kLongestStretch = 1 << 16, kShortestStretch = 1 << 8;
+  while (next < targets.size()) {
+    for (auto& v : slab_visits) v.clear();
+    border_visits.clear();
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      const std::uint32_t v = order[i];
+      (d.on_slab_border(v) ? border_visits : slab_visits[d.slab(v)]).push_back({std::uint32_t(i), v});
+    }
+    std::fill(cursor.begin(), cursor.end(), 0);
+    bool done = false;
+    for (std::size_t i = 0; i < order.size() && !done;) {
+      // Removals that cannot reach the next target: the triangles it leaves to lose, over the most a
+      // removal takes. (None when a removal reached two targets at once: the next one takes the second.)
+      const auto target_count = static_cast<std::size_t>(std::floor(targets[next] * initial));
+      const std::size_t alive = d.alive_triangles();
+      const std::size_t room = alive > target_count ? (alive - target_count - 1) / 2 : 0;
+      const std::size_t stretch = std::min({order.size() - i, room, kLongestStretch});
+      if (stretch < kShortestStretch) {
+        const std::uint32_t v = order[i];
+        if (!d.on_slab_border(v)) {
+          Worker& w = workers[d.slab(v)];
+          if (d.try_remove(v, bound, pass_start + i, w)) done = removed(w);
+        }
+        ++i;
+        continue;
+      }
+      const std::size_t end = i + stretch;
+      crew.for_each_slab(slabs, [&](std::size_t k) {
+        const std::vector<Visit>& visits = slab_visits[k];
+        std::size_t j = cursor[k];
+        while (j < visits.size() && visits[j].position < i) ++j;  // visited one at a time
+        for (; j < visits.size() && visits[j].position < end; ++j) {
+          if (j + 2 * kPrefetchAhead < visits.size()) d.prefetch_far(visits[j + 2 * kPrefetchAhead].vertex);
+          if (j + kPrefetchAhead < visits.size()) d.prefetch_ring(visits[j + kPrefetchAhead].vertex, bound);
+          d.try_remove(visits[j].vertex, bound, pass_start + visits[j].position, workers[k]);
+        }
+        cursor[k] = j;
+      });
+      for (Worker& w : workers) d.settle(w);
+      i = end;
+      progress.advance(d.initial_triangles() - d.alive_triangles());
+    }
+    for (std::size_t j = 0; j < border_visits.size() && !done; ++j) {
+      Worker& w = workers[0];
+      if (d.try_remove(border_visits[j].vertex, bound, pass_start + order.size() + border_visits[j].position, w)) done = removed(w);
+    }
+    if (done) break;
+    pass_start += 2 * order.size();
+    // A pass skips dead vertices without a side effect: the next one need not visit them.
+    std::erase_if(order, [&](std::uint32_t v) { return !d.removable(v); });
     // The next pass runs at a larger bound, but never at one where nothing deferred would fit.
-    const double cheapest = d.take_cheapest_deferred();
+    double cheapest = kInfinity;
+    for (Worker& w : workers) cheapest = std::min(cheapest, std::exchange(w.cheapest_deferred, kInfinity));
     if (bound >= max_bound || cheapest > max_bound) break;
     bound = std::min(std::max(bound * 1.5, cheapest), max_bound);
   }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "surface_topology.h"
+#include "worker_limit.h"
 #include "texmesh/progress.h"
 #include "texmesh/scan.h"
 
@@ -23,6 +24,7 @@ struct DecimationOptions {
   std::vector<double> targets{0.5, 0.25, 0.1, 0.05};  // fractions of the input's triangles, descending
   double maxError = 0.05;                             // largest bound, as a fraction of the bounding-box diagonal
   double minFaceCosine = 0.2;                         // a face may turn by at most acos of this
+  int threads = 0;                                    // 0: every core (the result is the same on any number)
 };
 
 struct DecimatedLevel {
@@ -37,16 +39,18 @@ struct Decimation {
   // Per mesh vertex: the number of levels (counted from the finest) in which it is used; a vertex used by
   // level k is used by every finer one. Ordering vertices by it, descending, makes every level a prefix.
   std::vector<std::uint32_t> levelsUsed;
-  // Per mesh vertex: when it stopped being used (collapse count), larger = later; used to order vertices
-  // within a level's new block, most persistent first.
+  // Per mesh vertex: when it stopped being used (the removal's time, larger = later; 0 for a vertex no
+  // triangle used); used to order vertices within a level's new block, most persistent first.
   std::vector<std::uint64_t> lastUse;
 };
 
 // `priority` lists surface vertices, least important first (removal_priority()). `level_saved`, when
 // given, is called with each coarser level's index in Decimation::levels and the level as it is saved;
 // it may take the level's indices (decimation does not read them again), leaving that level's empty.
+// The calling thread decimates on its own core; its other workers take spare turns of `shared_cores`
+// when it is given (cores nobody else waits for), else run on every other core (DecimationOptions::threads).
 Decimation decimate(const TriangleMesh& mesh, const SurfaceTopology& surface, const std::vector<std::uint32_t>& priority,
                     const DecimationOptions& options, Progress& progress,
-                    const std::function<void(std::size_t, DecimatedLevel&)>& level_saved = {});
+                    const std::function<void(std::size_t, DecimatedLevel&)>& level_saved = {}, WorkerLimit* shared_cores = nullptr);
 
 }  // namespace texmesh

@@ -52,7 +52,7 @@ void LevelQueue::work_as_levels_come(std::vector<std::uint32_t> original, std::s
     ~CloseCrew() { crew.close(); }
   } close_crew{crew_};
   {
-    const WorkerTurn turn(shared_cores_, true);
+    const WorkerTurn turn(shared_cores_, Turn::Urgent);
     meter_.emplace(positions_, original, samples, threads_);
   }
   std::unique_lock<std::mutex> guard(lock_);
@@ -70,7 +70,7 @@ void LevelQueue::work_as_levels_come(std::vector<std::uint32_t> original, std::s
     for (const auto& p : per_primitive) all.insert(all.end(), p.begin(), p.end());
     QueuedLevel done;
     {
-      const WorkerTurn turn(shared_cores_, true);
+      const WorkerTurn turn(shared_cores_, Turn::Urgent);
       done.error = meter_->measure_level(positions_, all, crew_);
     }
     done.cacheOrder = std::move(per_primitive);  // ordered by whichever thread is free first

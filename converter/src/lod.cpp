@@ -7,6 +7,7 @@
 #include "decimation.h"
 #include "level_queue.h"
 #include "lod_beside.h"
+#include "parallel.h"
 #include "radix_sort.h"
 #include "scale_space.h"
 #include "surface_distance.h"
@@ -92,14 +93,20 @@ LodSet build_lods_beside(const TriangleMesh& mesh, const LodOptions& options, Pr
   // vertex cache and measures it as it is saved.
   std::vector<std::uint32_t> original;
   for (const Primitive& p : mesh.primitives) original.insert(original.end(), p.indices.begin(), p.indices.end());
-  LevelQueue saved_levels(mesh.positions, std::move(original), options.errorSamples, options.threads, shared_cores);
+  // Decimation's own core is its caller's. When the caller's work shares the others, decimation keeps to
+  // its core (more of them would only slow that work: decimation waits on memory, and so does the
+  // ladder); else its other workers take the cores the queue's measurement (urgent turns) leaves.
+  WorkerLimit other_cores(std::max(1, hardware_threads(options.threads) - 1));
+  LevelQueue saved_levels(mesh.positions, std::move(original), options.errorSamples, options.threads, shared_cores ? shared_cores : &other_cores);
 
   DecimationOptions dec;
   dec.targets = options.targets;
   dec.maxError = options.maxError;
+  dec.threads = shared_cores ? 1 : options.threads;
   if (decimation_begins) decimation_begins();
   const Decimation decimation = decimate(mesh, surface, removal_priority(space), dec, progress,
-                                         [&](std::size_t level, DecimatedLevel& saved) { saved_levels.add(level, std::move(saved.indices)); });
+                                         [&](std::size_t level, DecimatedLevel& saved) { saved_levels.add(level, std::move(saved.indices)); },
+                                         &other_cores);
 
   // Rank order: vertices used by more levels first; within a level's block, the later a vertex stopped
   // being used, the earlier it comes.

@@ -52,6 +52,14 @@ class WorkCrew {
     return true;
   }
 
+  // Waits up to `patience` for a loop with chunks left to take; false once the crew is closed. (A helper
+  // that must first get a turn of its core waits here without one.)
+  bool wait_for_loop(std::chrono::milliseconds patience) {
+    std::unique_lock<std::mutex> guard(lock_);
+    changed_.wait_for(guard, patience, [&] { return (current_ && !current_->exhausted.load(std::memory_order_relaxed)) || closed_; });
+    return !closed_;
+  }
+
   // No more loops: every help() returns false from now on.
   void close() {
     {

@@ -40,6 +40,48 @@ TEST(Decimation, LevelsAreNestedAndReachTheirTargets) {
   }
 }
 
+// Removals off the slabs' borders run on several cores at once. The cut into slabs does not depend on
+// the number of threads, so neither may anything decimation gives; and each level is still taken right
+// after the removal that reaches its target (one takes at most two triangles).
+TEST(Decimation, TheSameLevelsOnAnyNumberOfThreads) {
+  const TriangleMesh mesh = test::height_grid(250, kBumps);  // 63,001 vertices: five slabs
+  DecimationOptions one, four;
+  one.threads = 1;
+  four.threads = 4;
+  const Decimation a = run(mesh, one), b = run(mesh, four);
+  ASSERT_EQ(a.levels.size(), 5u);
+  ASSERT_EQ(b.levels.size(), a.levels.size());
+  const double initial = double(mesh.triangleCount());
+  for (std::size_t k = 1; k < a.levels.size(); ++k) {
+    EXPECT_EQ(a.levels[k].indices, b.levels[k].indices) << "level " << k;
+    const auto target = static_cast<std::uint32_t>(std::floor(a.levels[k].target * initial));
+    EXPECT_LE(a.levels[k].triangles, target) << k;
+    EXPECT_GE(a.levels[k].triangles + 1, target) << "level " << k << " overshot its target";
+    const auto coarse = used_vertices(a.levels[k]), fine = used_vertices(a.levels[k - 1]);
+    for (std::uint32_t v : coarse) ASSERT_TRUE(fine.count(v)) << "level " << k << " uses vertex " << v << " that level " << k - 1 << " does not";
+  }
+  EXPECT_EQ(a.levelsUsed, b.levelsUsed);
+  EXPECT_EQ(a.lastUse, b.lastUse);
+}
+
+// The slabs' borders are visited after the rest of each pass, not left out: the coarsest level keeps no
+// more vertices along the cuts (x = 0.2, 0.4, 0.6, 0.8: five slabs of equal counts across x) than
+// between them.
+TEST(Decimation, TheSlabsBordersAreDecimatedLikeTheRest) {
+  const TriangleMesh mesh = test::height_grid(250, kBumps);
+  const Decimation d = run(mesh);
+  ASSERT_EQ(d.levels.size(), 5u);
+  auto kept_near = [&](const std::vector<double>& xs) {
+    std::size_t kept = 0;
+    for (std::uint32_t v : used_vertices(d.levels.back()))
+      for (double x : xs) kept += std::fabs(mesh.positions[3 * std::size_t(v)] - x) < 0.01;
+    return double(kept) / double(xs.size());
+  };
+  const double on_cuts = kept_near({0.2, 0.4, 0.6, 0.8}), between = kept_near({0.1, 0.3, 0.5, 0.7, 0.9});
+  EXPECT_GT(between, 0);
+  EXPECT_LT(on_cuts, 2 * between) << "vertices within 0.01 of a cut: " << on_cuts << " a cut, " << between << " elsewhere";
+}
+
 // A target the error bound keeps out of reach still gets a level, at the closest count reached (before,
 // no coarser level was written at all when the one target asked for could not be met).
 TEST(Decimation, AnUnreachableTargetGetsTheClosestLevel) {

@@ -60,16 +60,44 @@ TEST(WorkerLimit, AnUrgentTurnGoesBeforeOrdinaryOnesWaiting) {
       });
       std::this_thread::sleep_for(std::chrono::milliseconds(2));  // the ordinary worker is likely waiting first
       urgent = std::thread([&] {
-        const WorkerTurn turn(&limit, true);
+        const WorkerTurn turn(&limit, Turn::Urgent);
         urgent_at = order++;
       });
-      while (!limit.urgent_waiting()) std::this_thread::yield();
+      while (!limit.waiting(Turn::Urgent)) std::this_thread::yield();
       EXPECT_EQ(order.load(), 0) << "one turn, held: both wait";
     }
     ordinary.join();
     urgent.join();
     ASSERT_EQ(urgent_at.load(), 0) << "round " << round << ": the urgent turn was asked for while the turn was held, so it goes first";
     EXPECT_EQ(ordinary_at.load(), 1);
+  }
+}
+
+TEST(WorkerLimit, ASpareTurnGoesOnlyWhenNoOrdinaryOneWaits) {
+  // Decimation's second worker must not take the core from the ladder: the spare worker asks first and
+  // still goes last, in every round.
+  for (int round = 0; round < 20; ++round) {
+    WorkerLimit limit(1);
+    std::atomic<int> order{0}, spare_at{-1}, ordinary_at{-1};
+    std::thread spare, ordinary;
+    {
+      const WorkerTurn held(&limit);
+      spare = std::thread([&] {
+        const WorkerTurn turn(&limit, Turn::Spare);
+        spare_at = order++;
+      });
+      while (!limit.waiting(Turn::Spare)) std::this_thread::yield();
+      ordinary = std::thread([&] {
+        const WorkerTurn turn(&limit);
+        ordinary_at = order++;
+      });
+      while (!limit.waiting(Turn::Ordinary)) std::this_thread::yield();
+      EXPECT_EQ(order.load(), 0) << "one turn, held: both wait";
+    }
+    spare.join();
+    ordinary.join();
+    ASSERT_EQ(ordinary_at.load(), 0) << "round " << round << ": an ordinary turn waited, so the spare one comes after it";
+    EXPECT_EQ(spare_at.load(), 1);
   }
 }
 
