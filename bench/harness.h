@@ -9,12 +9,25 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
 
 namespace texmesh::bench {
+
+// A benchmark's main: an error (a missing file, a bad argument) is one line and exit code 1, not a
+// terminate.
+template <typename Run>
+int guarded_main(const char* name, Run&& run) {
+  try {
+    return run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+    return 1;
+  }
+}
 
 struct Candidate {
   std::string name;

@@ -10,7 +10,7 @@
 #include "harness.h"
 #include "texmesh/obj_reader.h"
 
-int main(int argc, char** argv) {
+static int run_benchmark(int argc, char** argv) {
   int repetitions = 5;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
@@ -45,4 +45,8 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return texmesh::bench::guarded_main("bench_ingest", [&] { return run_benchmark(argc, argv); });
 }

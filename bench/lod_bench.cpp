@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 #include <string>
 
 #include "../cli/conversion_heap.h"
@@ -91,7 +92,7 @@ void mesh_of(const std::filesystem::path& file, std::vector<float>& positions, s
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run_benchmark(int argc, char** argv) {
   if (!std::getenv(kStartTunables)) {
     const char* start = std::getenv("GLIBC_TUNABLES");
     setenv(kStartTunables, start ? start : "", 1);
@@ -107,9 +108,20 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    auto count = [&](const std::string& flag) {
+      const std::string text = argv[++i];
+      std::size_t used = 0;
+      int n = -1;
+      try {
+        n = std::stoi(text, &used);
+      } catch (const std::exception&) {
+      }
+      if (n < 0 || used != text.size()) throw std::runtime_error(flag + " wants a whole number, not '" + text + "'");
+      return n;
+    };
     if (a == "--gltfpack" && i + 1 < argc) gltfpack = argv[++i];
-    else if (a == "--threads" && i + 1 < argc) threads = std::stoi(argv[++i]);
-    else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::stoi(argv[++i]));
+    else if (a == "--threads" && i + 1 < argc) threads = count(a);
+    else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, count(a));
     else files.push_back(a);
   }
   if (files.empty()) {
@@ -218,4 +230,8 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return texmesh::bench::guarded_main("bench_lod", [&] { return run_benchmark(argc, argv); });
 }

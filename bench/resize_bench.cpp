@@ -40,7 +40,7 @@ double shown_psnr(const Pixels& reduced, const Pixels& source) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run_benchmark(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr, "usage: bench_resize SIDE IMAGE...\n");
     return 2;
@@ -68,4 +68,8 @@ int main(int argc, char** argv) {
                 m[1].medianSeconds / m[2].medianSeconds, shown_psnr(box, source), shown_psnr(reference, source), m[0].peakRssMB, m[1].peakRssMB);
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return texmesh::bench::guarded_main("bench_resize", [&] { return run_benchmark(argc, argv); });
 }

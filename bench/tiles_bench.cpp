@@ -157,7 +157,7 @@ int ladder(const std::string& file, const std::vector<int>& sides) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run_benchmark(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
   if (mode == "fragments" && argc > 2) return fragments({argv + 2, argv + argc});
   if (mode == "ladder" && argc > 3) {
@@ -167,4 +167,8 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr, "usage: bench_tiles fragments IMAGE... | bench_tiles ladder IMAGE SIDE...\n");
   return 2;
+}
+
+int main(int argc, char** argv) {
+  return texmesh::bench::guarded_main("bench_tiles", [&] { return run_benchmark(argc, argv); });
 }
