@@ -1,5 +1,5 @@
 // The ladder's workers beside the level chain: never more at once than allowed, more as soon as the
-// limit rises, and the chain's own urgent turns first.
+// limit rises, the chain's own urgent turns first and decimation's spare ones last.
 #include "worker_limit.h"
 
 #include <gtest/gtest.h>
@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace texmesh {
@@ -46,30 +47,38 @@ TEST(WorkerLimit, ASecondWorkerGetsInAsSoonAsTheLimitRises) {
   EXPECT_TRUE(second_in);
 }
 
+// Two workers wait for the one turn, held meanwhile, the first asking before the second; where each went
+// in the order they were let in (0 first).
+std::pair<int, int> let_in_after(Turn first, Turn second) {
+  WorkerLimit limit(1);
+  std::atomic<int> order{0}, first_at{-1}, second_at{-1};
+  std::thread a, b;
+  {
+    const WorkerTurn held(&limit);
+    a = std::thread([&] {
+      const WorkerTurn turn(&limit, first);
+      first_at = order++;
+    });
+    while (!limit.waiting(first)) std::this_thread::yield();
+    b = std::thread([&] {
+      const WorkerTurn turn(&limit, second);
+      second_at = order++;
+    });
+    while (!limit.waiting(second)) std::this_thread::yield();
+    EXPECT_EQ(order.load(), 0) << "one turn, held: both wait";
+  }
+  a.join();
+  b.join();
+  return {first_at.load(), second_at.load()};
+}
+
 TEST(WorkerLimit, AnUrgentTurnGoesBeforeOrdinaryOnesWaiting) {
-  // Without the rule, who goes first is a race the ordinary worker wins about half the time: 20 rounds.
+  // Without the rule, who goes first is a race the ordinary worker, which asked first, wins about half
+  // the time: 20 rounds.
   for (int round = 0; round < 20; ++round) {
-    WorkerLimit limit(1);
-    std::atomic<int> order{0}, urgent_at{-1}, ordinary_at{-1};
-    std::thread ordinary, urgent;
-    {
-      const WorkerTurn held(&limit);
-      ordinary = std::thread([&] {
-        const WorkerTurn turn(&limit);
-        ordinary_at = order++;
-      });
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));  // the ordinary worker is likely waiting first
-      urgent = std::thread([&] {
-        const WorkerTurn turn(&limit, Turn::Urgent);
-        urgent_at = order++;
-      });
-      while (!limit.waiting(Turn::Urgent)) std::this_thread::yield();
-      EXPECT_EQ(order.load(), 0) << "one turn, held: both wait";
-    }
-    ordinary.join();
-    urgent.join();
-    ASSERT_EQ(urgent_at.load(), 0) << "round " << round << ": the urgent turn was asked for while the turn was held, so it goes first";
-    EXPECT_EQ(ordinary_at.load(), 1);
+    const auto [ordinary_at, urgent_at] = let_in_after(Turn::Ordinary, Turn::Urgent);
+    ASSERT_EQ(urgent_at, 0) << "round " << round << ": the urgent turn was asked for while the turn was held, so it goes first";
+    EXPECT_EQ(ordinary_at, 1);
   }
 }
 
@@ -77,27 +86,9 @@ TEST(WorkerLimit, ASpareTurnGoesOnlyWhenNoOrdinaryOneWaits) {
   // Decimation's second worker must not take the core from the ladder: the spare worker asks first and
   // still goes last, in every round.
   for (int round = 0; round < 20; ++round) {
-    WorkerLimit limit(1);
-    std::atomic<int> order{0}, spare_at{-1}, ordinary_at{-1};
-    std::thread spare, ordinary;
-    {
-      const WorkerTurn held(&limit);
-      spare = std::thread([&] {
-        const WorkerTurn turn(&limit, Turn::Spare);
-        spare_at = order++;
-      });
-      while (!limit.waiting(Turn::Spare)) std::this_thread::yield();
-      ordinary = std::thread([&] {
-        const WorkerTurn turn(&limit);
-        ordinary_at = order++;
-      });
-      while (!limit.waiting(Turn::Ordinary)) std::this_thread::yield();
-      EXPECT_EQ(order.load(), 0) << "one turn, held: both wait";
-    }
-    spare.join();
-    ordinary.join();
-    ASSERT_EQ(ordinary_at.load(), 0) << "round " << round << ": an ordinary turn waited, so the spare one comes after it";
-    EXPECT_EQ(spare_at.load(), 1);
+    const auto [spare_at, ordinary_at] = let_in_after(Turn::Spare, Turn::Ordinary);
+    ASSERT_EQ(ordinary_at, 0) << "round " << round << ": an ordinary turn waited, so the spare one comes after it";
+    EXPECT_EQ(spare_at, 1);
   }
 }
 
