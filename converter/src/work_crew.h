@@ -39,9 +39,8 @@ class WorkCrew {
   // for one. False once the crew is closed: there will be no more work.
   bool help(std::chrono::milliseconds patience) {
     std::unique_lock<std::mutex> guard(lock_);
-    auto open = [&] { return current_ && !current_->exhausted.load(std::memory_order_relaxed); };
-    changed_.wait_for(guard, patience, [&] { return open() || closed_; });
-    if (!open()) return !closed_;
+    changed_.wait_for(guard, patience, [&] { return loop_open() || closed_; });
+    if (!loop_open()) return !closed_;
     Loop& loop = *current_;
     ++helpers_inside_;
     guard.unlock();
@@ -56,7 +55,7 @@ class WorkCrew {
   // that must first get a turn of its core waits here without one.)
   bool wait_for_loop(std::chrono::milliseconds patience) {
     std::unique_lock<std::mutex> guard(lock_);
-    changed_.wait_for(guard, patience, [&] { return (current_ && !current_->exhausted.load(std::memory_order_relaxed)) || closed_; });
+    changed_.wait_for(guard, patience, [&] { return loop_open() || closed_; });
     return !closed_;
   }
 
@@ -76,6 +75,9 @@ class WorkCrew {
     std::atomic<std::size_t> next;
     std::atomic<bool> exhausted;  // every chunk is taken: helpers wait for the next loop
   };
+
+  // A loop runs with chunks left to take (under lock_).
+  bool loop_open() const { return current_ && !current_->exhausted.load(std::memory_order_relaxed); }
 
   static void run_chunks(Loop& loop) {
     for (;;) {
