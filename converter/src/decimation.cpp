@@ -7,7 +7,6 @@
 #include <limits>
 #include <thread>
 #include <utility>
-#include <cstdio>
 
 #include "parallel.h"
 #include "work_crew.h"
@@ -127,7 +126,7 @@ class Decimator {
   // Tries to remove v under `bound`; returns true when it did. `when` orders the removal among all
   // others (the passes' positions, increasing): the mesh vertices it frees get it as their last use.
   bool try_remove(std::uint32_t v, double bound, std::uint64_t when, Worker& w) {
-    if (!alive_[v] || non_manifold_[v]) return false;
+    if (!removable(v)) return false;
     if (dirty_[v] || cost_[v] <= bound) {
       evaluate(v, bound, w);
       cost_[v] = w.best.cost;
@@ -166,7 +165,6 @@ class Decimator {
     __builtin_prefetch(&quadric_[v].weight);  // 88 bytes: mostly across two cache lines
     for (std::uint32_t t : incident_[v]) __builtin_prefetch(&corners_[t]);
   }
-
 
   // The alive triangles per primitive, in mesh vertex indices.
   DecimatedLevel snapshot(double target, double bound) const {
@@ -390,7 +388,7 @@ class Decimator {
   void look_at_every_vertex() {
     Worker w;
     for (std::uint32_t v = 0; v < alive_.size(); ++v) {
-      if (!alive_[v] || non_manifold_[v]) continue;  // never looked at
+      if (!removable(v)) continue;  // never looked at
       cost_[v] = cheapest_removal(v, w);
       dirty_[v] = 0;
     }
@@ -399,21 +397,21 @@ class Decimator {
   // Whether removing v into u passes every check; fills `c.remap` when it does.
   bool check(std::uint32_t v, std::uint32_t u, const std::vector<std::uint32_t>& tv, Worker& w) {
     Candidate& c = w.best;
-    auto& shared_ = w.shared;
-    auto& u_faces_ = w.u_faces;
+    auto& shared = w.shared;    // the triangles on edge (v, u)
+    auto& u_faces = w.u_faces;  // u's triangles' corners, each sorted: made at the first face that moves
     const Vec3 pu = surface_position(u);
     const bool uv = !mesh_.texcoords.empty();
-    shared_.clear();
+    shared.clear();
     for (std::uint32_t t : tv)
-      if (corner_of(t, u) >= 0) shared_.push_back(t);
+      if (corner_of(t, u) >= 0) shared.push_back(t);
     // A boundary vertex may only slide along its boundary edge; an interior one may go anywhere.
-    if (boundary_[v] ? shared_.size() != 1 : shared_.size() != 2) return false;
+    if (boundary_[v] ? shared.size() != 1 : shared.size() != 2) return false;
     const auto& tu = live_incident(u);
     // Each of v's copies must map onto the copy of u that shares its chart (its UV and normal): the
     // copies meet on the collapsing edge's triangles. A copy that does not reach the edge would tear its chart.
     c.remap.clear();
-    u_faces_.clear();  // u's triangles' corners, each sorted: made at the first face that moves
-    for (std::uint32_t t : shared_) {
+    u_faces.clear();
+    for (std::uint32_t t : shared) {
       const std::uint32_t av = tri_[t][std::size_t(corner_of(t, v))], au = tri_[t][std::size_t(corner_of(t, u))];
       const auto m = std::find_if(c.remap.begin(), c.remap.end(), [&](const auto& r) { return r.first == av; });
       if (m == c.remap.end()) c.remap.push_back({av, au});
@@ -457,17 +455,17 @@ class Decimator {
       // No triangle may end up twice (a tetrahedron folding onto itself).
       std::array<std::uint32_t, 3> y = moved_corners;
       std::sort(y.begin(), y.end());
-      if (u_faces_.empty())
+      if (u_faces.empty())
         for (std::uint32_t other : tu) {
-          u_faces_.push_back(corners_[other]);
-          std::sort(u_faces_.back().begin(), u_faces_.back().end());
+          u_faces.push_back(corners_[other]);
+          std::sort(u_faces.back().begin(), u_faces.back().end());
         }
-      if (std::find(u_faces_.begin(), u_faces_.end(), y) != u_faces_.end()) return false;
+      if (std::find(u_faces.begin(), u_faces.end(), y) != u_faces.end()) return false;
     }
     // Link condition (last: it is the dearest check): v and u may share no neighbour but the apexes of
     // the triangles on edge (v, u), or the collapse would pinch the surface into a non-manifold edge.
     w.opposite.clear();
-    for (std::uint32_t t : shared_)
+    for (std::uint32_t t : shared)
       for (std::uint32_t a : corners_[t])
         if (a != v && a != u) w.opposite.push_back(a);
     neighbours(u, tu, w.nu);
