@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -573,16 +574,20 @@ class Decimator {
 // turn of `cores` (when given): work that shares those cores never waits for it.
 class SlabCrew {
  public:
-  SlabCrew(int helpers, WorkerLimit* cores) {
+  SlabCrew(int helpers, WorkerLimit* cores) : cores_(cores) {
     for (int i = 0; i < helpers; ++i)
-      threads_.emplace_back([this, cores] {
+      threads_.emplace_back([this] {
         while (crew_.wait_for_loop(std::chrono::milliseconds(100))) {
-          const WorkerTurn turn(cores, Turn::Spare);
+          // A spare turn can wait a whole level's measurement; decimation's end does not wait for it.
+          const WorkerTurn turn(cores_, Turn::Spare, [this] { return ending_.load(); });
+          if (!turn.held()) return;
           crew_.help(std::chrono::milliseconds(0));
         }
       });
   }
   ~SlabCrew() {
+    ending_ = true;
+    if (cores_) cores_->wake();
     crew_.close();
     for (auto& t : threads_) t.join();
   }
@@ -605,6 +610,8 @@ class SlabCrew {
   }
 
  private:
+  WorkerLimit* cores_;
+  std::atomic<bool> ending_{false};
   WorkCrew crew_;
   std::vector<std::thread> threads_;
 };

@@ -20,15 +20,32 @@ class WorkerLimit {
   // Blocks until fewer than the allowed number of workers hold a turn and no turn that goes first waits
   // (urgent before ordinary before spare), then takes one.
   void enter(Turn kind = Turn::Ordinary) {
+    enter_unless(kind, [] { return false; });
+  }
+  // As enter(), but stops waiting once give_up() holds (checked at the start and at every wake()): then
+  // false, and no turn is taken. A worker whose work has ended need not wait out the turns before it.
+  template <typename GiveUp>
+  bool enter_unless(Turn kind, GiveUp&& give_up) {
     std::unique_lock<std::mutex> lock(mutex_);
     int& waiting = waiting_[int(kind)];
     ++waiting;
     changed_.wait(lock, [&] {
-      return active_ < allowed_ && (kind == Turn::Urgent || waiting_[int(Turn::Urgent)] == 0) &&
-             (kind != Turn::Spare || waiting_[int(Turn::Ordinary)] == 0);
+      return give_up() || (active_ < allowed_ && (kind == Turn::Urgent || waiting_[int(Turn::Urgent)] == 0) &&
+                           (kind != Turn::Spare || waiting_[int(Turn::Ordinary)] == 0));
     });
     --waiting;
+    if (give_up()) {
+      lock.unlock();
+      changed_.notify_all();  // one fewer waiting: a turn it held back may go now
+      return false;
+    }
     ++active_;
+    return true;
+  }
+  // Has every waiter look at its give_up() again.
+  void wake() {
+    { std::lock_guard<std::mutex> lock(mutex_); }
+    changed_.notify_all();
   }
   void leave() {
     {
@@ -63,6 +80,12 @@ class WorkerTurn {
   explicit WorkerTurn(WorkerLimit* limit, Turn kind = Turn::Ordinary) : limit_(limit) {
     if (limit_) limit_->enter(kind);
   }
+  // A turn unless give_up() came first (WorkerLimit::enter_unless): then held() is false.
+  template <typename GiveUp>
+  WorkerTurn(WorkerLimit* limit, Turn kind, GiveUp&& give_up) : limit_(limit), held_(!limit || limit->enter_unless(kind, give_up)) {
+    if (!held_) limit_ = nullptr;
+  }
+  bool held() const { return held_; }
   ~WorkerTurn() {
     if (limit_) limit_->leave();
   }
@@ -71,6 +94,7 @@ class WorkerTurn {
 
  private:
   WorkerLimit* limit_;
+  bool held_ = true;
 };
 
 }  // namespace texmesh

@@ -7,15 +7,16 @@
 
 #include "mesh_fixtures.h"
 #include "scale_space.h"
+#include "worker_limit.h"
 
 namespace texmesh {
 namespace {
 
-Decimation run(const TriangleMesh& mesh, DecimationOptions options = {}) {
+Decimation run(const TriangleMesh& mesh, DecimationOptions options = {}, WorkerLimit* shared_cores = nullptr) {
   SilentProgress progress;
   const SurfaceTopology s = build_surface_topology(mesh);
   const ScaleSpace space = analyze_scale_space(s, {}, progress);
-  return decimate(mesh, s, removal_priority(space), options, progress);
+  return decimate(mesh, s, removal_priority(space), options, progress, {}, shared_cores);
 }
 
 std::set<std::uint32_t> used_vertices(const DecimatedLevel& level) {
@@ -62,6 +63,25 @@ TEST(Decimation, TheSameLevelsOnAnyNumberOfThreads) {
   }
   EXPECT_EQ(a.levelsUsed, b.levelsUsed);
   EXPECT_EQ(a.lastUse, b.lastUse);
+}
+
+// Decimation's second worker takes only spare turns of the cores it shares (the level queue measures
+// urgently meanwhile). With every turn held for the whole run, decimation still ends, on its own core,
+// with the levels it gives on one thread: it does not wait for a turn it no longer needs.
+TEST(Decimation, EndsWithoutWaitingForTheCoreItShares) {
+  const TriangleMesh mesh = test::height_grid(250, kBumps);
+  DecimationOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  WorkerLimit shared(1);
+  Decimation beside;
+  {
+    const WorkerTurn measuring(&shared, Turn::Urgent);
+    beside = run(mesh, two, &shared);  // hangs if the helper's wait for a turn holds decimation's end
+  }
+  const Decimation alone = run(mesh, one);
+  ASSERT_EQ(beside.levels.size(), alone.levels.size());
+  for (std::size_t k = 1; k < alone.levels.size(); ++k) EXPECT_EQ(beside.levels[k].indices, alone.levels[k].indices) << "level " << k;
 }
 
 // The slabs' borders are visited after the rest of each pass, not left out: the coarsest level keeps no

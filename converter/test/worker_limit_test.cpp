@@ -1,5 +1,5 @@
 // The ladder's workers beside the level chain: never more at once than allowed, more as soon as the
-// limit rises, the chain's own urgent turns first and decimation's spare ones last.
+// limit rises, the chain's own urgent turns first and decimation's spare ones last; a waiter can give up.
 #include "worker_limit.h"
 
 #include <gtest/gtest.h>
@@ -90,6 +90,29 @@ TEST(WorkerLimit, ASpareTurnGoesOnlyWhenNoOrdinaryOneWaits) {
     ASSERT_EQ(ordinary_at, 0) << "round " << round << ": an ordinary turn waited, so the spare one comes after it";
     EXPECT_EQ(spare_at, 1);
   }
+}
+
+// A worker that no longer needs its turn (decimation ended) stops waiting when told to look again, takes
+// no turn, and holds nothing back: the next worker gets in once the held turn is left.
+TEST(WorkerLimit, AWaiterThatGivesUpLeavesWithoutATurn) {
+  WorkerLimit limit(1);
+  std::atomic<bool> done{false};
+  std::atomic<int> got{-1};
+  {
+    const WorkerTurn held(&limit, Turn::Urgent);
+    std::thread spare([&] {
+      const WorkerTurn turn(&limit, Turn::Spare, [&] { return done.load(); });
+      got = turn.held() ? 1 : 0;
+    });
+    while (!limit.waiting(Turn::Spare)) std::this_thread::yield();
+    done = true;
+    limit.wake();
+    spare.join();  // would hang if the waiter did not look at give_up again
+    EXPECT_EQ(got.load(), 0) << "gave up: no turn";
+    EXPECT_FALSE(limit.waiting(Turn::Spare));
+  }
+  std::thread next([&] { const WorkerTurn turn(&limit); });
+  next.join();  // would hang had the waiter that gave up kept a turn
 }
 
 }  // namespace
