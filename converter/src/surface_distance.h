@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "triangle_bvh.h"
 #include "work_crew.h"
 
 namespace texmesh {
@@ -14,28 +15,6 @@ namespace texmesh {
 struct SurfaceError {
   double max = 0;  // largest sampled distance, either direction (a sampled Hausdorff distance)
   double rms = 0;  // root mean square over all samples of both directions
-};
-
-class TriangleBvh {
- public:
-  TriangleBvh(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles);
-  static constexpr std::uint32_t kNoTriangle = 0xFFFFFFFFu;
-  // Distance from p to the nearest point of the surface. `nearest`, in: a triangle whose distance bounds
-  // the search (the answer for a nearby point, which prunes most of the tree) or kNoTriangle; out: the
-  // triangle the distance is to (an index of this hierarchy's own).
-  double distance(const double p[3], std::uint32_t& nearest) const;
-  double distance(const double p[3]) const {
-    std::uint32_t none = kNoTriangle;
-    return distance(p, none);
-  }
-
- private:
-  struct Node {
-    float lo[3], hi[3];
-    std::uint32_t first, count;  // leaf: triangles [first, first + count); inner: count = 0, children first, first + 1
-  };
-  std::vector<float> corners_;  // 9 floats per triangle, in leaf order: no indirection when querying
-  std::vector<Node> nodes_;
 };
 
 // Measures surfaces against one original: built once (its hierarchy and its samples), then asked about

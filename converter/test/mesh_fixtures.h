@@ -2,7 +2,9 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <functional>
+#include <vector>
 
 #include "texmesh/scan.h"
 
@@ -49,6 +51,29 @@ inline TriangleMesh seamed_cylinder(int na, int ny, const std::function<double(d
     }
   m.primitives.push_back(std::move(p));
   return m;
+}
+
+// A bare triangle surface, as the distance measurements take one.
+struct Surface {
+  std::vector<float> positions;
+  std::vector<std::uint32_t> triangles;
+};
+
+// A wavy grid of n x n quads over [0, n]^2, with degenerate triangles mixed in (a repeated corner,
+// three collinear corners), as scans and other simplifiers' outputs have them. Every degenerate
+// triangle lies on the edges of proper ones.
+inline Surface wavy_grid_with_degenerates(int n) {
+  Surface s;
+  for (int y = 0; y <= n; ++y)
+    for (int x = 0; x <= n; ++x) s.positions.insert(s.positions.end(), {float(x), float(y), float(0.3 * std::sin(x * 0.7) * std::cos(y * 0.5))});
+  auto at = [&](int x, int y) { return std::uint32_t(y * (n + 1) + x); };
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      s.triangles.insert(s.triangles.end(), {at(x, y), at(x + 1, y), at(x + 1, y + 1), at(x, y), at(x + 1, y + 1), at(x, y + 1)});
+      if ((x + y) % 3 == 0) s.triangles.insert(s.triangles.end(), {at(x, y), at(x, y), at(x + 1, y)});
+      if (x + 2 <= n && (x + y) % 4 == 1) s.triangles.insert(s.triangles.end(), {at(x, y), at(x + 1, y), at(x + 2, y)});
+    }
+  return s;
 }
 
 }  // namespace texmesh::test

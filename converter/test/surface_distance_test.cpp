@@ -13,60 +13,14 @@
 #include <meshoptimizer.h>
 
 #include "level_queue.h"
+#include "mesh_fixtures.h"
 #include "worker_limit.h"
 
 namespace texmesh {
 namespace {
 
-// A wavy grid of n x n quads, with degenerate triangles mixed in (a repeated corner, three collinear
-// corners), as scans and other simplifiers' outputs have them.
-struct Surface {
-  std::vector<float> positions;
-  std::vector<std::uint32_t> triangles;
-};
-
-Surface wavy_grid_with_degenerates(int n) {
-  Surface s;
-  for (int y = 0; y <= n; ++y)
-    for (int x = 0; x <= n; ++x) s.positions.insert(s.positions.end(), {float(x), float(y), float(0.3 * std::sin(x * 0.7) * std::cos(y * 0.5))});
-  auto at = [&](int x, int y) { return std::uint32_t(y * (n + 1) + x); };
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      s.triangles.insert(s.triangles.end(), {at(x, y), at(x + 1, y), at(x + 1, y + 1), at(x, y), at(x + 1, y + 1), at(x, y + 1)});
-      if ((x + y) % 3 == 0) s.triangles.insert(s.triangles.end(), {at(x, y), at(x, y), at(x + 1, y)});
-      if (x + 2 <= n && (x + y) % 4 == 1) s.triangles.insert(s.triangles.end(), {at(x, y), at(x + 1, y), at(x + 2, y)});
-    }
-  return s;
-}
-
-double brute_force_distance(const Surface& s, const double p[3]) {
-  double best = INFINITY;
-  for (std::size_t t = 0; t + 2 < s.triangles.size(); t += 3) {
-    const TriangleBvh one(s.positions, {s.triangles[t], s.triangles[t + 1], s.triangles[t + 2]});
-    const double d = one.distance(p);
-    if (d < best) best = d;  // a degenerate triangle's NaN counts for nothing
-  }
-  return best;
-}
-
-// Queries chained through the nearest-triangle hint (as the error meter runs them) give the exact
-// nearest distance, degenerate triangles or not, and never NaN.
-TEST(TriangleBvh, HintedQueriesMatchBruteForceAmongDegenerateTriangles) {
-  const Surface s = wavy_grid_with_degenerates(12);
-  const TriangleBvh bvh(s.positions, s.triangles);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> coord(-1.0, 13.0), height(-1.0, 1.0);
-  std::uint32_t nearest = TriangleBvh::kNoTriangle;
-  for (int i = 0; i < 400; ++i) {
-    // Points along a walk, so each hint is near its query, as in Morton order; on the surface's
-    // degenerate rows every few steps.
-    const double p[3] = {i % 5 == 0 ? double(i % 13) : coord(rng), i % 7 == 0 ? double(i % 11) : coord(rng), i % 5 == 0 ? 0.0 : height(rng)};
-    const double hinted = bvh.distance(p, nearest);
-    ASSERT_FALSE(std::isnan(hinted)) << "query " << i;
-    EXPECT_NEAR(hinted, brute_force_distance(s, p), 1e-12) << "query " << i;
-    EXPECT_NEAR(bvh.distance(p), hinted, 1e-12) << "query " << i << " without a hint";
-  }
-}
+using test::Surface;
+using test::wavy_grid_with_degenerates;
 
 TEST(SurfaceErrorMeter, ZeroAgainstItselfAndTheShiftAgainstACopyMovedOffTheSurface) {
   const Surface s = wavy_grid_with_degenerates(16);
