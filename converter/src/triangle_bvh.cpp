@@ -264,6 +264,10 @@ TEXMESH_FOR_EACH_X86_LEVEL double nearest_distance2(const TriangleBvh::Node* nod
     int count = 0;
     for (int lane = 0; lane < 4; ++lane) {
       if (!(d[lane] < best)) continue;
+      if (n.count[lane] > 0) {  // a leaf at once: the bound it gives prunes the nodes pushed next
+        search_leaf(leaves, n.first[lane], point, best, nearest);
+        continue;
+      }
       // Insertion, farthest first: the nearest is pushed last and popped next.
       int k = count++;
       for (; k > 0 && hits[k - 1].d2 < d[lane]; --k) hits[k] = hits[k - 1];
