@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <limits>
 
+#include "instruction_sets.h"
 #include "parallel.h"
 #include "radix_sort.h"
 #include "scale_space_1d.h"
@@ -68,6 +70,22 @@ void neighbour_mean(const SurfaceTopology& s, const float* x, std::size_t b, std
   }
 }
 
+// out[v] += c * x[v] for v in [b, e), eight lanes at a time: the same sums as the plain loop, which
+// GCC's -O2 leaves scalar (its cheapest vectorisation refuses a loop with a remainder).
+TEXMESH_FOR_EACH_X86_LEVEL void add_scaled(float* out, const float* x, float c, std::size_t b, std::size_t e) {
+  using Lanes = float __attribute__((vector_size(32)));
+  const Lanes scale = {c, c, c, c, c, c, c, c};
+  std::size_t v = b;
+  for (; v + 8 <= e; v += 8) {
+    Lanes o, a;
+    std::memcpy(&o, out + v, sizeof o);
+    std::memcpy(&a, x + v, sizeof a);
+    o += scale * a;
+    std::memcpy(out + v, &o, sizeof o);
+  }
+  for (; v < e; ++v) out[v] += c * x[v];
+}
+
 }  // namespace
 
 // Every scale's smoothing at once. Smoothing to scale i is heat diffusion for time tau_i with the
@@ -97,13 +115,18 @@ std::vector<std::vector<float>> smoothed_along_normals(const SurfaceTopology& s,
   std::vector<float> first(s.positions), second(3 * nv);
   const float* normal = s.normals.data();
   auto along_normal = [normal](const float* x, std::size_t v) { return x[3 * v] * normal[3 * v] + x[3 * v + 1] * normal[3 * v + 1] + x[3 * v + 2] * normal[3 * v + 2]; };
-  // Adds term k, whose entries for the range are in t, to every scale that needs it.
+  // Adds term k, whose entries for the range are in t, to every scale that needs it. Its component along
+  // the normal is taken once (in `component`, indexed like the vertices), so that each scale's sum is
+  // a contiguous multiply-add in vector lanes.
+  std::vector<float> component(nv);
   auto add_term = [&](int k, const float* t, std::size_t b, std::size_t e) {
+    float* along = component.data();
+    for (std::size_t v = b; v < e; ++v) along[v] = along_normal(t, v);
     for (std::size_t i = 0; i < scales; ++i) {
       if (terms[i] < k) continue;
       const float c = coefficient[i][std::size_t(k)];
       float* out = sum[i].data();
-      for (std::size_t v = b; v < e; ++v) out[v] += c * along_normal(t, v);
+      add_scaled(out, along, c, b, e);
     }
   };
   progress.begin("scale space", std::uint64_t(most));
