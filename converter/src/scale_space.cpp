@@ -16,29 +16,33 @@ namespace texmesh {
 namespace {
 
 // Feature points of one scale: vertices with a sign change of the response along an incident edge.
-void mark_zero_crossings(const SurfaceTopology& s, const std::vector<double>& response, int scale, ScaleSpace& out) {
+// Each vertex's marks are its own, so the vertices are split between threads.
+void mark_zero_crossings(const SurfaceTopology& s, const std::vector<double>& response, int scale, ScaleSpace& out, int threads) {
   double peak = 0;
   for (double r : response) peak = std::max(peak, std::fabs(r));
   const double tolerance = peak * 1e-9;  // numerical noise around zero is not a crossing
-  std::uint32_t count = 0;
-  for (std::size_t v = 0; v < s.vertexCount(); ++v) {
-    const double rv = response[v];
-    if (std::fabs(rv) <= tolerance) continue;
-    bool crossing = false;
-    for (std::uint32_t e = s.offsets[v]; e < s.offsets[v + 1] && !crossing; ++e) {
-      const double rw = response[s.neighbors[e]];
-      crossing = std::fabs(rw) > tolerance && (rv > 0) != (rw > 0);
+  std::atomic<std::uint32_t> count{0};
+  parallel_for(s.vertexCount(), threads, [&](std::size_t b, std::size_t e) {
+    std::uint32_t here = 0;
+    for (std::size_t v = b; v < e; ++v) {
+      const double rv = response[v];
+      if (std::fabs(rv) <= tolerance) continue;
+      bool crossing = false;
+      for (std::uint32_t k = s.offsets[v]; k < s.offsets[v + 1] && !crossing; ++k) {
+        const double rw = response[s.neighbors[k]];
+        crossing = std::fabs(rw) > tolerance && (rv > 0) != (rw > 0);
+      }
+      if (!crossing) continue;
+      ++here;
+      out.rank[v] = static_cast<std::int16_t>(scale);
+      ++out.persistence[v];
+      out.featureMask[v] |= std::uint64_t(1) << scale;
     }
-    if (!crossing) continue;
-    ++count;
-    out.rank[v] = static_cast<std::int16_t>(scale);
-    ++out.persistence[v];
-    out.featureMask[v] |= std::uint64_t(1) << scale;
-  }
-  out.featureCounts.push_back(count);
+    count += here;
+  });
+  out.featureCounts.push_back(count.load());
 }
 
-// Normal component of (mean of neighbours - x) at every vertex: the umbrella Laplacian, scale 0.
 std::vector<double> umbrella_response(const SurfaceTopology& s) {
   std::vector<double> r(s.vertexCount(), 0.0);
   for (std::size_t v = 0; v < s.vertexCount(); ++v) {
@@ -167,20 +171,23 @@ std::vector<std::vector<float>> smoothed_along_normals(const SurfaceTopology& s,
 
 namespace {
 
-void analyze_surface(const SurfaceTopology& s, const ScaleSpaceOptions& options, ScaleSpace& out, Progress& progress) {
+// `umbrella`: the unsmoothed response (scale 0), umbrella_response(s).
+void analyze_surface(const SurfaceTopology& s, const std::vector<double>& umbrella, const ScaleSpaceOptions& options, ScaleSpace& out,
+                     Progress& progress) {
   const double h = s.meanEdgeLength > 0 ? s.meanEdgeLength : 1;
-  mark_zero_crossings(s, umbrella_response(s), 0, out);
+  const int threads = hardware_threads(options.threads);
+  mark_zero_crossings(s, umbrella, 0, out, threads);
   // Diffusing for time tau spreads a point into a Gaussian of variance about tau h^2 / 2 on a mesh of
   // edge length h, so sigma_i needs tau_i = 2 sigma_i^2 / h^2.
   std::vector<double> taus;
   for (std::size_t i = 1; i < out.sigmas.size(); ++i) taus.push_back(2 * out.sigmas[i] * out.sigmas[i] / (h * h));
-  const std::vector<std::vector<float>> smoothed = smoothed_along_normals(s, taus, hardware_threads(options.threads), progress);
+  const std::vector<std::vector<float>> smoothed = smoothed_along_normals(s, taus, threads, progress);
   std::vector<double> own(s.vertexCount()), response(s.vertexCount());
   for (std::size_t v = 0; v < own.size(); ++v)
     for (std::size_t d = 0; d < 3; ++d) own[v] += double(s.positions[3 * v + d]) * s.normals[3 * v + d];
   for (std::size_t i = 0; i < smoothed.size(); ++i) {
     for (std::size_t v = 0; v < own.size(); ++v) response[v] = double(smoothed[i][v]) - own[v];
-    mark_zero_crossings(s, response, static_cast<int>(i + 1), out);
+    mark_zero_crossings(s, response, static_cast<int>(i + 1), out, threads);
   }
 }
 
@@ -315,7 +322,7 @@ void analyze_cylindrical(const SurfaceTopology& s, const ScaleSpaceOptions& opti
     std::vector<double> log(g.r.size());
     for (std::size_t k = 0; k < log.size(); ++k) log[k] = a_part[k] / (g.arc * g.arc) + y_part[k] / (g.dy * g.dy);
     for (std::size_t v = 0; v < s.vertexCount(); ++v) response[v] = sample_grid(g, log, g.alpha[v], g.y[v]);
-    mark_zero_crossings(s, response, static_cast<int>(i), out);
+    mark_zero_crossings(s, response, static_cast<int>(i), out, hardware_threads(options.threads));
     progress.advance(i + 1);
   }
   progress.end();
@@ -348,7 +355,7 @@ ScaleSpace analyze_scale_space(const SurfaceTopology& surface, const ScaleSpaceO
   if (options.analysis == ScaleSpaceOptions::Analysis::Cylindrical)
     analyze_cylindrical(surface, options, out, progress);
   else
-    analyze_surface(surface, options, out, progress);
+    analyze_surface(surface, r0, options, out, progress);
   return out;
 }
 
