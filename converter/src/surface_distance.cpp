@@ -1,6 +1,7 @@
 #include "surface_distance.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -33,15 +34,34 @@ std::vector<double> area_samples(const std::vector<float>& pos, const std::vecto
   if (total <= 0) return pts;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
+  struct Draw {
+    double pick, r1, r2;
+  };
+  std::vector<Draw> draws(count);
+  for (Draw& d : draws) {
+    d.pick = unit(rng) * total;
+    d.r1 = unit(rng), d.r2 = unit(rng);
+  }
+  // Each pick's triangle, the first whose cumulative area reaches it: the picks in ascending order
+  // (a non-negative double's bits sort as its value) swept once along the triangles, where a binary
+  // search for each was most of the sampling.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> ascending(count);
+  for (std::size_t i = 0; i < count; ++i) ascending[i] = {std::bit_cast<std::uint64_t>(draws[i].pick), static_cast<std::uint32_t>(i)};
+  radix_sort(ascending, 64, [](const std::pair<std::uint64_t, std::uint32_t>& k) { return k.first; });
+  std::vector<std::uint32_t> triangle_of(count);
+  std::size_t t = 0;
+  for (const auto& [bits, i] : ascending) {
+    while (t < nt && cumulative[t] < draws[i].pick) ++t;
+    triangle_of[i] = static_cast<std::uint32_t>(std::min(nt - 1, t));
+  }
   pts.reserve(3 * count);
   for (std::size_t i = 0; i < count; ++i) {
-    const double pick = unit(rng) * total;
-    const std::size_t t = std::min<std::size_t>(nt - 1, std::size_t(std::lower_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin()));
-    double r1 = unit(rng), r2 = unit(rng);
+    double r1 = draws[i].r1, r2 = draws[i].r2;
     if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
-    const float* a = &pos[3 * std::size_t(tris[3 * t])];
-    const float* b = &pos[3 * std::size_t(tris[3 * t + 1])];
-    const float* c = &pos[3 * std::size_t(tris[3 * t + 2])];
+    const std::size_t tri = triangle_of[i];
+    const float* a = &pos[3 * std::size_t(tris[3 * tri])];
+    const float* b = &pos[3 * std::size_t(tris[3 * tri + 1])];
+    const float* c = &pos[3 * std::size_t(tris[3 * tri + 2])];
     for (int d = 0; d < 3; ++d) pts.push_back(a[d] + r1 * (double(b[d]) - a[d]) + r2 * (double(c[d]) - a[d]));
   }
   return pts;
