@@ -23,9 +23,9 @@ constexpr std::uint32_t kLeafSize = 4;
 // The triangles sorted by the Morton code of their centroid (`order` receives them in that order), then
 // split top-down at the highest bit in which a node's first and last codes differ: each node is a cell
 // of the cube's regular subdivision, so its box stays tight, and finding the split is a binary search.
-// Triangles whose codes are all equal are split at the middle. A linear-time sort and no pass over a
-// node's triangles to split it: a few times faster to build than median splits along the widest axis,
-// and as fast to query on scans.
+// Triangles whose codes are all equal, and nodes of at most two leaves' worth, are split at the
+// middle. A linear-time sort and no pass over a node's triangles to split it: a few times faster to
+// build than median splits along the widest axis, and as fast to query on scans.
 std::vector<BinaryNode> morton_split_tree(const std::vector<float>& positions, const std::vector<std::uint32_t>& triangles,
                                           std::vector<std::uint32_t>& order) {
   const std::size_t nt = triangles.size() / 3;
@@ -55,7 +55,9 @@ std::vector<BinaryNode> morton_split_tree(const std::vector<float>& positions, c
     }
     const auto begin = keyed.begin() + task.first, end = begin + task.count;
     auto mid = begin + task.count / 2;
-    if (const std::uint64_t differ = begin->first ^ (end - 1)->first; differ != 0) {
+    // A few triangles are halved instead, so that leaves come full: a bit would often cut five into
+    // one and four.
+    if (const std::uint64_t differ = begin->first ^ (end - 1)->first; differ != 0 && task.count > 2 * kLeafSize) {
       const std::uint64_t bit = std::uint64_t(1) << (63 - std::countl_zero(differ));
       mid = std::partition_point(begin, end, [bit](const auto& k) { return (k.first & bit) == 0; });
     }
@@ -246,8 +248,8 @@ TEXMESH_FOR_EACH_X86_LEVEL double nearest_distance2(const TriangleBvh::Node* nod
     std::uint32_t first, count;  // count 0: a node
   };
   // Each node popped pushes at most four: three more entries a level. A binary split takes at least
-  // one more bit of the 63-bit codes or (codes all equal) halves the triangles, so the binary tree is
-  // at most 63 + 31 deep and the four-wide one 47: 1 + 3 * 47 entries.
+  // one more bit of the 63-bit codes or halves the triangles, so the binary tree is at most 63 + 31
+  // deep and the four-wide one 47: 1 + 3 * 47 entries.
   Entry stack[1 + 3 * 47];
   int top = 0;
   stack[top++] = {0.0, 0, 0};
