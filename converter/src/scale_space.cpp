@@ -43,6 +43,7 @@ void mark_zero_crossings(const SurfaceTopology& s, const std::vector<double>& re
   out.featureCounts.push_back(count.load());
 }
 
+// Normal component of (mean of neighbours - x) at every vertex: the umbrella Laplacian, scale 0.
 std::vector<double> umbrella_response(const SurfaceTopology& s) {
   std::vector<double> r(s.vertexCount(), 0.0);
   for (std::size_t v = 0; v < s.vertexCount(); ++v) {
@@ -302,6 +303,7 @@ double sample_grid(const CylinderGrid& g, const std::vector<double>& grid, doubl
 
 void analyze_cylindrical(const SurfaceTopology& s, const ScaleSpaceOptions& options, ScaleSpace& out, Progress& progress) {
   const CylinderGrid g = resample_cylinder(s, options.axis);
+  const int threads = hardware_threads(options.threads);
   progress.begin("scale space (cylindrical)", out.sigmas.size());
   std::vector<double> response(s.vertexCount());
   for (std::size_t i = 0; i < out.sigmas.size(); ++i) {
@@ -322,7 +324,7 @@ void analyze_cylindrical(const SurfaceTopology& s, const ScaleSpaceOptions& opti
     std::vector<double> log(g.r.size());
     for (std::size_t k = 0; k < log.size(); ++k) log[k] = a_part[k] / (g.arc * g.arc) + y_part[k] / (g.dy * g.dy);
     for (std::size_t v = 0; v < s.vertexCount(); ++v) response[v] = sample_grid(g, log, g.alpha[v], g.y[v]);
-    mark_zero_crossings(s, response, static_cast<int>(i), out, hardware_threads(options.threads));
+    mark_zero_crossings(s, response, static_cast<int>(i), out, threads);
     progress.advance(i + 1);
   }
   progress.end();
