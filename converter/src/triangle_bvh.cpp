@@ -150,7 +150,8 @@ std::vector<TriangleBvh::Node> four_wide(const std::vector<BinaryNode>& binary, 
 
 // The vector helpers below have internal linkage and are inlined into each instruction set's copy of
 // the search, so how a vector argument or result would be passed between translation units (which
-// GCC warns depends on AVX) never arises.
+// GCC warns depends on AVX) never arises. The search's own calls pass their results by reference:
+// clang refuses a call returning a 32-byte vector in the copy built without AVX.
 #pragma GCC diagnostic ignored "-Wpsabi"
 using DoubleLanes = double __attribute__((vector_size(32)));
 using FloatLanes = float __attribute__((vector_size(16)));
@@ -164,15 +165,14 @@ using Mask = long long __attribute__((vector_size(32)));
 
 // The squared distance from p to each child's box, as the scalar test max(lo - p, p - hi, 0) per axis
 // would give it (floats widened exactly, the same operations in the same order).
-[[gnu::always_inline]] inline DoubleLanes box_distances2(const TriangleBvh::Node& n, const DoubleLanes p[3]) {
-  DoubleLanes d2 = {0, 0, 0, 0};
+[[gnu::always_inline]] inline void box_distances2(const TriangleBvh::Node& n, const DoubleLanes p[3], DoubleLanes& d2) {
+  d2 = DoubleLanes{0, 0, 0, 0};
   for (int d = 0; d < 3; ++d) {
     const DoubleLanes below = widened(n.lo[d]) - p[d], above = p[d] - widened(n.hi[d]);
     DoubleLanes x = below > above ? below : above;
     x = x > 0 ? x : DoubleLanes{0, 0, 0, 0};
     d2 += x * x;
   }
-  return d2;
 }
 
 struct Lanes3 {
@@ -187,7 +187,7 @@ struct Lanes3 {
 // (Real-Time Collision Detection, 5.1.5), its seven regions tested in his order and their points
 // formed as he forms them, all lanes at once. A degenerate triangle can give NaN (its zero area divides),
 // which the search never takes for nearer.
-[[gnu::always_inline]] inline DoubleLanes leaf_distances2(const TriangleBvh::LeafCorners& leaf, const DoubleLanes p[3]) {
+[[gnu::always_inline]] inline void leaf_distances2(const TriangleBvh::LeafCorners& leaf, const DoubleLanes p[3], DoubleLanes& out) {
   Lanes3 corner[3];
   for (int k = 0; k < 3; ++k)
     for (int d = 0; d < 3; ++d) corner[k].v[d] = widened(leaf.xyz[k][d]);
@@ -221,14 +221,15 @@ struct Lanes3 {
   const DoubleLanes t = done ? zero : vc * inverse_area;
   const Lanes3 q{{base.v[0] + e1.v[0] * s + ac.v[0] * t, base.v[1] + e1.v[1] * s + ac.v[1] * t, base.v[2] + e1.v[2] * s + ac.v[2] * t}};
   const Lanes3 delta = pp - q;
-  return dot(delta, delta);
+  out = dot(delta, delta);
 }
 
 // A leaf's triangles nearer than `best`: best and nearest become the nearest of them. (A function, not
 // a lambda: a lambda in the search would be built for the default instruction set alone.)
 [[gnu::always_inline]] inline void search_leaf(const TriangleBvh::LeafCorners* leaves, std::uint32_t block, const DoubleLanes p[3], double& best,
                                                std::uint32_t& nearest) {
-  const DoubleLanes d = leaf_distances2(leaves[block], p);
+  DoubleLanes d;
+  leaf_distances2(leaves[block], p, d);
   for (std::uint32_t lane = 0; lane < 4; ++lane)
     if (d[lane] < best) best = d[lane], nearest = 4 * block + lane;
 }
@@ -261,7 +262,8 @@ TEXMESH_FOR_EACH_X86_LEVEL double nearest_distance2(const TriangleBvh::Node* nod
       continue;
     }
     const TriangleBvh::Node& n = nodes[e.first];
-    const DoubleLanes d = box_distances2(n, point);
+    DoubleLanes d;
+    box_distances2(n, point, d);
     Entry hits[4];
     int count = 0;
     for (int lane = 0; lane < 4; ++lane) {
