@@ -31,6 +31,7 @@ add_library(texmesh_converter_core STATIC
   src/image_io.cpp
   src/png_file.cpp
   src/area_reduce.cpp
+  src/cubic_passes.cpp
   src/cubic_reduce.cpp
   src/mesh_builder.cpp
   src/mtl_parser.cpp
@@ -49,7 +50,7 @@ add_library(texmesh_converter_core STATIC
 texmesh_target_defaults(texmesh_converter_core)
 # Loops the compiler should vectorise, which GCC's -O2 cost model leaves scalar (-O3 makes each about twice
 # as fast): the distortion of every tile at every quality, and the texture's reductions.
-set_source_files_properties(src/weighted_error.cpp src/cubic_reduce.cpp src/area_reduce.cpp PROPERTIES COMPILE_OPTIONS -O3)
+set_source_files_properties(src/weighted_error.cpp src/cubic_passes.cpp src/cubic_reduce.cpp src/area_reduce.cpp PROPERTIES COMPILE_OPTIONS -O3)
 target_include_directories(texmesh_converter_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE src)
 set_target_properties(texmesh_converter_core PROPERTIES EXPORT_NAME converter_core)

@@ -3,57 +3,22 @@
 // textures as the client shows them, with 4 taps per axis and factor where Lanczos-3 takes 6 (issue 14,
 // item 3; the box this replaces lost up to 3.8 dB at factors near 1).
 //
-// Fixed point throughout, arranged so every inner loop runs over contiguous memory and vectorises: output
-// rows are made kStrip at a time. Each is first filtered down the columns (a weighted sum of whole source
-// rows) into a strip stored column-major, a source column's kStrip x c values side by side; filtering
-// across is then a weighted sum of those short contiguous runs, and the result is written back row-major.
+// Fixed point throughout, every inner loop over contiguous memory (converter/src/cubic_passes.h): each
+// output row is filtered down the columns, a strip of kStrip of them spread by column pairs, and the strip
+// filtered across.
 #include "cubic_reduce.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
+#include <vector>
 
-#include "instruction_sets.h"
-
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
+#include "cubic_passes.h"
 
 namespace texmesh {
-namespace detail {
-
-void add_two_rows_any(std::int32_t* sums, const std::uint8_t* a, const std::uint8_t* b, std::int16_t wa, std::int16_t wb, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) sums[i] += wa * std::int32_t(a[i]) + wb * std::int32_t(b[i]);
-}
-
-#if defined(__x86_64__)
-// Multiply-add in pairs (vpmaddwd: sixteen products an instruction, a's and b's texels side by side): the
-// whole reduction 10-15% faster than with the auto-vectorised loop. (The same across the strip gained nothing.)
-__attribute__((target("avx2"))) void add_two_rows_avx2(std::int32_t* sums, const std::uint8_t* a, const std::uint8_t* b, std::int16_t wa, std::int16_t wb,
-                                                       std::size_t n) {
-  const __m256i weights = _mm256_set1_epi32(int(std::uint32_t(std::uint16_t(wa)) | (std::uint32_t(std::uint16_t(wb)) << 16)));
-  std::size_t i = 0;
-  for (; i + 16 <= n; i += 16) {
-    const __m128i va = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + i)), vb = _mm_loadu_si128(reinterpret_cast<const __m128i*>(b + i));
-    __m256i* out = reinterpret_cast<__m256i*>(sums + i);
-    _mm256_storeu_si256(out, _mm256_add_epi32(_mm256_loadu_si256(out), _mm256_madd_epi16(_mm256_cvtepu8_epi16(_mm_unpacklo_epi8(va, vb)), weights)));
-    _mm256_storeu_si256(out + 1,
-                        _mm256_add_epi32(_mm256_loadu_si256(out + 1), _mm256_madd_epi16(_mm256_cvtepu8_epi16(_mm_unpackhi_epi8(va, vb)), weights)));
-  }
-  add_two_rows_any(sums + i, a + i, b + i, wa, wb, n - i);
-}
-#endif
-
-}  // namespace detail
-
 namespace {
 
-constexpr int kStrip = 16;         // output rows made together
-constexpr int kWeightBits = 14;    // each axis's weights sum to 1 << kWeightBits
-constexpr int kMiddleBits = 4;     // the strip between the passes keeps 4 bits below a unit
-constexpr int kDownShift = kWeightBits - kMiddleBits;
-constexpr int kAcrossShift = kWeightBits + kMiddleBits;
+using cubic::kWeightBits;
 
 double keys_cubic(double x) {
   constexpr double a = -0.75;
@@ -63,119 +28,125 @@ double keys_cubic(double x) {
   return 0;
 }
 
-// Along one axis: output j is the sum over t < count of weights[j * count + t] times source first[j] + t.
+// Along one axis: output j is the sum over t < count of weight t of j times source first[j] + t, the
+// weights in pairs (cubic::weight_pair), pairs[j * pair_count + p] for taps 2p and 2p + 1.
 struct Taps {
   int count = 0;
   std::vector<int> first;
-  std::vector<std::int16_t> weights;
+  std::vector<std::int32_t> pairs;
+  int pair_count() const { return (count + 1) / 2; }
 };
 
-// Texels beyond the edge are the edge texel repeated, so their weight is folded into it; every output has
-// the same number of taps (zeros where its window is narrower), which keeps the inner loops fixed.
-Taps cubic_taps(int source, int target) {
+// Texels beyond the edge are the edge texel repeated, so their weight is folded into it. Every output has
+// the same number of taps (zeros where its window is narrower), which keeps the inner loops fixed; with
+// `align` 2 each window starts at an even texel and has an even count (the across pass takes column
+// pairs), reaching at most one texel past an odd source's end, with weight zero.
+Taps cubic_taps(int source, int target, int align) {
   const double ratio = double(source) / double(target), widen = std::max(ratio, 1.0), support = 2 * widen;
+  // Each output's weights before rounding, over the texels from its window's first on.
+  const int reach = int(std::ceil(2 * support)) + 3;
+  std::vector<double> raw(std::size_t(target) * std::size_t(reach), 0.0), sums(std::size_t(target), 0.0);
+  std::vector<int> first(std::size_t(target), source), last(std::size_t(target), -1);
   Taps taps;
-  taps.count = std::min(source, int(std::ceil(2 * support)) + 1);
-  taps.first.resize(std::size_t(target));
-  taps.weights.assign(std::size_t(target) * std::size_t(taps.count), 0);
-  std::vector<double> w(std::size_t(source), 0.0);
   for (int j = 0; j < target; ++j) {
     const double centre = (j + 0.5) * ratio;
-    int first = source, last = -1;
-    double sum = 0;
-    for (int i = int(std::floor(centre - support)); i <= int(std::ceil(centre + support)); ++i) {
+    const int from = int(std::floor(centre - support)), base = std::clamp(from, 0, source - 1);
+    double* w = &raw[std::size_t(j) * std::size_t(reach)];
+    int& window_first = first[std::size_t(j)];
+    int& window_last = last[std::size_t(j)];
+    for (int i = from; i <= int(std::ceil(centre + support)); ++i) {
       const double k = keys_cubic((i + 0.5 - centre) / widen);
       if (k == 0) continue;
       const int at = std::clamp(i, 0, source - 1);
-      w[std::size_t(at)] += k;
-      sum += k;
-      first = std::min(first, at), last = std::max(last, at);
+      w[at - base] += k;
+      sums[std::size_t(j)] += k;
+      window_first = std::min(window_first, at), window_last = std::max(window_last, at);
     }
-    const int start = std::clamp(first, 0, source - taps.count);
+    // Kept from the window's first texel on.
+    std::copy(w + (window_first - base), w + reach, w);
+    std::fill(w + reach - (window_first - base), w + reach, 0.0);
+    taps.count = std::max(taps.count, window_last - window_first / align * align + 1);
+  }
+  taps.count = (taps.count + align - 1) / align * align;
+  const int limit = (source + align - 1) / align * align;  // the count never exceeds it (every window lies in the source)
+  taps.first.resize(std::size_t(target));
+  taps.pairs.resize(std::size_t(target) * std::size_t(taps.pair_count()));
+  std::vector<std::int16_t> fixed(std::size_t(taps.count) + 1);
+  for (int j = 0; j < target; ++j) {
+    const int start = std::min(first[std::size_t(j)] / align * align, limit - taps.count);
+    const double* w = &raw[std::size_t(j) * std::size_t(reach)];
     taps.first[std::size_t(j)] = start;
-    std::int16_t* out = &taps.weights[std::size_t(j) * std::size_t(taps.count)];
+    std::fill(fixed.begin(), fixed.end(), 0);
     int total = 0, largest = 0;
-    for (int i = first; i <= last; ++i) {
+    for (int i = first[std::size_t(j)]; i <= last[std::size_t(j)]; ++i) {
       const int t = i - start;
-      out[t] = std::int16_t(std::lround(w[std::size_t(i)] / sum * (1 << kWeightBits)));
-      total += out[t];
-      if (out[t] > out[largest]) largest = t;
-      w[std::size_t(i)] = 0;
+      fixed[std::size_t(t)] = std::int16_t(std::lround(w[i - first[std::size_t(j)]] / sums[std::size_t(j)] * (1 << kWeightBits)));
+      total += fixed[std::size_t(t)];
+      if (fixed[std::size_t(t)] > fixed[std::size_t(largest)]) largest = t;
     }
-    out[largest] = std::int16_t(out[largest] + (1 << kWeightBits) - total);  // sums to exactly one
+    fixed[std::size_t(largest)] = std::int16_t(fixed[std::size_t(largest)] + (1 << kWeightBits) - total);  // sums to exactly one
+    for (int p = 0; p < taps.pair_count(); ++p)
+      taps.pairs[std::size_t(j) * std::size_t(taps.pair_count()) + std::size_t(p)] = cubic::weight_pair(fixed[std::size_t(2 * p)], fixed[std::size_t(2 * p + 1)]);
   }
   return taps;
 }
 
-using AddTwoRows = void (*)(std::int32_t*, const std::uint8_t*, const std::uint8_t*, std::int16_t, std::int16_t, std::size_t);
+// Columns taken together, so a strip's pairs fit in the first-level cache with the source rows they
+// come from: the outputs from first_output on whose windows lie in the pairs from first_pair.
+struct ColumnBlock {
+  int first_pair = 0, pairs = 0, first_output = 0, outputs = 0;
+};
 
-AddTwoRows add_two_rows_for_this_cpu() {
-#if defined(__x86_64__)
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx2")) return detail::add_two_rows_avx2;
-#endif
-  return detail::add_two_rows_any;
+std::vector<ColumnBlock> column_blocks(const Taps& across, int column_pairs, int block_pairs) {
+  std::vector<ColumnBlock> blocks;
+  for (int x = 0; x < int(across.first.size()); ++x) {
+    const int first = across.first[std::size_t(x)] / 2;
+    if (blocks.empty() || first + across.pair_count() > blocks.back().first_pair + blocks.back().pairs)
+      blocks.push_back({first, std::min(block_pairs, column_pairs - first), x, 0});
+    ++blocks.back().outputs;
+  }
+  return blocks;
 }
 
-std::uint8_t to_byte(std::int32_t sum) {
-  return std::uint8_t(std::clamp((sum + (1 << (kAcrossShift - 1))) >> kAcrossShift, 0, 255));
-}
+}  // namespace
 
-// Inlined into each of reduce_cubic's versions below, so each is compiled for its instruction set.
-template <std::size_t c>
-[[gnu::always_inline]] inline void reduce(const Pixels& in, Pixels& out, const std::function<void(int, int)>& progress) {
-  const Taps down = cubic_taps(in.height, out.height), across = cubic_taps(in.width, out.width);
-  constexpr std::size_t run = kStrip * c;
-  const std::size_t in_row = std::size_t(in.width) * c, out_row = std::size_t(out.width) * c;
-  std::vector<std::int32_t> column_sums(in_row);
-  std::vector<std::int16_t> narrowed(in_row);
-  std::vector<std::int16_t> strip(std::size_t(in.width) * run, 0);  // [source column][strip row][channel]
-  std::int32_t* sums = column_sums.data();
-  std::int16_t* columns = strip.data();
-  static const AddTwoRows add_two_rows = add_two_rows_for_this_cpu();
-  for (int y0 = 0; y0 < out.height; y0 += kStrip) {
-    const int rows = std::min(kStrip, out.height - y0);
-    for (int r = 0; r < rows; ++r) {
-      const std::size_t y = std::size_t(y0 + r);
-      std::fill(column_sums.begin(), column_sums.end(), 0);
-      const std::int16_t* w = &down.weights[y * std::size_t(down.count)];
-      const std::uint8_t* src = &in.data[std::size_t(down.first[y]) * in_row];
-      for (int t = 0; t < down.count; t += 2) {
-        const bool pair = t + 1 < down.count;
-        if (w[t] == 0 && (!pair || w[t + 1] == 0)) continue;
-        const std::uint8_t* a = src + std::size_t(t) * in_row;
-        add_two_rows(sums, a, pair ? a + in_row : a, w[t], pair ? w[t + 1] : std::int16_t(0), in_row);
+namespace detail {
+
+void reduce_cubic_with(const Pixels& in, Pixels& out, const std::function<void(int rows_done, int rows)>& progress, const cubic::Passes& passes) {
+  constexpr std::size_t kBlockBytes = 24 << 10;  // half of a 48 KiB first-level cache
+  const Taps down = cubic_taps(in.height, out.height, 1), across = cubic_taps(in.width, out.width, 2);
+  const std::size_t c = std::size_t(in.channels), in_row = std::size_t(in.width) * c, out_row = std::size_t(out.width) * c;
+  const int column_pairs = (in.width + 1) / 2;
+  const int block_pairs = std::max(int(kBlockBytes / (cubic::pair_stride(in.channels) * sizeof(std::int16_t))), 4 * across.pair_count());
+  const std::vector<ColumnBlock> blocks = column_blocks(across, column_pairs, block_pairs);
+  std::vector<int> first_pair(across.first.size());  // from its block's first pair
+  for (const ColumnBlock& block : blocks)
+    for (int x = block.first_output; x < block.first_output + block.outputs; ++x) first_pair[std::size_t(x)] = across.first[std::size_t(x)] / 2 - block.first_pair;
+  // An odd width's last pair reads one column past the row (with weight zero), the spreading 8 values more.
+  std::vector<std::int16_t> row(std::size_t(block_pairs) * 2 * c + 8, 0);
+  std::vector<std::int16_t> strip(std::size_t(block_pairs) * cubic::pair_stride(in.channels), 0);
+  for (int y0 = 0; y0 < out.height; y0 += cubic::kStrip) {
+    const int rows = std::min(cubic::kStrip, out.height - y0);
+    for (const ColumnBlock& block : blocks) {
+      const std::size_t first_value = std::size_t(block.first_pair) * 2 * c;
+      const std::size_t values = std::min(std::size_t(block.pairs) * 2 * c, in_row - first_value);
+      for (int r = 0; r < rows; ++r) {
+        const std::size_t y = std::size_t(y0 + r);
+        passes.down(&in.data[std::size_t(down.first[y]) * in_row + first_value], in_row, &down.pairs[y * std::size_t(down.pair_count())], down.count, row.data(),
+                    values);
+        passes.spread(row.data(), block.pairs, strip.data(), r);
       }
-      // Rounded in one vectorised pass, then each texel's c values moved to its column's place.
-      for (std::size_t i = 0; i < in_row; ++i) narrowed[i] = std::int16_t((sums[i] + (1 << (kDownShift - 1))) >> kDownShift);
-      std::int16_t* to = columns + std::size_t(r) * c;
-      for (std::size_t x = 0; x < std::size_t(in.width); ++x, to += run) std::memcpy(to, &narrowed[x * c], c * sizeof(std::int16_t));
-    }
-    std::uint8_t* rows_out = &out.data[std::size_t(y0) * out_row];
-    for (std::size_t x = 0; x < std::size_t(out.width); ++x) {
-      std::int32_t across_sums[run] = {};
-      const std::int16_t* w = &across.weights[x * std::size_t(across.count)];
-      const std::int16_t* column = columns + std::size_t(across.first[x]) * run;
-      for (int t = 0; t < across.count; ++t, column += run)
-        for (std::size_t i = 0; i < run; ++i) across_sums[i] += std::int32_t(w[t]) * std::int32_t(column[i]);
-      std::uint8_t bytes[run];
-      for (std::size_t i = 0; i < run; ++i) bytes[i] = to_byte(across_sums[i]);
-      for (std::size_t r = 0; r < std::size_t(rows); ++r) std::memcpy(&rows_out[r * out_row + x * c], &bytes[r * c], c);
+      passes.across(strip.data(), &first_pair[std::size_t(block.first_output)], &across.pairs[std::size_t(block.first_output) * std::size_t(across.pair_count())],
+                    across.pair_count(), block.outputs, &out.data[std::size_t(y0) * out_row + std::size_t(block.first_output) * c], out_row, rows);
     }
     if (progress) progress(y0 + rows, out.height);
   }
 }
 
-}  // namespace
+}  // namespace detail
 
-// instruction_sets.h: an AVX2 version (about 1.5x as fast) and one for any x86-64.
-TEXMESH_FOR_EACH_X86_LEVEL void reduce_cubic(const Pixels& in, Pixels& out, const std::function<void(int rows_done, int rows)>& progress) {
-  switch (in.channels) {
-    case 1: return reduce<1>(in, out, progress);
-    case 2: return reduce<2>(in, out, progress);
-    case 3: return reduce<3>(in, out, progress);
-    default: return reduce<4>(in, out, progress);
-  }
+void reduce_cubic(const Pixels& in, Pixels& out, const std::function<void(int rows_done, int rows)>& progress) {
+  detail::reduce_cubic_with(in, out, progress, cubic::best_passes(in.channels));
 }
 
 }  // namespace texmesh

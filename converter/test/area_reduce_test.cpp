@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "cubic_passes.h"
 #include "cubic_reduce.h"
 #include "texmesh/image_io.h"
 
@@ -64,26 +65,28 @@ TEST(AreaReduce, KeepsTheMeanAndTheAspectAndReportsEveryRow) {
   EXPECT_EQ(resize_to_fit(in, 1000).data, in.data);
 }
 
-TEST(AreaReduce, TheVectorisedFilterDownTheColumnsAddsWhatThePortableLoopAdds) {
+TEST(AreaReduce, TheVectorisedCubicGivesThePortableBytes) {
 #if defined(__x86_64__)
-  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2, so the reduction uses only the portable loop";
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2, so the reduction uses only the portable loops";
   std::mt19937 random(7);
-  std::uniform_int_distribution<int> byte(0, 255), weight(-4000, 16384);
-  // Lengths below, at and around the 16-texel step, and a row's worth with a tail.
-  for (std::size_t n : {0, 1, 15, 16, 17, 31, 100, 3077}) {
-    std::vector<std::uint8_t> a(n), b(n);
-    std::vector<std::int32_t> start(n);
-    for (std::size_t i = 0; i < n; ++i) a[i] = std::uint8_t(byte(random)), b[i] = std::uint8_t(byte(random)), start[i] = weight(random) * 100;
-    for (int trial = 0; trial < 4; ++trial) {
-      const auto wa = std::int16_t(weight(random)), wb = std::int16_t(trial == 3 ? 0 : weight(random));
-      std::vector<std::int32_t> portable = start, vectorised = start;
-      detail::add_two_rows_any(portable.data(), a.data(), b.data(), wa, wb, n);
-      detail::add_two_rows_avx2(vectorised.data(), a.data(), b.data(), wa, wb, n);
-      ASSERT_EQ(vectorised, portable) << n << " texels, weights " << wa << " and " << wb;
+  // Every channel count; odd and even widths (the across pass pairs columns); sides below, at and past
+  // the 32-value step of the pass down and the 16-row strip; factors from just over 1 to over 4; and a
+  // width past one column block. Noise, so every tap and every clamp to a byte is exercised.
+  const std::pair<int, int> sources[] = {{3, 2}, {17, 5}, {64, 40}, {101, 33}, {333, 71}, {1600, 20}};
+  for (int channels = 1; channels <= 4; ++channels)
+    for (const auto& [width, height] : sources) {
+      Pixels in{width, height, channels, std::vector<std::uint8_t>(std::size_t(width * height * channels))};
+      for (std::uint8_t& v : in.data) v = std::uint8_t(random() & 255);
+      for (const double factor : {1.02, 1.5, 2.9, 4.3}) {
+        const int w = std::max(1, int(width / factor)), h = std::max(1, int(height / factor));
+        Pixels portable{w, h, channels, std::vector<std::uint8_t>(std::size_t(w * h * channels))}, vectorised = portable;
+        detail::reduce_cubic_with(in, portable, {}, cubic::portable_passes(channels));
+        detail::reduce_cubic_with(in, vectorised, {}, cubic::avx2_passes(channels));
+        ASSERT_EQ(vectorised.data, portable.data) << width << "x" << height << "x" << channels << " to " << w << "x" << h;
+      }
     }
-  }
 #else
-  GTEST_SKIP() << "the vectorised filter is for x86-64 only";
+  GTEST_SKIP() << "the vectorised loops are for x86-64 only";
 #endif
 }
 
