@@ -55,13 +55,16 @@ static int run_benchmark(int argc, char** argv) {
     const Pixels box = resize_to_fit(source, side);
     const Pixels reference = lanczos(source, box.width, box.height);
     JpegDecoder decoder;
-    const auto m = bench::measure({{"box", [&] { (void)resize_to_fit(source, side); }},
-                                   {"lanczos", [&] { (void)lanczos(source, box.width, box.height); }},
-                                   {"decode", [&] {
-                                      int w = 0, h = 0;
-                                      (void)decoder.decode(jpeg, 3, w, h);
-                                    }}},
-                                  9);
+    // OpenImageIO's Lanczos runs on a pool whose threads spin for a while after it returns, on every core:
+    // interleaved with it, the reduction and the decode measured the spinning (the reduction up to 2x).
+    // So the two compared are interleaved with each other, and Lanczos is timed apart.
+    auto m = bench::measure({{"box", [&] { (void)resize_to_fit(source, side); }},
+                             {"decode", [&] {
+                                int w = 0, h = 0;
+                                (void)decoder.decode(jpeg, 3, w, h);
+                              }}},
+                            15);
+    m.insert(m.begin() + 1, bench::measure({{"lanczos", [&] { (void)lanczos(source, box.width, box.height); }}}, 5).front());
     const std::string name = std::string(argv[i]).substr(std::string(argv[i]).find_last_of('/') + 1);
     std::printf("| %s | %dx%d | %.1f | %.1f | %.1f | %.2fx | %.2fx | %.2f / %.2f | %.0f / %.0f |\n", name.c_str(), source.width, source.height,
                 1e3 * m[0].medianSeconds, 1e3 * m[1].medianSeconds, 1e3 * m[2].medianSeconds, m[0].medianSeconds / m[2].medianSeconds,

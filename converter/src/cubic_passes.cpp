@@ -34,18 +34,26 @@ void write_column(const std::uint8_t* bytes, std::uint8_t* out, std::size_t out_
   }
 }
 
-void down_portable(const std::uint8_t* rows, std::size_t stride, const std::int32_t* weight_pairs, int taps, std::int16_t* out, std::size_t n) {
+void widen_portable(const std::uint8_t* in, std::int16_t* out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = std::int16_t(in[i] << kWidenBits);
+}
+
+// vpmulhrsw's product: rounded, the low 15 bits dropped.
+std::int32_t scaled(std::int16_t texel, std::int16_t weight) {
+  return (std::int32_t(texel) * weight + (1 << 14)) >> 15;
+}
+
+void down_portable(const std::int16_t* rows, std::size_t stride, const std::int16_t* weights, int taps, std::int16_t* out, std::size_t n) {
   constexpr std::size_t kChunk = 256;  // sums kept on the stack, each row's run added at once (vectorises)
   for (std::size_t i0 = 0; i0 < n; i0 += kChunk) {
     const std::size_t m = std::min(kChunk, n - i0);
     std::int32_t sums[kChunk];
     std::fill_n(sums, m, 0);
     for (int t = 0; t < taps; ++t) {
-      const std::int32_t w = weight_of(weight_pairs, t);
-      const std::uint8_t* row = rows + std::size_t(t) * stride + i0;
-      for (std::size_t i = 0; i < m; ++i) sums[i] += w * std::int32_t(row[i]);
+      const std::int16_t* row = rows + std::size_t(t) * stride + i0;
+      for (std::size_t i = 0; i < m; ++i) sums[i] += scaled(row[i], weights[t]);
     }
-    for (std::size_t i = 0; i < m; ++i) out[i0 + i] = std::int16_t((sums[i] + (1 << (kDownShift - 1))) >> kDownShift);
+    for (std::size_t i = 0; i < m; ++i) out[i0 + i] = std::int16_t(sums[i]);
   }
 }
 
@@ -76,35 +84,31 @@ void across_portable(const std::int16_t* strip, const int* first_pair, const std
 }
 
 #if defined(__x86_64__)
-// A sum rounded to the 16-bit values' kMiddleBits (a helper, not a lambda: a lambda would not be built for AVX2).
-__attribute__((target("avx2"))) __m256i narrow_down(__m256i sum) {
-  return _mm256_srai_epi32(_mm256_add_epi32(sum, _mm256_set1_epi32(1 << (kDownShift - 1))), kDownShift);
+__attribute__((target("avx2"))) void widen_avx2(const std::uint8_t* in, std::int16_t* out, std::size_t n) {
+  if (n < 16) return widen_portable(in, out, n);
+  for (std::size_t step = 0; step < n; step += 16) {
+    const std::size_t i = std::min(step, n - 16);  // a tail is done as the last 16, some of them again
+    const __m256i texels = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(in + i)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), _mm256_slli_epi16(texels, kWidenBits));
+  }
 }
 
-// Thirty-two texels a step. Each tap pair's rows are interleaved byte by byte and widened to 16 bits
-// within each 128-bit lane, so the four sums hold texels {0-3|16-19}, {4-7|20-23}, {8-11|24-27} and
-// {12-15|28-31}; packing them pairwise and swapping halves puts them back in order.
-__attribute__((target("avx2"))) void down_avx2(const std::uint8_t* rows, std::size_t stride, const std::int32_t* weight_pairs, int taps, std::int16_t* out,
+// Thirty-two values a step, in two vectors of sixteen: per tap one multiply (rounded, as the portable
+// loop's `scaled`) and one add, each sum staying inside 16 bits (cubic_passes.h).
+__attribute__((target("avx2"))) void down_avx2(const std::int16_t* rows, std::size_t stride, const std::int16_t* weights, int taps, std::int16_t* out,
                                                std::size_t n) {
-  if (n < 32) return down_portable(rows, stride, weight_pairs, taps, out, n);
-  const __m256i zero = _mm256_setzero_si256();
+  if (n < 32) return down_portable(rows, stride, weights, taps, out, n);
   for (std::size_t step = 0; step < n; step += 32) {
     const std::size_t i = std::min(step, n - 32);  // a tail is done as the last 32, some of them again
-    __m256i s0 = zero, s1 = zero, s2 = zero, s3 = zero;
-    const std::uint8_t* a = rows + i;
-    for (int t = 0; t < taps; t += 2, a += 2 * stride) {
-      const __m256i va = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a));
-      const __m256i vb = t + 1 < taps ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a + stride)) : zero;
-      const __m256i w = _mm256_set1_epi32(weight_pairs[t / 2]);
-      const __m256i low = _mm256_unpacklo_epi8(va, vb), high = _mm256_unpackhi_epi8(va, vb);
-      s0 = _mm256_add_epi32(s0, _mm256_madd_epi16(_mm256_unpacklo_epi8(low, zero), w));
-      s1 = _mm256_add_epi32(s1, _mm256_madd_epi16(_mm256_unpackhi_epi8(low, zero), w));
-      s2 = _mm256_add_epi32(s2, _mm256_madd_epi16(_mm256_unpacklo_epi8(high, zero), w));
-      s3 = _mm256_add_epi32(s3, _mm256_madd_epi16(_mm256_unpackhi_epi8(high, zero), w));
+    __m256i low = _mm256_setzero_si256(), high = _mm256_setzero_si256();
+    const std::int16_t* row = rows + i;
+    for (int t = 0; t < taps; ++t, row += stride) {
+      const __m256i w = _mm256_set1_epi16(weights[t]);
+      low = _mm256_add_epi16(low, _mm256_mulhrs_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row)), w));
+      high = _mm256_add_epi16(high, _mm256_mulhrs_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + 16)), w));
     }
-    const __m256i first = _mm256_packs_epi32(narrow_down(s0), narrow_down(s1)), second = _mm256_packs_epi32(narrow_down(s2), narrow_down(s3));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), _mm256_permute2x128_si256(first, second, 0x20));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i + 16), _mm256_permute2x128_si256(first, second, 0x31));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), low);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i + 16), high);
   }
 }
 
@@ -132,20 +136,34 @@ __attribute__((target("avx2"))) void spread_avx2(const std::int16_t* row, int pa
   }
 }
 
-// Four rows' texels, one in each 32-bit lane, to four image rows.
-__attribute__((target("avx2"))) void store_four_rows(__m128i texels, std::uint8_t* out, std::size_t out_row) {
-  const int lanes[4] = {_mm_cvtsi128_si32(texels), _mm_extract_epi32(texels, 1), _mm_extract_epi32(texels, 2), _mm_extract_epi32(texels, 3)};
-  for (int r = 0; r < 4; ++r) std::memcpy(out + std::size_t(r) * out_row, &lanes[r], 4);
+// One output column of the strip, its 16c bytes (rows' channels side by side) in (c + 1) / 2 vectors. A
+// column pair's strip values are 2c vectors of eight (row, channel) pairs: one vpmaddwd each per pair of
+// taps, onto sums that start at half a unit (so the shift rounds). Packing to bytes works within each
+// 128-bit lane, so four vectors come out with their 32-bit groups in the order 0 4 1 5 2 6 3 7, which
+// one vpermd puts back.
+template <int c>
+__attribute__((target("avx2"))) inline void column_bytes(const std::int16_t* pair, const std::int32_t* weight_pairs, int pairs, __m256i* bytes) {
+  constexpr int kVectors = 2 * c;
+  __m256i sums[kVectors];
+  for (__m256i& s : sums) s = _mm256_set1_epi32(1 << (kAcrossShift - 1));
+  for (int p = 0; p < pairs; ++p, pair += pair_stride(c)) {
+    const __m256i weights = _mm256_set1_epi32(weight_pairs[p]);
+    for (int v = 0; v < kVectors; ++v)
+      sums[v] = _mm256_add_epi32(sums[v], _mm256_madd_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(pair + 16 * v)), weights));
+  }
+  __m256i words[c];
+  for (int u = 0; u < c; ++u)
+    words[u] = _mm256_packs_epi32(_mm256_srai_epi32(sums[2 * u], kAcrossShift), _mm256_srai_epi32(sums[2 * u + 1], kAcrossShift));
+  const __m256i in_order = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+  for (int u = 0; u < c; u += 2) bytes[u / 2] = _mm256_permutevar8x32_epi32(_mm256_packus_epi16(words[u], words[u + 1 < c ? u + 1 : u]), in_order);
 }
 
-// A whole strip's column of three or four channels, straight from the registers: through memory, the
-// 4-byte reloads of the 32-byte stores were not forwarded and stalled. Three channels are widened to four
-// bytes, so a next column must follow to overwrite the fourth.
+// A column of three or four channels as four vectors of four rows, a texel in each 32-bit lane (three
+// channels: its fourth byte is the next row's first).
 template <int c>
-__attribute__((target("avx2"))) void store_strip_column(const __m256i* bytes, std::uint8_t* out, std::size_t out_row) {
+__attribute__((target("avx2"))) inline void texels_by_rows(const __m256i* bytes, __m128i* rows) {
   static_assert(c == 3 || c == 4);
   const __m128i b0 = _mm256_castsi256_si128(bytes[0]), b1 = _mm256_extracti128_si256(bytes[0], 1), b2 = _mm256_castsi256_si128(bytes[1]);
-  __m128i rows[4];
   if constexpr (c == 4) {
     rows[0] = b0, rows[1] = b1, rows[2] = b2, rows[3] = _mm256_extracti128_si256(bytes[1], 1);
   } else {
@@ -155,41 +173,48 @@ __attribute__((target("avx2"))) void store_strip_column(const __m256i* bytes, st
     rows[2] = _mm_shuffle_epi8(_mm_alignr_epi8(b2, b1, 8), widen);
     rows[3] = _mm_shuffle_epi8(_mm_srli_si128(b2, 4), widen);
   }
-  for (int g = 0; g < 4; ++g) store_four_rows(rows[g], out + std::size_t(4 * g) * out_row, out_row);
 }
 
-// A column pair's strip values are 2c vectors of eight (row, channel) pairs: one vpmaddwd each per pair
-// of taps. The 16c sums are then rounded and packed to bytes, halves swapped back into order.
+// Four columns (as texels_by_rows gives them) into the image's 16 rows, four texels a store: a 4 x 4
+// transpose of 32-bit lanes, after which three channels close their gaps. Their store's last 4 bytes
+// fall on the next two columns, which must be written after.
+template <int c>
+__attribute__((target("avx2"))) inline void store_four_columns(const __m128i (*columns)[4], std::uint8_t* out, std::size_t out_row) {
+  const __m128i close_gaps = c == 3 ? _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1) : _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  for (int g = 0; g < 4; ++g) {
+    const __m128i ab_low = _mm_unpacklo_epi32(columns[0][g], columns[1][g]), ab_high = _mm_unpackhi_epi32(columns[0][g], columns[1][g]);
+    const __m128i cd_low = _mm_unpacklo_epi32(columns[2][g], columns[3][g]), cd_high = _mm_unpackhi_epi32(columns[2][g], columns[3][g]);
+    const __m128i rows[4] = {_mm_unpacklo_epi64(ab_low, cd_low), _mm_unpackhi_epi64(ab_low, cd_low), _mm_unpacklo_epi64(ab_high, cd_high),
+                             _mm_unpackhi_epi64(ab_high, cd_high)};
+    for (int r = 0; r < 4; ++r)
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + std::size_t(4 * g + r) * out_row), c == 3 ? _mm_shuffle_epi8(rows[r], close_gaps) : rows[r]);
+  }
+}
+
+// Whole strips of three or four channels go four columns at a time, as long as the columns their stores
+// reach follow; the rest a column at a time through memory.
 template <int c>
 __attribute__((target("avx2"))) void across_avx2(const std::int16_t* strip, const int* first_pair, const std::int32_t* weight_pairs, int pairs, int outputs,
                                                  std::uint8_t* out, std::size_t out_row, int rows) {
-  constexpr int kVectors = 2 * c;
-  const __m256i half = _mm256_set1_epi32(1 << (kAcrossShift - 1));
-  alignas(32) std::uint8_t bytes[kStrip * c + 16];  // an odd c's last store is half padding
-  for (int x = 0; x < outputs; ++x) {
-    __m256i sums[kVectors];
-    for (__m256i& s : sums) s = _mm256_setzero_si256();
-    const std::int16_t* pair = strip + std::size_t(first_pair[x]) * pair_stride(c);
-    const std::int32_t* w = weight_pairs + std::size_t(x) * std::size_t(pairs);
-    for (int p = 0; p < pairs; ++p, pair += pair_stride(c)) {
-      const __m256i weights = _mm256_set1_epi32(w[p]);
-      for (int v = 0; v < kVectors; ++v)
-        sums[v] = _mm256_add_epi32(sums[v], _mm256_madd_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(pair + 16 * v)), weights));
-    }
-    __m256i words[c];
-    for (int u = 0; u < c; ++u) {
-      const __m256i a = _mm256_srai_epi32(_mm256_add_epi32(sums[2 * u], half), kAcrossShift);
-      const __m256i b = _mm256_srai_epi32(_mm256_add_epi32(sums[2 * u + 1], half), kAcrossShift);
-      words[u] = _mm256_permute4x64_epi64(_mm256_packs_epi32(a, b), 0xD8);
-    }
-    __m256i packed[(c + 1) / 2];
-    for (int u = 0; u < c; u += 2) packed[u / 2] = _mm256_permute4x64_epi64(_mm256_packus_epi16(words[u], words[u + 1 < c ? u + 1 : u]), 0xD8);
-    if constexpr (c >= 3) {
-      if (rows == kStrip && (c == 4 || x + 1 < outputs)) {
-        store_strip_column<c>(packed, out + std::size_t(x) * c, out_row);
-        continue;
+  const auto column = [&](int x) { return strip + std::size_t(first_pair[x]) * pair_stride(c); };
+  int x = 0;
+  if constexpr (c >= 3) {
+    constexpr int kReached = c == 3 ? 6 : 4;  // columns from the first that its stores write to
+    if (rows == kStrip)
+      for (; x + kReached <= outputs; x += 4) {
+        __m128i columns[4][4];
+        for (int i = 0; i < 4; ++i) {
+          __m256i bytes[(c + 1) / 2];
+          column_bytes<c>(column(x + i), weight_pairs + std::size_t(x + i) * std::size_t(pairs), pairs, bytes);
+          texels_by_rows<c>(bytes, columns[i]);
+        }
+        store_four_columns<c>(columns, out + std::size_t(x) * c, out_row);
       }
-    }
+  }
+  alignas(32) std::uint8_t bytes[kStrip * c + 16];  // an odd c's last store is half padding
+  for (; x < outputs; ++x) {
+    __m256i packed[(c + 1) / 2];
+    column_bytes<c>(column(x), weight_pairs + std::size_t(x) * std::size_t(pairs), pairs, packed);
     for (int u = 0; u < c; u += 2) _mm256_store_si256(reinterpret_cast<__m256i*>(bytes + 16 * u), packed[u / 2]);
     write_column<c>(bytes, out + std::size_t(x) * c, out_row, rows, x + 1 < outputs);
   }
@@ -198,13 +223,13 @@ __attribute__((target("avx2"))) void across_avx2(const std::int16_t* strip, cons
 
 template <int c>
 Passes portable_for() {
-  return {down_portable, spread_portable<c>, across_portable<c>};
+  return {widen_portable, down_portable, spread_portable<c>, across_portable<c>};
 }
 
 #if defined(__x86_64__)
 template <int c>
 Passes avx2_for() {
-  return {down_avx2, spread_avx2<c>, across_avx2<c>};
+  return {widen_avx2, down_avx2, spread_avx2<c>, across_avx2<c>};
 }
 #endif
 

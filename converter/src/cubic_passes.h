@@ -1,10 +1,12 @@
 // The three inner loops of the cubic reduction (converter/src/cubic_reduce.cpp), portable and AVX2; the
 // two give the same bytes (converter/test/area_reduce_test.cpp holds them to it).
 //
-// Output rows are made kStrip at a time. Each is filtered down the columns into a row of 16-bit values,
-// which is then spread into a strip kept by pairs of source columns: pair k holds, for each strip row and
-// channel, column 2k's value beside column 2k+1's. Filtering across is then one multiply-add of 16-bit
-// pairs (vpmaddwd) per two taps over contiguous memory, the across weights starting at even columns.
+// Output rows are made kStrip at a time. The source rows they need are first widened to 16 bits (once
+// each, where the texels would otherwise be widened again for every output row they feed), and each
+// output row filtered down them in 16-bit lanes (vpmulhrsw). Its values are then spread into a strip kept
+// by pairs of source columns: pair k holds, for each strip row and channel, column 2k's value beside
+// column 2k+1's. Filtering across is then one multiply-add of 16-bit pairs (vpmaddwd) per two taps over
+// contiguous memory, the across weights starting at even columns.
 #pragma once
 
 #include <cstddef>
@@ -14,8 +16,11 @@ namespace texmesh::cubic {
 
 constexpr int kStrip = 16;          // output rows made together
 constexpr int kWeightBits = 14;     // each axis's weights sum to 1 << kWeightBits
-constexpr int kMiddleBits = 4;      // the 16-bit values between the passes keep 4 bits below a unit
-constexpr int kDownShift = kWeightBits - kMiddleBits;
+constexpr int kWidenBits = 7;       // a widened texel is its byte times 2^7, so times a weight it stays in 31 bits
+// The values between the passes keep 6 bits below a unit: (texel 2^7 x weight) / 2^15, rounded per tap.
+// A cubic's positive weights sum to under 1.2 (1.196 at a factor of 1), so they and every partial sum stay
+// under 255 x 64 x 1.2 < 2^15; across, sums of them times weights stay under 2^31.
+constexpr int kMiddleBits = kWidenBits + kWeightBits - 15;
 constexpr int kAcrossShift = kWeightBits + kMiddleBits;
 
 // Two taps' weights in one word, as vpmaddwd takes them: the first in the low half.
@@ -30,9 +35,10 @@ constexpr std::size_t pair_stride(int channels) {
 }
 
 struct Passes {
-  // out[i] = the sum over t < taps of weight t times rows[t * stride + i], rounded to kMiddleBits, for i < n;
-  // weights come in pairs (weight_pair), an odd count's last pair with a zero second, its row never read.
-  void (*down)(const std::uint8_t* rows, std::size_t stride, const std::int32_t* weight_pairs, int taps, std::int16_t* out, std::size_t n);
+  // out[i] = in[i] << kWidenBits for i < n.
+  void (*widen)(const std::uint8_t* in, std::int16_t* out, std::size_t n);
+  // out[i] = the sum over t < taps of (rows[t * stride + i] x weights[t] + 2^14) >> 15, for i < n.
+  void (*down)(const std::int16_t* rows, std::size_t stride, const std::int16_t* weights, int taps, std::int16_t* out, std::size_t n);
   // Spreads one filtered row (2 * pairs columns; 8 values readable past its end) into strip row `r`.
   void (*spread)(const std::int16_t* row, int pairs, std::int16_t* strip, int r);
   // Output column x of the strip's rows: `pairs` weight pairs from column pair first_pair[x]; the first

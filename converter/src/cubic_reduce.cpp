@@ -3,9 +3,9 @@
 // textures as the client shows them, with 4 taps per axis and factor where Lanczos-3 takes 6 (issue 14,
 // item 3; the box this replaces lost up to 3.8 dB at factors near 1).
 //
-// Fixed point throughout, every inner loop over contiguous memory (converter/src/cubic_passes.h): each
-// output row is filtered down the columns, a strip of kStrip of them spread by column pairs, and the strip
-// filtered across.
+// Fixed point throughout, every inner loop over contiguous memory (converter/src/cubic_passes.h): the
+// source rows a strip of kStrip output rows needs are widened to 16 bits, each output row is filtered
+// down them, spread by column pairs into the strip, and the strip filtered across.
 #include "cubic_reduce.h"
 
 #include <algorithm>
@@ -28,14 +28,19 @@ double keys_cubic(double x) {
   return 0;
 }
 
-// Along one axis: output j is the sum over t < count of weight t of j times source first[j] + t, the
-// weights in pairs (cubic::weight_pair), pairs[j * pair_count + p] for taps 2p and 2p + 1.
+// Along one axis: output j is the sum over t < count of weights[j * count + t] times source first[j] + t.
 struct Taps {
   int count = 0;
   std::vector<int> first;
-  std::vector<std::int32_t> pairs;
-  int pair_count() const { return (count + 1) / 2; }
+  std::vector<std::int16_t> weights;
 };
+
+// The weights two taps at a time (cubic::weight_pair), as the across pass takes them.
+std::vector<std::int32_t> weight_pairs(const Taps& taps) {
+  std::vector<std::int32_t> pairs(taps.weights.size() / 2);
+  for (std::size_t p = 0; p < pairs.size(); ++p) pairs[p] = cubic::weight_pair(taps.weights[2 * p], taps.weights[2 * p + 1]);
+  return pairs;
+}
 
 // Texels beyond the edge are the edge texel repeated, so their weight is folded into it. Every output has
 // the same number of taps (zeros where its window is narrower), which keeps the inner loops fixed; with
@@ -70,23 +75,20 @@ Taps cubic_taps(int source, int target, int align) {
   taps.count = (taps.count + align - 1) / align * align;
   const int limit = (source + align - 1) / align * align;  // the count never exceeds it (every window lies in the source)
   taps.first.resize(std::size_t(target));
-  taps.pairs.resize(std::size_t(target) * std::size_t(taps.pair_count()));
-  std::vector<std::int16_t> fixed(std::size_t(taps.count) + 1);
+  taps.weights.resize(std::size_t(target) * std::size_t(taps.count));
   for (int j = 0; j < target; ++j) {
     const int start = std::min(first[std::size_t(j)] / align * align, limit - taps.count);
     const double* w = &raw[std::size_t(j) * std::size_t(reach)];
     taps.first[std::size_t(j)] = start;
-    std::fill(fixed.begin(), fixed.end(), 0);
+    std::int16_t* fixed = &taps.weights[std::size_t(j) * std::size_t(taps.count)];
     int total = 0, largest = 0;
     for (int i = first[std::size_t(j)]; i <= last[std::size_t(j)]; ++i) {
       const int t = i - start;
-      fixed[std::size_t(t)] = std::int16_t(std::lround(w[i - first[std::size_t(j)]] / sums[std::size_t(j)] * (1 << kWeightBits)));
-      total += fixed[std::size_t(t)];
-      if (fixed[std::size_t(t)] > fixed[std::size_t(largest)]) largest = t;
+      fixed[t] = std::int16_t(std::lround(w[i - first[std::size_t(j)]] / sums[std::size_t(j)] * (1 << kWeightBits)));
+      total += fixed[t];
+      if (fixed[t] > fixed[largest]) largest = t;
     }
-    fixed[std::size_t(largest)] = std::int16_t(fixed[std::size_t(largest)] + (1 << kWeightBits) - total);  // sums to exactly one
-    for (int p = 0; p < taps.pair_count(); ++p)
-      taps.pairs[std::size_t(j) * std::size_t(taps.pair_count()) + std::size_t(p)] = cubic::weight_pair(fixed[std::size_t(2 * p)], fixed[std::size_t(2 * p + 1)]);
+    fixed[largest] = std::int16_t(fixed[largest] + (1 << kWeightBits) - total);  // sums to exactly one
   }
   return taps;
 }
@@ -101,7 +103,7 @@ std::vector<ColumnBlock> column_blocks(const Taps& across, int column_pairs, int
   std::vector<ColumnBlock> blocks;
   for (int x = 0; x < int(across.first.size()); ++x) {
     const int first = across.first[std::size_t(x)] / 2;
-    if (blocks.empty() || first + across.pair_count() > blocks.back().first_pair + blocks.back().pairs)
+    if (blocks.empty() || first + across.count / 2 > blocks.back().first_pair + blocks.back().pairs)
       blocks.push_back({first, std::min(block_pairs, column_pairs - first), x, 0});
     ++blocks.back().outputs;
   }
@@ -113,31 +115,43 @@ std::vector<ColumnBlock> column_blocks(const Taps& across, int column_pairs, int
 namespace detail {
 
 void reduce_cubic_with(const Pixels& in, Pixels& out, const std::function<void(int rows_done, int rows)>& progress, const cubic::Passes& passes) {
-  constexpr std::size_t kBlockBytes = 24 << 10;  // half of a 48 KiB first-level cache
+  // A block's strip of pairs, beside the row it is spread from and the widened rows' runs the row is
+  // filtered from, within a 48 KiB first-level cache. (The widened rows are made whole, reading the
+  // source in order: made a block at a time, 21 short runs of rows far apart, they were 15% slower.)
+  constexpr std::size_t kBlockBytes = 16 << 10;
   const Taps down = cubic_taps(in.height, out.height, 1), across = cubic_taps(in.width, out.width, 2);
+  const std::vector<std::int32_t> across_pairs = weight_pairs(across);
+  const int across_pair_count = across.count / 2;
   const std::size_t c = std::size_t(in.channels), in_row = std::size_t(in.width) * c, out_row = std::size_t(out.width) * c;
   const int column_pairs = (in.width + 1) / 2;
-  const int block_pairs = std::max(int(kBlockBytes / (cubic::pair_stride(in.channels) * sizeof(std::int16_t))), 4 * across.pair_count());
+  const int block_pairs = std::max(int(kBlockBytes / (cubic::pair_stride(in.channels) * sizeof(std::int16_t))), 4 * across_pair_count);
   const std::vector<ColumnBlock> blocks = column_blocks(across, column_pairs, block_pairs);
   std::vector<int> first_pair(across.first.size());  // from its block's first pair
   for (const ColumnBlock& block : blocks)
     for (int x = block.first_output; x < block.first_output + block.outputs; ++x) first_pair[std::size_t(x)] = across.first[std::size_t(x)] / 2 - block.first_pair;
+  // The most source rows a strip is filtered from.
+  int strip_sources = 0;
+  for (int y0 = 0; y0 < out.height; y0 += cubic::kStrip)
+    strip_sources = std::max(strip_sources, down.first[std::size_t(std::min(y0 + cubic::kStrip, out.height) - 1)] + down.count - down.first[std::size_t(y0)]);
+  std::vector<std::int16_t> widened(std::size_t(strip_sources) * in_row);
   // An odd width's last pair reads one column past the row (with weight zero), the spreading 8 values more.
   std::vector<std::int16_t> row(std::size_t(block_pairs) * 2 * c + 8, 0);
   std::vector<std::int16_t> strip(std::size_t(block_pairs) * cubic::pair_stride(in.channels), 0);
   for (int y0 = 0; y0 < out.height; y0 += cubic::kStrip) {
     const int rows = std::min(cubic::kStrip, out.height - y0);
+    const int first_source = down.first[std::size_t(y0)], sources = down.first[std::size_t(y0 + rows - 1)] + down.count - first_source;
+    passes.widen(&in.data[std::size_t(first_source) * in_row], widened.data(), std::size_t(sources) * in_row);
     for (const ColumnBlock& block : blocks) {
       const std::size_t first_value = std::size_t(block.first_pair) * 2 * c;
       const std::size_t values = std::min(std::size_t(block.pairs) * 2 * c, in_row - first_value);
       for (int r = 0; r < rows; ++r) {
         const std::size_t y = std::size_t(y0 + r);
-        passes.down(&in.data[std::size_t(down.first[y]) * in_row + first_value], in_row, &down.pairs[y * std::size_t(down.pair_count())], down.count, row.data(),
-                    values);
+        passes.down(&widened[std::size_t(down.first[y] - first_source) * in_row + first_value], in_row, &down.weights[y * std::size_t(down.count)], down.count,
+                    row.data(), values);
         passes.spread(row.data(), block.pairs, strip.data(), r);
       }
-      passes.across(strip.data(), &first_pair[std::size_t(block.first_output)], &across.pairs[std::size_t(block.first_output) * std::size_t(across.pair_count())],
-                    across.pair_count(), block.outputs, &out.data[std::size_t(y0) * out_row + std::size_t(block.first_output) * c], out_row, rows);
+      passes.across(strip.data(), &first_pair[std::size_t(block.first_output)], &across_pairs[std::size_t(block.first_output) * std::size_t(across_pair_count)],
+                    across_pair_count, block.outputs, &out.data[std::size_t(y0) * out_row + std::size_t(block.first_output) * c], out_row, rows);
     }
     if (progress) progress(y0 + rows, out.height);
   }
