@@ -42,6 +42,12 @@ std::vector<std::int32_t> weight_pairs(const Taps& taps) {
   return pairs;
 }
 
+// Rounded half away from zero, as std::lround, without its call into the maths library (10,000 of them
+// for a 1000 x 1000 output took 4% of the reduction).
+std::int16_t nearest(double weight) {
+  return std::int16_t(weight < 0 ? -int(0.5 - weight) : int(weight + 0.5));
+}
+
 // Texels beyond the edge are the edge texel repeated, so their weight is folded into it. Every output has
 // the same number of taps (zeros where its window is narrower), which keeps the inner loops fixed; with
 // `align` 2 each window starts at an even texel and has an even count (the across pass takes column
@@ -84,7 +90,7 @@ Taps cubic_taps(int source, int target, int align) {
     int total = 0, largest = 0;
     for (int i = first[std::size_t(j)]; i <= last[std::size_t(j)]; ++i) {
       const int t = i - start;
-      fixed[t] = std::int16_t(std::lround(w[i - first[std::size_t(j)]] / sums[std::size_t(j)] * (1 << kWeightBits)));
+      fixed[t] = nearest(w[i - first[std::size_t(j)]] / sums[std::size_t(j)] * (1 << kWeightBits));
       total += fixed[t];
       if (fixed[t] > fixed[largest]) largest = t;
     }
