@@ -1,12 +1,14 @@
 // The three inner loops of the cubic reduction (converter/src/cubic_reduce.cpp), portable and AVX2; the
 // two give the same bytes (converter/test/area_reduce_test.cpp holds them to it).
 //
-// Output rows are made kStrip at a time. The source rows they need are first widened to 16 bits (once
-// each, where the texels would otherwise be widened again for every output row they feed), and each
-// output row filtered down them in 16-bit lanes (vpmulhrsw). Its values are then spread into a strip kept
-// by pairs of source columns: pair k holds, for each strip row and channel, column 2k's value beside
-// column 2k+1's. Filtering across is then one multiply-add of 16-bit pairs (vpmaddwd) per two taps over
-// contiguous memory, the across weights starting at even columns.
+// Output rows are made kStrip at a time. Each is filtered down the source rows in 16-bit lanes
+// (vpmulhrsw), the texels widened as they are read. Its values are then spread into a strip kept by pairs
+// of source columns: pair k holds, for each strip row and channel, column 2k's value beside column 2k+1's.
+// Filtering across is then one multiply-add of 16-bit pairs (vpmaddwd) per two taps over contiguous
+// memory, the across weights starting at even columns.
+//
+// Both passes are bound by the multiplier (one vector multiply a cycle on the machines measured), so
+// the work around the multiplies costs little and the number of taps is the cost.
 #pragma once
 
 #include <cstddef>
@@ -16,7 +18,7 @@ namespace texmesh::cubic {
 
 constexpr int kStrip = 16;          // output rows made together
 constexpr int kWeightBits = 14;     // each axis's weights sum to 1 << kWeightBits
-constexpr int kWidenBits = 7;       // a widened texel is its byte times 2^7, so times a weight it stays in 31 bits
+constexpr int kWidenBits = 7;       // a texel is widened to its byte times 2^7, so times a weight it stays in 31 bits
 // The values between the passes keep 6 bits below a unit: (texel 2^7 x weight) / 2^15, rounded per tap.
 // A cubic's positive weights sum to under 1.2 (1.196 at a factor of 1), so they and every partial sum stay
 // under 255 x 64 x 1.2 < 2^15; across, sums of them times weights stay under 2^31.
@@ -35,10 +37,9 @@ constexpr std::size_t pair_stride(int channels) {
 }
 
 struct Passes {
-  // out[i] = in[i] << kWidenBits for i < n.
-  void (*widen)(const std::uint8_t* in, std::int16_t* out, std::size_t n);
-  // out[i] = the sum over t < taps of (rows[t * stride + i] x weights[t] + 2^14) >> 15, for i < n.
-  void (*down)(const std::int16_t* rows, std::size_t stride, const std::int16_t* weights, int taps, std::int16_t* out, std::size_t n);
+  // out[i] = the sum over t < taps of ((rows[t * stride + i] << kWidenBits) x weights[t] + 2^14) >> 15,
+  // for i < n.
+  void (*down)(const std::uint8_t* rows, std::size_t stride, const std::int16_t* weights, int taps, std::int16_t* out, std::size_t n);
   // Spreads one filtered row (2 * pairs columns; 8 values readable past its end) into strip row `r`.
   void (*spread)(const std::int16_t* row, int pairs, std::int16_t* strip, int r);
   // Output column x of the strip's rows: `pairs` weight pairs from column pair first_pair[x]; the first

@@ -3,9 +3,9 @@
 // textures as the client shows them, with 4 taps per axis and factor where Lanczos-3 takes 6 (issue 14,
 // item 3; the box this replaces lost up to 3.8 dB at factors near 1).
 //
-// Fixed point throughout, every inner loop over contiguous memory (converter/src/cubic_passes.h): the
-// source rows a strip of kStrip output rows needs are widened to 16 bits, each output row is filtered
-// down them, spread by column pairs into the strip, and the strip filtered across.
+// Fixed point throughout, every inner loop over contiguous memory (converter/src/cubic_passes.h): each
+// of a strip of kStrip output rows is filtered down the source rows, spread by column pairs into the
+// strip, and the strip filtered across.
 #include "cubic_reduce.h"
 
 #include <algorithm>
@@ -53,7 +53,7 @@ std::int16_t nearest(double weight) {
 // `align` 2 each window starts at an even texel and has an even count (the across pass takes column
 // pairs), reaching at most one texel past an odd source's end, with weight zero.
 Taps cubic_taps(int source, int target, int align) {
-  const double ratio = double(source) / double(target), widen = std::max(ratio, 1.0), support = 2 * widen;
+  const double ratio = double(source) / double(target), widen = std::max(ratio, 1.0), support = 2 * widen, narrow = 1 / widen;
   // Each output's weights before rounding, over the texels from its window's first on.
   const int reach = int(std::ceil(2 * support)) + 3;
   std::vector<double> raw(std::size_t(target) * std::size_t(reach), 0.0), sums(std::size_t(target), 0.0);
@@ -63,19 +63,20 @@ Taps cubic_taps(int source, int target, int align) {
     const double centre = (j + 0.5) * ratio;
     const int from = int(std::floor(centre - support)), base = std::clamp(from, 0, source - 1);
     double* w = &raw[std::size_t(j) * std::size_t(reach)];
-    int& window_first = first[std::size_t(j)];
-    int& window_last = last[std::size_t(j)];
+    int window_first = source, window_last = -1;  // locals, as stores through w could alias them
+    double sum = 0;
     for (int i = from; i <= int(std::ceil(centre + support)); ++i) {
-      const double k = keys_cubic((i + 0.5 - centre) / widen);
+      const double k = keys_cubic((i + 0.5 - centre) * narrow);
       if (k == 0) continue;
       const int at = std::clamp(i, 0, source - 1);
       w[at - base] += k;
-      sums[std::size_t(j)] += k;
+      sum += k;
       window_first = std::min(window_first, at), window_last = std::max(window_last, at);
     }
     // Kept from the window's first texel on.
     std::copy(w + (window_first - base), w + reach, w);
     std::fill(w + reach - (window_first - base), w + reach, 0.0);
+    first[std::size_t(j)] = window_first, last[std::size_t(j)] = window_last, sums[std::size_t(j)] = sum;
     taps.count = std::max(taps.count, window_last - window_first / align * align + 1);
   }
   taps.count = (taps.count + align - 1) / align * align;
@@ -121,9 +122,8 @@ std::vector<ColumnBlock> column_blocks(const Taps& across, int column_pairs, int
 namespace detail {
 
 void reduce_cubic_with(const Pixels& in, Pixels& out, const std::function<void(int rows_done, int rows)>& progress, const cubic::Passes& passes) {
-  // A block's strip of pairs, beside the row it is spread from and the widened rows' runs the row is
-  // filtered from, within a 48 KiB first-level cache. (The widened rows are made whole, reading the
-  // source in order: made a block at a time, 21 short runs of rows far apart, they were 15% slower.)
+  // A block's strip of pairs, beside the row it is spread from and the source rows' runs the row is
+  // filtered from, within a 48 KiB first-level cache.
   constexpr std::size_t kBlockBytes = 16 << 10;
   const Taps down = cubic_taps(in.height, out.height, 1), across = cubic_taps(in.width, out.width, 2);
   const std::vector<std::int32_t> across_pairs = weight_pairs(across);
@@ -135,25 +135,17 @@ void reduce_cubic_with(const Pixels& in, Pixels& out, const std::function<void(i
   std::vector<int> first_pair(across.first.size());  // from its block's first pair
   for (const ColumnBlock& block : blocks)
     for (int x = block.first_output; x < block.first_output + block.outputs; ++x) first_pair[std::size_t(x)] = across.first[std::size_t(x)] / 2 - block.first_pair;
-  // The most source rows a strip is filtered from.
-  int strip_sources = 0;
-  for (int y0 = 0; y0 < out.height; y0 += cubic::kStrip)
-    strip_sources = std::max(strip_sources, down.first[std::size_t(std::min(y0 + cubic::kStrip, out.height) - 1)] + down.count - down.first[std::size_t(y0)]);
-  std::vector<std::int16_t> widened(std::size_t(strip_sources) * in_row);
   // An odd width's last pair reads one column past the row (with weight zero), the spreading 8 values more.
   std::vector<std::int16_t> row(std::size_t(block_pairs) * 2 * c + 8, 0);
   std::vector<std::int16_t> strip(std::size_t(block_pairs) * cubic::pair_stride(in.channels), 0);
   for (int y0 = 0; y0 < out.height; y0 += cubic::kStrip) {
     const int rows = std::min(cubic::kStrip, out.height - y0);
-    const int first_source = down.first[std::size_t(y0)], sources = down.first[std::size_t(y0 + rows - 1)] + down.count - first_source;
-    passes.widen(&in.data[std::size_t(first_source) * in_row], widened.data(), std::size_t(sources) * in_row);
     for (const ColumnBlock& block : blocks) {
       const std::size_t first_value = std::size_t(block.first_pair) * 2 * c;
       const std::size_t values = std::min(std::size_t(block.pairs) * 2 * c, in_row - first_value);
       for (int r = 0; r < rows; ++r) {
         const std::size_t y = std::size_t(y0 + r);
-        passes.down(&widened[std::size_t(down.first[y] - first_source) * in_row + first_value], in_row, &down.weights[y * std::size_t(down.count)], down.count,
-                    row.data(), values);
+        passes.down(&in.data[std::size_t(down.first[y]) * in_row + first_value], in_row, &down.weights[y * std::size_t(down.count)], down.count, row.data(), values);
         passes.spread(row.data(), block.pairs, strip.data(), r);
       }
       passes.across(strip.data(), &first_pair[std::size_t(block.first_output)], &across_pairs[std::size_t(block.first_output) * std::size_t(across_pair_count)],
