@@ -1,5 +1,6 @@
-// The cubic reduction's inner loops (cubic_passes.h). Every sum is exact in 32 bits, so the order of the
-// additions does not matter and the AVX2 loops give the portable loops' bytes.
+// The cubic reduction's inner loops (cubic_passes.h). Each product is rounded alike in both versions and
+// every sum is exact (none leaves its 16 or 32 bits), so the order of the additions does not matter and
+// the AVX2 loops give the portable loops' bytes.
 #include "cubic_passes.h"
 
 #include <algorithm>
@@ -173,7 +174,7 @@ __attribute__((target("avx2"))) inline void texels_by_rows(const __m256i* bytes,
 // fall on the next two columns, which must be written after.
 template <int c>
 __attribute__((target("avx2"))) inline void store_four_columns(const __m128i (*columns)[4], std::uint8_t* out, std::size_t out_row) {
-  const __m128i close_gaps = c == 3 ? _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1) : _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m128i close_gaps = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
   for (int g = 0; g < 4; ++g) {
     const __m128i ab_low = _mm_unpacklo_epi32(columns[0][g], columns[1][g]), ab_high = _mm_unpackhi_epi32(columns[0][g], columns[1][g]);
     const __m128i cd_low = _mm_unpacklo_epi32(columns[2][g], columns[3][g]), cd_high = _mm_unpackhi_epi32(columns[2][g], columns[3][g]);

@@ -7,8 +7,8 @@
 // Filtering across is then one multiply-add of 16-bit pairs (vpmaddwd) per two taps over contiguous
 // memory, the across weights starting at even columns.
 //
-// Both passes are bound by the multiplier (one vector multiply a cycle on the machines measured), so
-// the work around the multiplies costs little and the number of taps is the cost.
+// Both passes are bound by the multiplier (one vector multiply a cycle on the machine measured), so the
+// work around the multiplies costs little and the number of taps is the cost (docs/benchmarks.md).
 #pragma once
 
 #include <cstddef>

@@ -63,7 +63,7 @@ Taps cubic_taps(int source, int target, int align) {
     const double centre = (j + 0.5) * ratio;
     const int from = int(std::floor(centre - support)), base = std::clamp(from, 0, source - 1);
     double* w = &raw[std::size_t(j) * std::size_t(reach)];
-    int window_first = source, window_last = -1;  // locals, as stores through w could alias them
+    int window_first = source, window_last = -1;
     double sum = 0;
     for (int i = from; i <= int(std::ceil(centre + support)); ++i) {
       const double k = keys_cubic((i + 0.5 - centre) * narrow);
@@ -73,7 +73,7 @@ Taps cubic_taps(int source, int target, int align) {
       sum += k;
       window_first = std::min(window_first, at), window_last = std::max(window_last, at);
     }
-    // Kept from the window's first texel on.
+    // Shifted so that w[0] is the window's first texel.
     std::copy(w + (window_first - base), w + reach, w);
     std::fill(w + reach - (window_first - base), w + reach, 0.0);
     first[std::size_t(j)] = window_first, last[std::size_t(j)] = window_last, sums[std::size_t(j)] = sum;
@@ -134,7 +134,8 @@ void reduce_cubic_with(const Pixels& in, Pixels& out, const std::function<void(i
   const std::vector<ColumnBlock> blocks = column_blocks(across, column_pairs, block_pairs);
   std::vector<int> first_pair(across.first.size());  // from its block's first pair
   for (const ColumnBlock& block : blocks)
-    for (int x = block.first_output; x < block.first_output + block.outputs; ++x) first_pair[std::size_t(x)] = across.first[std::size_t(x)] / 2 - block.first_pair;
+    for (int x = block.first_output; x < block.first_output + block.outputs; ++x)
+      first_pair[std::size_t(x)] = across.first[std::size_t(x)] / 2 - block.first_pair;
   // An odd width's last pair reads one column past the row (with weight zero), the spreading 8 values more.
   std::vector<std::int16_t> row(std::size_t(block_pairs) * 2 * c + 8, 0);
   std::vector<std::int16_t> strip(std::size_t(block_pairs) * cubic::pair_stride(in.channels), 0);
@@ -145,7 +146,8 @@ void reduce_cubic_with(const Pixels& in, Pixels& out, const std::function<void(i
       const std::size_t values = std::min(std::size_t(block.pairs) * 2 * c, in_row - first_value);
       for (int r = 0; r < rows; ++r) {
         const std::size_t y = std::size_t(y0 + r);
-        passes.down(&in.data[std::size_t(down.first[y]) * in_row + first_value], in_row, &down.weights[y * std::size_t(down.count)], down.count, row.data(), values);
+        passes.down(&in.data[std::size_t(down.first[y]) * in_row + first_value], in_row, &down.weights[y * std::size_t(down.count)], down.count, row.data(),
+                    values);
         passes.spread(row.data(), block.pairs, strip.data(), r);
       }
       passes.across(strip.data(), &first_pair[std::size_t(block.first_output)], &across_pairs[std::size_t(block.first_output) * std::size_t(across_pair_count)],
