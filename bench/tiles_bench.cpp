@@ -7,6 +7,10 @@
 //       to SIDE^2, with all cores, against one TurboJPEG encode of the whole image at quality 75 in the
 //       same run: megapixels per second per core, and the ladder's peak RSS; then the same ladder measuring
 //       every tile's distortion as convert does (each encode decoded and compared), interleaved with it.
+//   bench_tiles weights SCAN SIDE  The texels a scan's triangles cover on a SIDE^2 texture, as runs
+//       along the rows (texels_reached), against every centre in each triangle's box tested one by one
+//       (the reference, as the converter did before), interleaved; then texel_weights on one thread and
+//       on all. The two coverages are checked equal.
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -18,9 +22,13 @@
 #include "texmesh/jpeg_codec.h"
 #include "../converter/src/jpeg_ladder.h"
 #include "../converter/src/parallel.h"
+#include "../converter/src/texel_runs.h"
 #include "../converter/src/tile_grid.h"
+#include "../converter/test/texels_by_centre.h"
 #include "harness.h"
 #include "texmesh/image_io.h"
+#include "texmesh/progress.h"
+#include "texmesh/scan_reader.h"
 
 namespace {
 
@@ -155,6 +163,33 @@ int ladder(const std::string& file, const std::vector<int>& sides) {
   return 0;
 }
 
+
+int weights(const std::string& scan_path, int side) {
+  SilentProgress progress;
+  const Scan scan = read_scan(scan_path, {}, progress, std::filesystem::temp_directory_path() / "bench_tiles_weights");
+  std::vector<std::uint32_t> triangles;
+  for (const auto& primitive : scan.mesh.primitives) triangles.insert(triangles.end(), primitive.indices.begin(), primitive.indices.end());
+  const std::span<const float> uv = scan.mesh.texcoords;
+  std::vector<std::uint8_t> by_runs, by_centre(std::size_t(side) * std::size_t(side));
+  auto tested = [&] {
+    std::fill(by_centre.begin(), by_centre.end(), std::uint8_t(0));
+    for (std::size_t i = 0; i + 2 < triangles.size(); i += 3)
+      for_each_texel_by_centre(side, side, uv_triangle(uv, &triangles[i]), [&](long x, long y) {
+        by_centre[std::size_t(wrap_texel(y, side)) * std::size_t(side) + std::size_t(wrap_texel(x, side))] = 1;
+      });
+  };
+  const auto m = bench::measure({{"runs", [&] { by_runs = texels_reached(side, side, uv, triangles); }},
+                                 {"every centre", tested},
+                                 {"weights, 1 thread", [&] { (void)texel_weights(side, side, uv, scan.mesh.positions, triangles, true, 1); }},
+                                 {"weights, all cores", [&] { (void)texel_weights(side, side, uv, scan.mesh.positions, triangles, true, 0); }}},
+                                7, false);
+  if (by_runs != by_centre) throw std::runtime_error("the runs cover other texels than the centres tested one by one");
+  std::printf("%zu triangles on %d^2 texels (median of 7, ms): runs %.1f, every centre %.1f: %.2fx; texel_weights %.1f on 1 thread, %.1f on all\n",
+              triangles.size() / 3, side, m[0].medianSeconds * 1e3, m[1].medianSeconds * 1e3, m[0].medianSeconds / m[1].medianSeconds,
+              m[2].medianSeconds * 1e3, m[3].medianSeconds * 1e3);
+  return 0;
+}
+
 }  // namespace
 
 static int run_benchmark(int argc, char** argv) {
@@ -165,7 +200,8 @@ static int run_benchmark(int argc, char** argv) {
     for (int i = 3; i < argc; ++i) sides.push_back(std::stoi(argv[i]));
     return ladder(argv[2], sides);
   }
-  std::fprintf(stderr, "usage: bench_tiles fragments IMAGE... | bench_tiles ladder IMAGE SIDE...\n");
+  if (mode == "weights" && argc == 4) return weights(argv[2], std::stoi(argv[3]));
+  std::fprintf(stderr, "usage: bench_tiles fragments IMAGE... | bench_tiles ladder IMAGE SIDE... | bench_tiles weights SCAN SIDE\n");
   return 2;
 }
 

@@ -75,7 +75,7 @@ if(TEXMESH_BUILD_TESTS)
             test/staged_directory_test.cpp test/text_decoding_test.cpp test/mtl_parser_test.cpp
             test/scale_space_test.cpp test/decimation_test.cpp test/tiling_test.cpp test/rate_distortion_test.cpp test/gltf_reader_test.cpp test/ply_reader_test.cpp test/convert_options_test.cpp
             test/area_reduce_test.cpp test/surface_distance_test.cpp test/triangle_bvh_test.cpp test/worker_limit_test.cpp test/radix_sort_test.cpp test/surface_topology_test.cpp test/work_crew_test.cpp
-            test/progressive_strip_test.cpp test/progressive_stream_test.cpp test/weighted_error_test.cpp
+            test/progressive_strip_test.cpp test/progressive_stream_test.cpp test/weighted_error_test.cpp test/texel_runs_test.cpp
     LIBS texmesh::converter libjpeg-turbo::jpeg)
   target_include_directories(converter_tests PRIVATE src)
 endif()

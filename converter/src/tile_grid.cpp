@@ -6,6 +6,7 @@
 #include <string>
 
 #include "parallel.h"
+#include "texel_runs.h"
 #include "texmesh/user_error.h"
 #include "texmesh/uv_coverage.h"
 
@@ -53,39 +54,6 @@ TileGrid plan_tile_grid(int width, int height, const TileGridRequest& r) {
 
 namespace {
 
-// Calls `visit(x, y)` (wrapped into the texture) for every texel a triangle covers: its corners' texels
-// and every texel whose centre lies inside it; a triangle spanning many repetitions gives its corners only.
-template <typename Visit>
-void for_each_texel(int width, int height, const UvTriangle& t, Visit&& visit) {
-  // Wrapping is needed only outside the texture; the two 64-bit divisions cost more than the test.
-  auto wrapped = [](long v, long size) { return v >= 0 && v < size ? v : ((v % size) + size) % size; };
-  auto at = [&](long x, long y) { visit(wrapped(x, width), wrapped(y, height)); };
-  double px[3], py[3];
-  for (int k = 0; k < 3; ++k) {
-    px[k] = t.u[k] * width;
-    py[k] = t.v[k] * height;
-    at(static_cast<long>(std::floor(px[k])), static_cast<long>(std::floor(py[k])));
-  }
-  const double area = (px[1] - px[0]) * (py[2] - py[0]) - (py[1] - py[0]) * (px[2] - px[0]);
-  if (area == 0) return;
-  const double orientation = area > 0 ? 1.0 : -1.0;
-  const long y0 = static_cast<long>(std::floor(std::min({py[0], py[1], py[2]}))), y1 = static_cast<long>(std::ceil(std::max({py[0], py[1], py[2]})));
-  const long x0 = static_cast<long>(std::floor(std::min({px[0], px[1], px[2]}))), x1 = static_cast<long>(std::ceil(std::max({px[0], px[1], px[2]})));
-  if ((x1 - x0) * (y1 - y0) > 4l * width * height) return;
-  for (long y = y0; y <= y1; ++y)
-    for (long x = x0; x <= x1; ++x) {
-      const double cx = x + 0.5, cy = y + 0.5;
-      // The centre's barycentric weights are edge / area; their signs are the edges' times the area's,
-      // without the three divisions.
-      double w[3];
-      for (int k = 0; k < 3; ++k) {
-        const int a = (k + 1) % 3, b = (k + 2) % 3;
-        w[k] = orientation * ((px[b] - px[a]) * (cy - py[a]) - (py[b] - py[a]) * (cx - px[a]));
-      }
-      if (w[0] >= 0 && w[1] >= 0 && w[2] >= 0) at(x, y);
-    }
-}
-
 double surface_area(std::span<const float> p, const std::uint32_t* tri) {
   double e1[3], e2[3];
   for (int k = 0; k < 3; ++k) {
@@ -100,8 +68,14 @@ double surface_area(std::span<const float> p, const std::uint32_t* tri) {
 
 std::vector<std::uint8_t> texels_reached(int width, int height, std::span<const float> tc, std::span<const std::uint32_t> tris) {
   std::vector<std::uint8_t> reached(std::size_t(width) * std::size_t(height), 0);
+  auto mark = [&](long x, long y) { reached[std::size_t(wrap_texel(y, height)) * std::size_t(width) + std::size_t(wrap_texel(x, width))] = 1; };
   for (std::size_t i = 0; i + 2 < tris.size(); i += 3)
-    for_each_texel(width, height, uv_triangle(tc, &tris[i]), [&](long x, long y) { reached[std::size_t(y) * std::size_t(width) + std::size_t(x)] = 1; });
+    for_each_texel_run(width, height, uv_triangle(tc, &tris[i]), mark, [&](long y, long begin, long end) {
+      if (y >= 0 && y < height && begin >= 0 && end <= width)
+        std::fill_n(&reached[std::size_t(y) * std::size_t(width) + std::size_t(begin)], end - begin, std::uint8_t(1));
+      else
+        for (long x = begin; x < end; ++x) mark(x, y);
+    });
   return reached;
 }
 
@@ -117,21 +91,48 @@ std::vector<float> texel_weights(int width, int height, std::span<const float> t
   auto add_band = [&](int band) {
     const std::size_t first = std::size_t(height) * std::size_t(band) / std::size_t(bands) * std::size_t(width),
                       last = std::size_t(height) * std::size_t(band + 1) / std::size_t(bands) * std::size_t(width);
-    std::vector<std::size_t> texels;
+    // A triangle's texels: its corners (wrapped) and its runs (unwrapped, as the rasterizer gives them).
+    std::size_t corners[3];
+    int corner_count = 0;
+    struct Run {
+      long y, begin, end;
+    };
+    std::vector<Run> runs;
     for (std::size_t i = 0; i + 2 < tris.size(); i += 3) {
       const UvTriangle t = uv_triangle(tc, &tris[i]);
       // Rows it visits, when it does not wrap: a triangle wholly in another band is that band's.
       const double lo = std::floor(std::min({t.v[0], t.v[1], t.v[2]}) * double(height)), hi = std::ceil(std::max({t.v[0], t.v[1], t.v[2]}) * double(height));
       if (lo >= 0 && hi < height && (std::size_t(hi + 1) * std::size_t(width) <= first || std::size_t(lo) * std::size_t(width) >= last)) continue;
-      texels.clear();
-      for_each_texel(width, height, t, [&](long x, long y) { texels.push_back(std::size_t(y) * std::size_t(width) + std::size_t(x)); });
-      // The triangle's surface spread evenly over the texels it covers.
-      const float share = by_surface ? float(surface_area(positions, &tris[i]) / double(texels.size())) : 1.0f;
-      for (std::size_t k : texels) {
-        if (k < first || k >= last) continue;
+      corner_count = 0;
+      runs.clear();
+      std::size_t count = 0;
+      for_each_texel_run(
+          width, height, t, [&](long x, long y) { corners[corner_count++] = std::size_t(wrap_texel(y, height)) * std::size_t(width) + std::size_t(wrap_texel(x, width)); },
+          [&](long y, long begin, long end) {
+            runs.push_back({y, begin, end});
+            count += std::size_t(end - begin);
+          });
+      // The triangle's surface spread evenly over the texels it covers (a corner's texel counts again
+      // when its centre is inside too).
+      const float share = by_surface ? float(surface_area(positions, &tris[i]) / double(count + std::size_t(corner_count))) : 1.0f;
+      auto add = [&](std::size_t k) {
         if (!by_surface) weight[k] = 1;
         else if (share > 0) weight[k] += share;
         else weight[k] = std::max(weight[k], kReachedWithoutArea);
+      };
+      for (int c = 0; c < corner_count; ++c)
+        if (corners[c] >= first && corners[c] < last) add(corners[c]);
+      for (const Run& r : runs) {
+        if (r.y >= 0 && r.y < height && r.begin >= 0 && r.end <= width) {
+          const std::size_t row = std::size_t(r.y) * std::size_t(width);
+          if (row < first || row >= last) continue;
+          for (long x = r.begin; x < r.end; ++x) add(row + std::size_t(x));
+        } else {
+          for (long x = r.begin; x < r.end; ++x) {
+            const std::size_t k = std::size_t(wrap_texel(r.y, height)) * std::size_t(width) + std::size_t(wrap_texel(x, width));
+            if (k >= first && k < last) add(k);
+          }
+        }
       }
     }
   };
