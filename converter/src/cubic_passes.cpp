@@ -140,6 +140,9 @@ __attribute__((target("avx2"))) inline void column_bytes(const std::int16_t* pai
   constexpr int kVectors = 2 * c;
   __m256i sums[kVectors];
   for (__m256i& s : sums) s = _mm256_set1_epi32(1 << (kAcrossShift - 1));
+  // A window narrower than the count ends in a pair of zero weights (a four-tap window from an even
+  // column among five- and six-tap ones): its products are exactly zero, so it is left out.
+  while (pairs > 1 && weight_pairs[pairs - 1] == 0) --pairs;
   for (int p = 0; p < pairs; ++p, pair += pair_stride(c)) {
     const __m256i weights = _mm256_set1_epi32(weight_pairs[p]);
     for (int v = 0; v < kVectors; ++v)

@@ -7,8 +7,10 @@
 // Filtering across is then one multiply-add of 16-bit pairs (vpmaddwd) per two taps over contiguous
 // memory, the across weights starting at even columns.
 //
-// Both passes are bound by the multiplier (one vector multiply a cycle on the machine measured), so the
-// work around the multiplies costs little and the number of taps is the cost (docs/benchmarks.md).
+// The multiplier is not what bounds them: the machine measured runs about 9.5 billion vector multiplies a
+// second in a loop of nothing else, a quarter of a millisecond for the 2.1 million of a 1024^2 to 1000^2
+// reduction that takes a whole one. The loads, widening, packing and stores around each multiply are the
+// cost, so taps whose weights are zero are left out (docs/benchmarks.md).
 #pragma once
 
 #include <cstddef>

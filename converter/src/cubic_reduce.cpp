@@ -117,6 +117,25 @@ std::vector<ColumnBlock> column_blocks(const Taps& across, int column_pairs, int
   return blocks;
 }
 
+// Each output's taps without the zero weights at either end, where its window is narrower than the
+// count (at a factor of 1.024, 4.1 of 5 taps a row on average): their products are exactly zero in
+// both passes' rounding, and the pass down pays a multiply per tap and row.
+struct NonzeroTaps {
+  int skip = 0, count = 0;
+};
+
+std::vector<NonzeroTaps> nonzero_taps(const Taps& taps) {
+  std::vector<NonzeroTaps> out(taps.first.size());
+  for (std::size_t j = 0; j < out.size(); ++j) {
+    const std::int16_t* w = &taps.weights[j * std::size_t(taps.count)];
+    int lo = 0, hi = taps.count - 1;
+    while (lo < hi && w[lo] == 0) ++lo;
+    while (hi > lo && w[hi] == 0) --hi;
+    out[j] = {lo, hi - lo + 1};
+  }
+  return out;
+}
+
 }  // namespace
 
 namespace detail {
@@ -126,6 +145,7 @@ void reduce_cubic_with(const Pixels& in, Pixels& out, const std::function<void(i
   // filtered from, within a 48 KiB first-level cache.
   constexpr std::size_t kBlockBytes = 16 << 10;
   const Taps down = cubic_taps(in.height, out.height, 1), across = cubic_taps(in.width, out.width, 2);
+  const std::vector<NonzeroTaps> down_used = nonzero_taps(down);
   const std::vector<std::int32_t> across_pairs = weight_pairs(across);
   const int across_pair_count = across.count / 2;
   const std::size_t c = std::size_t(in.channels), in_row = std::size_t(in.width) * c, out_row = std::size_t(out.width) * c;
@@ -146,8 +166,9 @@ void reduce_cubic_with(const Pixels& in, Pixels& out, const std::function<void(i
       const std::size_t values = std::min(std::size_t(block.pairs) * 2 * c, in_row - first_value);
       for (int r = 0; r < rows; ++r) {
         const std::size_t y = std::size_t(y0 + r);
-        passes.down(&in.data[std::size_t(down.first[y]) * in_row + first_value], in_row, &down.weights[y * std::size_t(down.count)], down.count, row.data(),
-                    values);
+        const NonzeroTaps used = down_used[y];
+        passes.down(&in.data[std::size_t(down.first[y] + used.skip) * in_row + first_value], in_row,
+                    &down.weights[y * std::size_t(down.count) + std::size_t(used.skip)], used.count, row.data(), values);
         passes.spread(row.data(), block.pairs, strip.data(), r);
       }
       passes.across(strip.data(), &first_pair[std::size_t(block.first_output)], &across_pairs[std::size_t(block.first_output) * std::size_t(across_pair_count)],
