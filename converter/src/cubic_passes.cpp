@@ -155,36 +155,40 @@ __attribute__((target("avx2"))) inline void column_bytes(const std::int16_t* pai
   for (int u = 0; u < c; u += 2) bytes[u / 2] = _mm256_permutevar8x32_epi32(_mm256_packus_epi16(words[u], words[u + 1 < c ? u + 1 : u]), in_order);
 }
 
-// A column of three or four channels as four vectors of four rows, a texel in each 32-bit lane (three
-// channels: its fourth byte is the next row's first).
+// A column of three or four channels as two vectors of eight rows, a texel in each 32-bit lane: rows
+// 0-3 and 4-7 in the first vector's two halves, 8-11 and 12-15 in the second's (three channels: a
+// texel's fourth byte is the next row's first).
 template <int c>
-__attribute__((target("avx2"))) inline void texels_by_rows(const __m256i* bytes, __m128i* rows) {
+__attribute__((target("avx2"))) inline void texels_by_rows(const __m256i* bytes, __m256i* rows) {
   static_assert(c == 3 || c == 4);
-  const __m128i b0 = _mm256_castsi256_si128(bytes[0]), b1 = _mm256_extracti128_si256(bytes[0], 1), b2 = _mm256_castsi256_si128(bytes[1]);
   if constexpr (c == 4) {
-    rows[0] = b0, rows[1] = b1, rows[2] = b2, rows[3] = _mm256_extracti128_si256(bytes[1], 1);
+    rows[0] = bytes[0], rows[1] = bytes[1];
   } else {
-    const __m128i widen = _mm_setr_epi8(0, 1, 2, 3, 3, 4, 5, 6, 6, 7, 8, 9, 9, 10, 11, 12);  // rows' texels start 3 bytes apart
-    rows[0] = _mm_shuffle_epi8(b0, widen);
-    rows[1] = _mm_shuffle_epi8(_mm_alignr_epi8(b1, b0, 12), widen);
-    rows[2] = _mm_shuffle_epi8(_mm_alignr_epi8(b2, b1, 8), widen);
-    rows[3] = _mm_shuffle_epi8(_mm_srli_si128(b2, 4), widen);
+    // Rows' texels start 3 bytes apart: each half takes the 16 bytes from its first row's, in place.
+    const __m256i widen = _mm256_setr_epi8(0, 1, 2, 3, 3, 4, 5, 6, 6, 7, 8, 9, 9, 10, 11, 12, 0, 1, 2, 3, 3, 4, 5, 6, 6, 7, 8, 9, 9, 10, 11, 12);
+    rows[0] = _mm256_shuffle_epi8(_mm256_permutevar8x32_epi32(bytes[0], _mm256_setr_epi32(0, 1, 2, 3, 3, 4, 5, 6)), widen);
+    // Bytes 24-47 (rows 8-15) straddle the two vectors; the last lane's fourth byte is never kept.
+    const __m256i middle = _mm256_permute2x128_si256(bytes[0], bytes[1], 0x21);  // bytes 16-47
+    rows[1] = _mm256_shuffle_epi8(_mm256_permutevar8x32_epi32(middle, _mm256_setr_epi32(2, 3, 4, 5, 5, 6, 7, 7)), widen);
   }
 }
 
 // Four columns (as texels_by_rows gives them) into the image's 16 rows, four texels a store: a 4 x 4
-// transpose of 32-bit lanes, after which three channels close their gaps. Their store's last 4 bytes
-// fall on the next two columns, which must be written after.
+// transpose of 32-bit lanes in each 128-bit half, after which three channels close their gaps. Their
+// store's last 4 bytes fall on the next two columns, which must be written after.
 template <int c>
-__attribute__((target("avx2"))) inline void store_four_columns(const __m128i (*columns)[4], std::uint8_t* out, std::size_t out_row) {
-  const __m128i close_gaps = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
-  for (int g = 0; g < 4; ++g) {
-    const __m128i ab_low = _mm_unpacklo_epi32(columns[0][g], columns[1][g]), ab_high = _mm_unpackhi_epi32(columns[0][g], columns[1][g]);
-    const __m128i cd_low = _mm_unpacklo_epi32(columns[2][g], columns[3][g]), cd_high = _mm_unpackhi_epi32(columns[2][g], columns[3][g]);
-    const __m128i rows[4] = {_mm_unpacklo_epi64(ab_low, cd_low), _mm_unpackhi_epi64(ab_low, cd_low), _mm_unpacklo_epi64(ab_high, cd_high),
-                             _mm_unpackhi_epi64(ab_high, cd_high)};
-    for (int r = 0; r < 4; ++r)
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + std::size_t(4 * g + r) * out_row), c == 3 ? _mm_shuffle_epi8(rows[r], close_gaps) : rows[r]);
+__attribute__((target("avx2"))) inline void store_four_columns(const __m256i (*columns)[2], std::uint8_t* out, std::size_t out_row) {
+  const __m256i close_gaps = _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1, 0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+  for (int h = 0; h < 2; ++h) {  // rows 0-7, then 8-15
+    const __m256i ab_low = _mm256_unpacklo_epi32(columns[0][h], columns[1][h]), ab_high = _mm256_unpackhi_epi32(columns[0][h], columns[1][h]);
+    const __m256i cd_low = _mm256_unpacklo_epi32(columns[2][h], columns[3][h]), cd_high = _mm256_unpackhi_epi32(columns[2][h], columns[3][h]);
+    const __m256i rows[4] = {_mm256_unpacklo_epi64(ab_low, cd_low), _mm256_unpackhi_epi64(ab_low, cd_low), _mm256_unpacklo_epi64(ab_high, cd_high),
+                             _mm256_unpackhi_epi64(ab_high, cd_high)};
+    for (int r = 0; r < 4; ++r) {
+      const __m256i texels = c == 3 ? _mm256_shuffle_epi8(rows[r], close_gaps) : rows[r];
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + std::size_t(8 * h + r) * out_row), _mm256_castsi256_si128(texels));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + std::size_t(8 * h + 4 + r) * out_row), _mm256_extracti128_si256(texels, 1));
+    }
   }
 }
 
@@ -199,7 +203,7 @@ __attribute__((target("avx2"))) void across_avx2(const std::int16_t* strip, cons
     constexpr int kReached = c == 3 ? 6 : 4;  // columns from the first that its stores write to
     if (rows == kStrip)
       for (; x + kReached <= outputs; x += 4) {
-        __m128i columns[4][4];
+        __m256i columns[4][2];
         for (int i = 0; i < 4; ++i) {
           __m256i bytes[(c + 1) / 2];
           column_bytes<c>(column(x + i), weight_pairs + std::size_t(x + i) * std::size_t(pairs), pairs, bytes);
