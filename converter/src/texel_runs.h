@@ -9,30 +9,58 @@
 
 namespace texmesh {
 
+// A UV triangle in texel units, not wrapped into the texture: its corners, its orientation and the box
+// of texels whose centres it may cover.
+struct TexelTriangle {
+  double px[3], py[3];
+  double orientation = 0;  // the sign of its area; 0: it has none
+  long x0 = 0, x1 = -1, y0 = 0, y1 = -1;
+  bool covers_centres = false;  // false without area, or when the box spans more than four textures
+
+  long corner_x(int k) const { return static_cast<long>(std::floor(px[k])); }
+  long corner_y(int k) const { return static_cast<long>(std::floor(py[k])); }
+  // Whether texel (x, y)'s centre is inside or on an edge: its three edge tests (signed areas) >= 0.
+  bool covers_centre(long x, long y) const {
+    const double cx = double(x) + 0.5, cy = double(y) + 0.5;
+    for (int k = 0; k < 3; ++k) {
+      const int a = (k + 1) % 3, b = (k + 2) % 3;
+      if (orientation * ((px[b] - px[a]) * (cy - py[a]) - (py[b] - py[a]) * (cx - px[a])) < 0) return false;
+    }
+    return true;
+  }
+};
+
+inline TexelTriangle texel_triangle(int width, int height, const UvTriangle& t) {
+  TexelTriangle tt;
+  for (int k = 0; k < 3; ++k) tt.px[k] = t.u[k] * width, tt.py[k] = t.v[k] * height;
+  const double* px = tt.px;
+  const double* py = tt.py;
+  const double area = (px[1] - px[0]) * (py[2] - py[0]) - (py[1] - py[0]) * (px[2] - px[0]);
+  if (area == 0) return tt;
+  tt.orientation = area > 0 ? 1.0 : -1.0;
+  tt.y0 = static_cast<long>(std::floor(std::min({py[0], py[1], py[2]}))), tt.y1 = static_cast<long>(std::ceil(std::max({py[0], py[1], py[2]})));
+  tt.x0 = static_cast<long>(std::floor(std::min({px[0], px[1], px[2]}))), tt.x1 = static_cast<long>(std::ceil(std::max({px[0], px[1], px[2]})));
+  tt.covers_centres = (tt.x1 - tt.x0) * (tt.y1 - tt.y0) <= 4l * width * height;
+  return tt;
+}
+
 // In texel units, not wrapped into the texture: `corner(x, y)` for each of the three corners' texels,
-// then `run(y, x_begin, x_end)` (x_end exclusive, never empty) for each row's texels whose centres lie
-// inside the triangle or on its edges. A triangle without area, or whose box spans more than four times
-// the texture (many repetitions), gives its corners only.
+// then `run(y, x_begin, x_end)` (x_end exclusive, never empty) for each row's texels whose centres the
+// triangle covers (TexelTriangle::covers_centre).
 //
-// A centre is inside when its three edge tests (signed areas) are >= 0. Along a row each test is
-// monotonic in x, in floating point as in exact arithmetic (every operation on x rounds monotonically),
-// so a row's inside texels are one run. Its ends come from solving each edge for x and are then moved
-// to where the test itself changes, so the runs hold exactly the texels a test of every centre in the
-// box would give, at a few tests a row instead of one per texel.
+// Along a row each edge test is monotonic in x, in floating point as in exact arithmetic (every
+// operation on x rounds monotonically), so a row's covered centres are one run. Its ends come from
+// solving each edge for x and are then moved to where the test itself changes, so the runs hold exactly
+// the texels a test of every centre in the box would give, at a few tests a row instead of one per texel.
 template <typename Corner, typename Run>
 void for_each_texel_run(int width, int height, const UvTriangle& t, Corner&& corner, Run&& run) {
-  double px[3], py[3];
-  for (int k = 0; k < 3; ++k) {
-    px[k] = t.u[k] * width;
-    py[k] = t.v[k] * height;
-    corner(static_cast<long>(std::floor(px[k])), static_cast<long>(std::floor(py[k])));
-  }
-  const double area = (px[1] - px[0]) * (py[2] - py[0]) - (py[1] - py[0]) * (px[2] - px[0]);
-  if (area == 0) return;
-  const double orientation = area > 0 ? 1.0 : -1.0;
-  const long y0 = static_cast<long>(std::floor(std::min({py[0], py[1], py[2]}))), y1 = static_cast<long>(std::ceil(std::max({py[0], py[1], py[2]})));
-  const long x0 = static_cast<long>(std::floor(std::min({px[0], px[1], px[2]}))), x1 = static_cast<long>(std::ceil(std::max({px[0], px[1], px[2]})));
-  if ((x1 - x0) * (y1 - y0) > 4l * width * height) return;
+  const TexelTriangle tt = texel_triangle(width, height, t);
+  for (int k = 0; k < 3; ++k) corner(tt.corner_x(k), tt.corner_y(k));
+  if (!tt.covers_centres) return;
+  const double* px = tt.px;
+  const double* py = tt.py;
+  const double orientation = tt.orientation;
+  const long x0 = tt.x0, x1 = tt.x1, y0 = tt.y0, y1 = tt.y1;
   // Per edge k (from corner a to corner b): its test at a texel centre, and a guess of where it
   // crosses a row, linear in the row.
   struct Edge {
