@@ -22,6 +22,10 @@ if [ -z "$data" ] || [ ! -f "$data/meshes/smithsonian_usnm_1145291/usnm_1145291.
 fi
 
 echo
+echo "## Texel coverage ($(date -u +%Y-%m-%d), $(nproc) cores)"
+for input in "${inputs[@]}"; do "$build/bench/bench_tiles" weights "$input" 2048; done
+
+echo
 echo "## Codec sizes (bytes)"
 if [ -n "$data" ] && [ -d "$data/meshes" ]; then
   "$(dirname "$0")/codec_sizes.sh" "$build/cli/texmesh-gltf" "$data"
