@@ -45,8 +45,9 @@ inline TexelTriangle texel_triangle(int width, int height, const UvTriangle& t) 
 }
 
 // In texel units, not wrapped into the texture: `corner(x, y)` for each of the three corners' texels,
-// then `run(y, x_begin, x_end)` (x_end exclusive, never empty) for each row's texels whose centres the
-// triangle covers (TexelTriangle::covers_centre).
+// then, unless the triangle covers no centres at all (TexelTriangle::covers_centres), `run(y, x_begin,
+// x_end)` (x_end exclusive, never empty) for each row's texels whose centres it covers
+// (TexelTriangle::covers_centre).
 //
 // Along a row each edge test is monotonic in x, in floating point as in exact arithmetic (every
 // operation on x rounds monotonically), so a row's covered centres are one run. Its ends come from
