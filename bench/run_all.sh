@@ -26,6 +26,12 @@ echo "## Texel coverage ($(date -u +%Y-%m-%d), $(nproc) cores)"
 for input in "${inputs[@]}"; do "$build/bench/bench_tiles" weights "$input" 2048; done
 
 echo
+echo "## Tile files ($(date -u +%Y-%m-%d), $(nproc) cores)"
+folders=("${TMPDIR:-/tmp}")
+[ -d /dev/shm ] && folders+=(/dev/shm)
+"$build/bench/bench_tiles" files "${folders[@]}"
+
+echo
 echo "## Codec sizes (bytes)"
 if [ -n "$data" ] && [ -d "$data/meshes" ]; then
   "$(dirname "$0")/codec_sizes.sh" "$build/cli/texmesh-gltf" "$data"

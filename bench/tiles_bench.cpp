@@ -7,17 +7,25 @@
 //       to SIDE^2, with all cores, against one TurboJPEG encode of the whole image at quality 75 in the
 //       same run: megapixels per second per core, and the ladder's peak RSS; then the same ladder measuring
 //       every tile's distortion as convert does (each encode decoded and compared), interleaved with it.
+//   bench_tiles files DIR...  What a tile file costs the kernel, beside what a system call that does
+//       nothing costs: 4,864 files of 1,500 bytes (a 2048^2 texture's 256 tiles at 19 qualities) created in
+//       19 folders under each DIR, on one thread (open, write and close timed apart) and on two.
 //   bench_tiles weights SCAN SIDE  The texels a scan's triangles cover on a SIDE^2 texture, as runs
 //       along the rows (texels_reached), against every centre in each triangle's box tested one by one
 //       (the reference, as the converter did before), interleaved; then texel_weights on one thread and
 //       on all. The two coverages are checked equal.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 #include <thread>
+
+#include <fcntl.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include "texmesh/jpeg_codec.h"
 #include "../converter/src/jpeg_ladder.h"
@@ -164,6 +172,66 @@ int ladder(const std::string& file, const std::vector<int>& sides) {
 }
 
 
+// The ladder's file creation alone: 19 folders of 256 tiles, each file opened, written and closed as
+// jpeg_ladder.cpp does.
+int files(const std::vector<std::string>& roots) {
+  constexpr int kQualities = 19, kTiles = 256;
+  constexpr long kCalls = 200000;
+  const auto c0 = Clock::now();
+  for (long i = 0; i < kCalls; ++i) syscall(SYS_getppid);
+  const double call_us = std::chrono::duration<double>(Clock::now() - c0).count() / kCalls * 1e6;
+  std::printf("a system call that does nothing (getppid): %.2f us\n\n", call_us);
+  std::printf("| folder | one thread, us a file | open | write | close | two threads, us of wall time a file |\n|---|---|---|---|---|---|\n");
+  const std::vector<char> bytes(1500, 'x');
+  for (const std::string& root : roots) {
+    const auto dir = std::filesystem::path(root) / ("texmesh-bench-files-" + std::to_string(getpid()));
+    double split[3] = {0, 0, 0};  // open, write, close on the first thread
+    auto create = [&](int threads) {
+      std::filesystem::remove_all(dir);
+      for (int q = 0; q < kQualities; ++q) std::filesystem::create_directories(dir / ("q" + std::to_string(q)));
+      std::fill_n(split, 3, 0.0);
+      std::atomic<bool> failed = false;
+      auto work = [&](int id) {
+        for (int t = id; t < kTiles; t += threads)
+          for (int q = 0; q < kQualities; ++q) {
+            const std::string path = (dir / ("q" + std::to_string(q)) / (std::to_string(t % 16) + "_" + std::to_string(t / 16) + ".jpg")).string();
+            const auto a = Clock::now();
+            const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+            const auto b = Clock::now();
+            const bool written = fd >= 0 && write(fd, bytes.data(), bytes.size()) == ssize_t(bytes.size());
+            const auto c = Clock::now();
+            if (fd >= 0) close(fd);
+            if (!written) {
+              failed = true;  // reported once the threads are joined
+              return;
+            }
+            if (id == 0) {
+              split[0] += std::chrono::duration<double>(b - a).count(), split[1] += std::chrono::duration<double>(c - b).count();
+              split[2] += std::chrono::duration<double>(Clock::now() - c).count();
+            }
+          }
+      };
+      const auto t0 = Clock::now();
+      std::vector<std::thread> workers;
+      for (int id = 1; id < threads; ++id) workers.emplace_back(work, id);
+      work(0);
+      for (auto& w : workers) w.join();
+      if (failed) throw std::runtime_error(dir.string() + ": cannot create and write the files there");
+      return std::chrono::duration<double>(Clock::now() - t0).count() / (kQualities * kTiles) * 1e6;
+    };
+    double one = 1e9, two = 1e9, best_split[3] = {0, 0, 0};
+    for (int round = 0; round < 3; ++round) {  // the fastest of three, alternating
+      const double t = create(1);
+      if (t < one) one = t, std::copy_n(split, 3, best_split);
+      two = std::min(two, create(2));
+    }
+    std::filesystem::remove_all(dir);
+    const double per_file = 1e6 / (kQualities * kTiles);
+    std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.1f |\n", root.c_str(), one, best_split[0] * per_file, best_split[1] * per_file, best_split[2] * per_file, two);
+  }
+  return 0;
+}
+
 int weights(const std::string& scan_path, int side) {
   SilentProgress progress;
   const Scan scan = read_scan(scan_path, {}, progress, std::filesystem::temp_directory_path() / "bench_tiles_weights");
@@ -201,7 +269,8 @@ static int run_benchmark(int argc, char** argv) {
     return ladder(argv[2], sides);
   }
   if (mode == "weights" && argc == 4) return weights(argv[2], std::stoi(argv[3]));
-  std::fprintf(stderr, "usage: bench_tiles fragments IMAGE... | bench_tiles ladder IMAGE SIDE... | bench_tiles weights SCAN SIDE\n");
+  if (mode == "files" && argc > 2) return files({argv + 2, argv + argc});
+  std::fprintf(stderr, "usage: bench_tiles fragments IMAGE... | bench_tiles ladder IMAGE SIDE... | bench_tiles weights SCAN SIDE | bench_tiles files DIR...\n");
   return 2;
 }
 
