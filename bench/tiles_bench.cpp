@@ -171,7 +171,6 @@ int ladder(const std::string& file, const std::vector<int>& sides) {
   return 0;
 }
 
-
 // The ladder's file creation alone: 19 folders of 256 tiles, each file opened, written and closed as
 // jpeg_ladder.cpp does.
 int files(const std::vector<std::string>& roots) {
@@ -243,7 +242,7 @@ int weights(const std::string& scan_path, int side) {
     std::fill(by_centre.begin(), by_centre.end(), std::uint8_t(0));
     for (std::size_t i = 0; i + 2 < triangles.size(); i += 3)
       for_each_texel_by_centre(side, side, uv_triangle(uv, &triangles[i]), [&](long x, long y) {
-        by_centre[std::size_t(wrap_texel(y, side)) * std::size_t(side) + std::size_t(wrap_texel(x, side))] = 1;
+        by_centre[wrapped_texel_index(x, y, side, side)] = 1;
       });
   };
   const auto m = bench::measure({{"runs", [&] { by_runs = texels_reached(side, side, uv, triangles); }},

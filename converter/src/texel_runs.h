@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 #include "texmesh/uv_coverage.h"
 
@@ -109,5 +110,10 @@ void for_each_texel_run(int width, int height, const UvTriangle& t, Corner&& cor
 // A coordinate wrapped into [0, size), as a texture repeats. Wrapping is needed only outside the
 // texture; the two 64-bit divisions cost more than the test.
 inline long wrap_texel(long v, long size) { return v >= 0 && v < size ? v : ((v % size) + size) % size; }
+
+// Texel (x, y)'s place in a row-major texture, wrapped into it.
+inline std::size_t wrapped_texel_index(long x, long y, int width, int height) {
+  return std::size_t(wrap_texel(y, height)) * std::size_t(width) + std::size_t(wrap_texel(x, width));
+}
 
 }  // namespace texmesh

@@ -68,7 +68,7 @@ double surface_area(std::span<const float> p, const std::uint32_t* tri) {
 
 std::vector<std::uint8_t> texels_reached(int width, int height, std::span<const float> tc, std::span<const std::uint32_t> tris) {
   std::vector<std::uint8_t> reached(std::size_t(width) * std::size_t(height), 0);
-  auto mark = [&](long x, long y) { reached[std::size_t(wrap_texel(y, height)) * std::size_t(width) + std::size_t(wrap_texel(x, width))] = 1; };
+  auto mark = [&](long x, long y) { reached[wrapped_texel_index(x, y, width, height)] = 1; };
   for (std::size_t i = 0; i + 2 < tris.size(); i += 3)
     for_each_texel_run(width, height, uv_triangle(tc, &tris[i]), mark, [&](long y, long begin, long end) {
       if (y >= 0 && y < height && begin >= 0 && end <= width)
@@ -92,8 +92,6 @@ std::vector<float> texel_weights(int width, int height, std::span<const float> t
     const std::size_t first = std::size_t(height) * std::size_t(band) / std::size_t(bands) * std::size_t(width),
                       last = std::size_t(height) * std::size_t(band + 1) / std::size_t(bands) * std::size_t(width);
     // A triangle's texels: its corners (wrapped) and its runs (unwrapped, as the rasterizer gives them).
-    std::size_t corners[3];
-    int corner_count = 0;
     struct Run {
       long y, begin, end;
     };
@@ -103,11 +101,12 @@ std::vector<float> texel_weights(int width, int height, std::span<const float> t
       // Rows it visits, when it does not wrap: a triangle wholly in another band is that band's.
       const double lo = std::floor(std::min({t.v[0], t.v[1], t.v[2]}) * double(height)), hi = std::ceil(std::max({t.v[0], t.v[1], t.v[2]}) * double(height));
       if (lo >= 0 && hi < height && (std::size_t(hi + 1) * std::size_t(width) <= first || std::size_t(lo) * std::size_t(width) >= last)) continue;
-      corner_count = 0;
+      std::size_t corners[3];
+      int corner_count = 0;
       runs.clear();
       std::size_t count = 0;
       for_each_texel_run(
-          width, height, t, [&](long x, long y) { corners[corner_count++] = std::size_t(wrap_texel(y, height)) * std::size_t(width) + std::size_t(wrap_texel(x, width)); },
+          width, height, t, [&](long x, long y) { corners[corner_count++] = wrapped_texel_index(x, y, width, height); },
           [&](long y, long begin, long end) {
             runs.push_back({y, begin, end});
             count += std::size_t(end - begin);
@@ -129,7 +128,7 @@ std::vector<float> texel_weights(int width, int height, std::span<const float> t
           for (long x = r.begin; x < r.end; ++x) add(row + std::size_t(x));
         } else {
           for (long x = r.begin; x < r.end; ++x) {
-            const std::size_t k = std::size_t(wrap_texel(r.y, height)) * std::size_t(width) + std::size_t(wrap_texel(x, width));
+            const std::size_t k = wrapped_texel_index(x, r.y, width, height);
             if (k >= first && k < last) add(k);
           }
         }

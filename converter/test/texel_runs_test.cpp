@@ -46,7 +46,7 @@ TEST(TexelRuns, HoldExactlyTheCentresTheEdgeTestsAccept) {
   std::mt19937 random(20261225);
   std::uniform_real_distribution<double> anywhere(-1.5, 2.5), near(-0.02, 0.02), unit(0, 1);
   std::uniform_int_distribution<int> side(1, 96), on_grid(-40, 200);
-  int compared = 0, with_texels = 0;
+  int with_texels = 0;
   for (int trial = 0; trial < 20000; ++trial) {
     const int width = side(random), height = side(random);
     UvTriangle t{};
@@ -76,10 +76,8 @@ TEST(TexelRuns, HoldExactlyTheCentresTheEdgeTestsAccept) {
     }
     const Texels expected = tested_one_by_one(width, height, t);
     ASSERT_EQ(from_runs(width, height, t), expected) << "trial " << trial << ", " << width << "x" << height;
-    ++compared;
     with_texels += expected.size() > 3;
   }
-  EXPECT_EQ(compared, 20000);
   EXPECT_GT(with_texels, 5000) << "most triangles cover centres beyond their corners";
 }
 
